@@ -1,0 +1,43 @@
+# Entry points of the omni stack. Every target does what it needs first.
+SHELL := /bin/bash
+# catkin, roslaunch and rostest need the system python3 (ROS modules), not pyenv's.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export PYTHONNOUSERSITE := 1
+
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+BUILD_TYPE ?= RelWithDebInfo
+CMAKE_ARGS ?=
+SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
+
+.PHONY: all deps build demo test lint install asan soak clean
+
+all: build
+
+deps:
+	@missing=$$(tools/missing_debs.sh deps.txt); \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing $$missing"; \
+	  $(SUDO) apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $$missing; \
+	else echo "deps: every package in deps.txt is installed"; fi
+
+build: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
+	  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON $(CMAKE_ARGS)
+	cmake --build $(BUILD_DIR) -- -j$(JOBS)
+
+demo: build
+	tools/demo.sh $(BUILD_DIR)
+
+test: build
+	tools/run_tests.sh $(BUILD_DIR)
+
+lint: deps
+	catkin_lint -W2 --strict src
+
+install: build
+	cmake --build $(BUILD_DIR) --target install
+
+clean:
+	rm -rf $(BUILD_DIR)

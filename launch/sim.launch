@@ -1,0 +1,38 @@
+<launch>
+  <!-- The whole system in simulation (shared/INTERFACES.md). Parts arrive issue by issue:
+       today the base runs on the loop-back fake with ideal wheels; the Bullet fake
+       hardware, the simulated camera, the tracker, the follower and teleop follow. -->
+  <arg name="rviz" default="true"/>
+  <arg name="start_x" default="0.0"/>
+  <arg name="start_y" default="1.2"/>
+  <arg name="start_yaw" default="0.0"/>
+  <arg name="goal_x" default="" doc="with no goal it waits for goals from rviz or the action"/>
+  <arg name="goal_y" default=""/>
+  <arg name="goal_yaw" default="0.0"/>
+  <arg name="sim_speed" default="1.0" doc="1 = real time, 0 = as fast as the CPU allows"/>
+  <arg name="floor" default="carpet" doc="carpet | hard"/>
+  <arg name="camera_height" default="1.83"/>
+  <arg name="camera_tilt_deg" default="45.47"/>
+  <arg name="camera_info_url" default=""/>
+  <arg name="true_camera_height" default="$(arg camera_height)"/>
+  <arg name="true_camera_tilt_deg" default="$(arg camera_tilt_deg)"/>
+  <arg name="camera_noise" default="0.0"/>
+  <arg name="distractors" default="false"/>
+  <arg name="joy" default="false"/>
+  <arg name="joy_dev" default="/dev/input/js0"/>
+  <arg name="hardware" default="loopback" doc="fake hardware: loopback (ideal wheels)"/>
+
+  <include file="$(find omni_control)/launch/base.launch">
+    <arg name="hardware" value="$(arg hardware)"/>
+  </include>
+
+  <!-- Frames (INTERFACES): world -> map identity for clients that use map; world -> odom
+       is identity until camera fusion corrects it. The start pose is where odom begins. -->
+  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
+        args="0 0 0 0 0 0 world map"/>
+  <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
+        args="$(arg start_x) $(arg start_y) 0 $(arg start_yaw) 0 0 world odom"/>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find omni_description)/rviz/omni.rviz"/>
+</launch>

@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(omni_control)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw pluginlib roscpp
+  sensor_msgs tf2 tf2_ros)
+find_package(Eigen3 REQUIRED)
+find_package(urdfdom REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES omni_control_core omni_control_ros
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw
+    pluginlib roscpp sensor_msgs tf2 tf2_ros
+  DEPENDS EIGEN3 urdfdom
+)
+
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+
+# ROS-free core: kinematics, URDF geometry, base controller, odometry.
+add_library(omni_control_core src/kinematics.cpp src/urdf_geometry.cpp src/base_controller.cpp)
+target_link_libraries(omni_control_core ${urdfdom_LIBRARIES})
+
+# Thin ROS layer and its nodelet / node shells.
+add_library(omni_control_ros src/control_loop.cpp)
+target_link_libraries(omni_control_ros omni_control_core ${catkin_LIBRARIES})
+add_dependencies(omni_control_ros ${catkin_EXPORTED_TARGETS})
+
+add_library(omni_control_nodelets src/control_loop_nodelet.cpp)
+target_link_libraries(omni_control_nodelets omni_control_ros ${catkin_LIBRARIES})
+
+add_executable(control_loop_node src/control_loop_node.cpp)
+target_link_libraries(control_loop_node omni_control_ros ${catkin_LIBRARIES})
+
+add_executable(static_transform_publisher src/static_transform_publisher.cpp)
+target_link_libraries(static_transform_publisher ${catkin_LIBRARIES})
+
+install(TARGETS omni_control_core omni_control_ros omni_control_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS control_loop_node static_transform_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/manual_patterns.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # The URDF under test is the real one, from the sibling description package.
+  set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
+  catkin_add_gtest(test_omni_control_core
+    test/test_kinematics.cpp test/test_urdf_geometry.cpp test/test_base_controller.cpp)
+  target_link_libraries(test_omni_control_core omni_control_core gtest_main)
+  target_compile_definitions(test_omni_control_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
+
+  add_rostest(test/control_loop.test)
+  add_rostest(test/bad_parameters.test)
+endif()

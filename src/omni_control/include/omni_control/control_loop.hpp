@@ -1,0 +1,74 @@
+// ROS layer of the control loop: hardware read -> base controller -> hardware write at a
+// fixed rate, /joint_states, /odom, tf odom -> base_link and /diagnostics.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "omni_control/base_controller.hpp"
+#include "omni_hw/loop_timing.hpp"
+#include "omni_hw/robot_hw.hpp"
+
+namespace omni_control {
+
+class ControlLoop {
+ public:
+  // Reads and validates every parameter; throws ParameterError (or std::exception) on a bad one.
+  ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~ControlLoop();
+
+  // Starts the loop thread, paced on the monotonic clock.
+  void start();
+  void stop();
+  // One cycle at ROS time `now` with `period` seconds since the last one. This is the
+  // seam a simulator uses to step the loop on simulated time.
+  void cycle(const ros::Time& now, double period);
+
+ private:
+  void run();
+  void onCommand(const geometry_msgs::Twist& msg);
+  void publishJointStates(const ros::Time& now);
+  void publishOdometry(const ros::Time& now);
+  void diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnoseHardware(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_, pnh_;
+  std::unique_ptr<omni_hw::RobotHW> hw_;
+  std::vector<omni_hw::VelocityJointHandle> joints_;
+  std::unique_ptr<BaseController> controller_;
+  std::unique_ptr<WheelOdometry> odometry_;
+  std::mutex controller_mutex_;  // cmd_vel callbacks against the loop thread
+
+  double loop_rate_;
+  double joint_states_period_;
+  double odom_period_;
+  std::string odom_frame_, base_frame_;
+  bool publish_tf_;
+  double inconsistency_warn_;
+  std::vector<double> pose_covariance_, twist_covariance_;
+
+  ros::Subscriber cmd_sub_;
+  ros::Publisher joint_state_pub_, odom_pub_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  diagnostic_updater::Updater diagnostics_;
+
+  omni_hw::LoopTimingStats timing_;
+  ros::Time last_joint_states_, last_odom_;
+  std::atomic<bool> force_diagnostics_{false};
+  omni_hw::HardwareHealth::Level last_health_ = omni_hw::HardwareHealth::Level::Ok;
+  CommandResult last_refusal_ = CommandResult::Accepted;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace omni_control

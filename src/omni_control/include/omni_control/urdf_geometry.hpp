@@ -1,0 +1,23 @@
+// Reads the wheel layout from a URDF (urdfdom; ROS-free).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "omni_control/kinematics.hpp"
+
+namespace omni_control {
+
+// For each named joint (continuous or revolute): its position and axle in `base_link`,
+// composed through the kinematic tree, and the radius of the child link's collision
+// cylinder. The drive direction is axle × ẑ: the way the hub moves for a positive joint
+// speed when the wheel rolls on the floor. Throws std::runtime_error naming what is
+// missing or wrong.
+std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
+                                                 const std::vector<std::string>& joint_names,
+                                                 const std::string& base_link = "base_link");
+
+// The default wheel joint names, in the order of the paper's eq. 1.
+std::vector<std::string> defaultWheelJoints();
+
+}  // namespace omni_control

@@ -1,0 +1,165 @@
+#include "omni_control/base_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace omni_control {
+namespace {
+
+std::string checkPositive(const std::string& name, double value) {
+  if (std::isfinite(value) && value > 0.0) return {};
+  std::ostringstream s;
+  s << "parameter '" << name << "' is " << value << "; it must be a finite number > 0";
+  return s.str();
+}
+
+std::string checkAxis(const std::string& prefix, const AxisLimits& a) {
+  for (const auto& [name, value] :
+       {std::pair<std::string, double>{"max_velocity", a.max_velocity},
+        {"max_acceleration", a.max_acceleration},
+        {"max_deceleration", a.max_deceleration}}) {
+    std::string e = checkPositive(prefix + "/" + name, value);
+    if (!e.empty()) return e;
+  }
+  return {};
+}
+
+// Clamps to ±limit, and tells whether it had to.
+double clampTo(double value, double limit, bool& clamped) {
+  if (std::abs(value) <= limit) return value;
+  clamped = true;
+  return std::copysign(limit, value);
+}
+
+}  // namespace
+
+std::string validate(const BaseControllerConfig& c) {
+  for (std::string e : {checkAxis("linear", c.linear), checkAxis("angular", c.angular),
+                        checkPositive("max_wheel_speed", c.max_wheel_speed),
+                        checkPositive("cmd_vel_timeout", c.cmd_timeout)}) {
+    if (!e.empty()) return e;
+  }
+  if (!(std::isfinite(c.sanity_factor) && c.sanity_factor >= 1.0)) {
+    std::ostringstream s;
+    s << "parameter 'sanity_factor' is " << c.sanity_factor << "; it must be a finite number >= 1";
+    return s.str();
+  }
+  return {};
+}
+
+const char* toString(CommandResult result) {
+  switch (result) {
+    case CommandResult::Accepted: return "accepted";
+    case CommandResult::Clamped: return "clamped to the limits";
+    case CommandResult::RejectedNonFinite: return "refused: not a finite number";
+    case CommandResult::RejectedOutOfBounds: return "refused: beyond the sanity bound";
+  }
+  return "unknown";
+}
+
+double limitAxis(double current, double target, const AxisLimits& limits, double dt) {
+  target = std::clamp(target, -limits.max_velocity, limits.max_velocity);
+  if (!(dt > 0.0)) return current;
+  // Slowing down (toward zero, or reversing) uses the deceleration limit, until the
+  // speed passes through zero; speeding up uses the acceleration limit.
+  const bool slowing = current != 0.0 && (target * current < 0.0 || std::abs(target) < std::abs(current));
+  const double rate = slowing ? limits.max_deceleration : limits.max_acceleration;
+  const double step = std::clamp(target - current, -rate * dt, rate * dt);
+  double next = current + step;
+  if (slowing && next * current < 0.0) next = 0.0;  // stop at zero before reversing
+  return next;
+}
+
+BaseController::BaseController(OmniKinematics kinematics, BaseControllerConfig config)
+    : kinematics_(std::move(kinematics)) {
+  setConfig(config);
+}
+
+void BaseController::setConfig(const BaseControllerConfig& config) {
+  const std::string error = validate(config);
+  if (!error.empty()) throw std::invalid_argument(error);
+  config_ = config;
+}
+
+CommandResult BaseController::setCommand(const Twist2D& c, double now) {
+  if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.wz)) {
+    ++refused_;
+    return CommandResult::RejectedNonFinite;
+  }
+  const double lin_bound = config_.sanity_factor * config_.linear.max_velocity;
+  const double ang_bound = config_.sanity_factor * config_.angular.max_velocity;
+  if (std::abs(c.vx) > lin_bound || std::abs(c.vy) > lin_bound || std::abs(c.wz) > ang_bound) {
+    ++refused_;
+    return CommandResult::RejectedOutOfBounds;
+  }
+  bool clamped = false;
+  target_.vx = clampTo(c.vx, config_.linear.max_velocity, clamped);
+  target_.vy = clampTo(c.vy, config_.linear.max_velocity, clamped);
+  target_.wz = clampTo(c.wz, config_.angular.max_velocity, clamped);
+  last_command_time_ = now;
+  have_command_ = true;
+  if (clamped) ++clamped_;
+  return clamped ? CommandResult::Clamped : CommandResult::Accepted;
+}
+
+bool BaseController::commandFresh(double now) const {
+  if (!have_command_) return false;
+  const double age = now - last_command_time_;
+  // A clock that jumped backwards (a restarted simulation) makes the command stale too.
+  return age >= 0.0 && age <= config_.cmd_timeout;
+}
+
+Eigen::VectorXd BaseController::update(double now, double dt) {
+  if (!commandFresh(now)) {
+    target_ = Twist2D{};
+    have_command_ = false;
+  }
+  current_.vx = limitAxis(current_.vx, target_.vx, config_.linear, dt);
+  current_.vy = limitAxis(current_.vy, target_.vy, config_.linear, dt);
+  current_.wz = limitAxis(current_.wz, target_.wz, config_.angular, dt);
+  Eigen::VectorXd wheels = kinematics_.jointVelocities(current_);
+  saturation_scale_ = OmniKinematics::saturate(wheels, config_.max_wheel_speed);
+  return wheels;
+}
+
+void BaseController::halt() {
+  target_ = Twist2D{};
+  current_ = Twist2D{};
+  have_command_ = false;
+}
+
+WheelOdometry::WheelOdometry(const OmniKinematics& kinematics) : kinematics_(kinematics) {
+  residual_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(kinematics.size()));
+}
+
+void WheelOdometry::reset(double x, double y, double yaw) {
+  x_ = x;
+  y_ = y;
+  yaw_ = wrapAngle(yaw);
+  initialised_ = false;
+  twist_ = Twist2D{};
+}
+
+bool WheelOdometry::update(const Eigen::VectorXd& positions, const Eigen::VectorXd& velocities) {
+  if (!positions.allFinite() || !velocities.allFinite()) return false;
+  if (!initialised_) {
+    last_positions_ = positions;
+    initialised_ = true;
+  }
+  // Displacement over the step as a constant body twist, integrated at the mid heading.
+  const OmniKinematics::Forward step = kinematics_.forwardFromJointVelocities(positions - last_positions_);
+  last_positions_ = positions;
+  const double mid = yaw_ + 0.5 * step.twist.wz;
+  x_ += std::cos(mid) * step.twist.vx - std::sin(mid) * step.twist.vy;
+  y_ += std::sin(mid) * step.twist.vx + std::cos(mid) * step.twist.vy;
+  yaw_ = wrapAngle(yaw_ + step.twist.wz);
+
+  const OmniKinematics::Forward rate = kinematics_.forwardFromJointVelocities(velocities);
+  twist_ = rate.twist;
+  residual_ = rate.residual;
+  inconsistency_ = rate.inconsistency;
+  return true;
+}
+
+}  // namespace omni_control

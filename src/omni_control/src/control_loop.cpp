@@ -1,0 +1,282 @@
+#include "omni_control/control_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/JointState.h>
+
+#include "omni_control/ros_params.hpp"
+#include "omni_control/urdf_geometry.hpp"
+#include "omni_hw/hardware_factory.hpp"
+
+namespace omni_control {
+namespace {
+
+std::vector<double> readCovariance(const ros::NodeHandle& pnh, const std::string& name,
+                                   const std::vector<double>& fallback) {
+  std::vector<double> diag = readParam(pnh, name, fallback);
+  if (diag.size() != 6)
+    throw ParameterError("parameter '" + pnh.resolveName(name) + "' has " +
+                         std::to_string(diag.size()) + " values; allowed: 6 (x y z roll pitch yaw)");
+  for (double v : diag)
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw ParameterError("parameter '" + pnh.resolveName(name) + "' holds " + std::to_string(v) +
+                           "; allowed: finite values >= 0");
+  return diag;
+}
+
+void fillCovariance(boost::array<double, 36>& cov, const std::vector<double>& diag) {
+  cov.fill(0.0);
+  for (std::size_t i = 0; i < 6; ++i) cov[i * 7] = diag[i];
+}
+
+BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
+  const BaseControllerConfig d;
+  BaseControllerConfig c;
+  auto axis = [&](const std::string& ns, const AxisLimits& def) {
+    return AxisLimits{readRange(pnh, ns + "/max_velocity", def.max_velocity, 0.0, 100.0),
+                      readRange(pnh, ns + "/max_acceleration", def.max_acceleration, 0.0, 1000.0),
+                      readRange(pnh, ns + "/max_deceleration", def.max_deceleration, 0.0, 1000.0)};
+  };
+  c.linear = axis("linear", d.linear);
+  c.angular = axis("angular", d.angular);
+  c.max_wheel_speed = readRange(pnh, "max_wheel_speed", d.max_wheel_speed, 0.0, 1000.0);
+  c.cmd_timeout = readRange(pnh, "cmd_vel_timeout", d.cmd_timeout, 0.0, 10.0);
+  c.sanity_factor = readRange(pnh, "sanity_factor", d.sanity_factor, 1.0, 1000.0, false);
+  return c;
+}
+
+const char* levelName(omni_hw::HardwareHealth::Level level) {
+  switch (level) {
+    case omni_hw::HardwareHealth::Level::Ok: return "ok";
+    case omni_hw::HardwareHealth::Level::Warn: return "warn";
+    case omni_hw::HardwareHealth::Level::Error: return "error";
+  }
+  return "?";
+}
+
+}  // namespace
+
+ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), diagnostics_(nh, pnh), timing_(1.0) {
+  loop_rate_ = readRange(pnh_, "loop_rate", 500.0, 0.0, 5000.0);
+  joint_states_period_ = 1.0 / readRange(pnh_, "joint_states_rate", 50.0, 0.0, loop_rate_);
+  odom_period_ = 1.0 / readRange(pnh_, "odom_rate", 50.0, 0.0, loop_rate_);
+  timing_ = omni_hw::LoopTimingStats(1.0 / loop_rate_, static_cast<std::size_t>(loop_rate_ * 10));
+  odom_frame_ = readParam<std::string>(pnh_, "odom_frame", "odom");
+  base_frame_ = readParam<std::string>(pnh_, "base_frame", "base_link");
+  publish_tf_ = readParam(pnh_, "publish_tf", true);
+  inconsistency_warn_ = readRange(pnh_, "inconsistency_warn", 0.05, 0.0, 10.0);
+  pose_covariance_ = readCovariance(pnh_, "pose_covariance_diagonal", {1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3});
+  twist_covariance_ = readCovariance(pnh_, "twist_covariance_diagonal", {1e-4, 1e-4, 1e6, 1e6, 1e6, 1e-3});
+
+  // Geometry lives once, in the URDF.
+  std::string urdf;
+  if (!nh_.getParam("robot_description", urdf))
+    throw ParameterError("parameter '" + nh_.resolveName("robot_description") +
+                         "' is not set; load the URDF (omni_description/urdf/omni.urdf)");
+  const auto joint_names = readParam(pnh_, "joints", defaultWheelJoints());
+  OmniKinematics kinematics(wheelGeometryFromUrdf(urdf, joint_names, base_frame_));
+  controller_ = std::make_unique<BaseController>(kinematics, readControllerConfig(pnh_));
+  odometry_ = std::make_unique<WheelOdometry>(kinematics);
+
+  const std::string hardware = readParam<std::string>(pnh_, "hardware", "loopback");
+  try {
+    hw_ = omni_hw::createRobotHW(hardware, joint_names, pnh_);
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(e.what());
+  }
+  for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
+
+  diagnostics_.setHardwareID("omni_base/" + hardware);
+  diagnostics_.add("control_loop", this, &ControlLoop::diagnoseLoop);
+  diagnostics_.add("base_controller", this, &ControlLoop::diagnoseController);
+  diagnostics_.add("hardware", this, &ControlLoop::diagnoseHardware);
+
+  joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &ControlLoop::onCommand, this,
+                           ros::TransportHints().tcpNoDelay());
+  ROS_INFO("control loop: %zu wheels on '%s' hardware at %.0f Hz", joint_names.size(),
+           hardware.c_str(), loop_rate_);
+}
+
+ControlLoop::~ControlLoop() { stop(); }
+
+void ControlLoop::start() {
+  if (running_.exchange(true)) return;
+  thread_ = std::thread(&ControlLoop::run, this);
+}
+
+void ControlLoop::stop() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+void ControlLoop::run() {
+  omni_hw::MonotonicRate rate(loop_rate_);
+  ros::Time last = ros::Time::now();
+  while (running_ && ros::ok()) {
+    const double wall_period = rate.sleep();
+    const double busy_start = omni_hw::monotonicNow();
+    const ros::Time now = ros::Time::now();
+    // ROS time drives the controller; a clock that stands still or jumps back gives a
+    // zero period, and a stall is capped so that nothing integrates a huge step.
+    const double period = std::clamp((now - last).toSec(), 0.0, 10.0 / loop_rate_);
+    last = now;
+    cycle(now, period);
+    timing_.addCycle(wall_period, omni_hw::monotonicNow() - busy_start);
+  }
+}
+
+void ControlLoop::onCommand(const geometry_msgs::Twist& msg) {
+  CommandResult result;
+  {
+    std::lock_guard<std::mutex> lock(controller_mutex_);
+    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z},
+                                     ros::Time::now().toSec());
+  }
+  if (result == CommandResult::RejectedNonFinite || result == CommandResult::RejectedOutOfBounds) {
+    ROS_WARN_THROTTLE(1.0, "cmd_vel (%g, %g, %g) %s", msg.linear.x, msg.linear.y, msg.angular.z,
+                      toString(result));
+    last_refusal_ = result;
+    force_diagnostics_ = true;
+  } else if (result == CommandResult::Clamped) {
+    ROS_DEBUG_THROTTLE(1.0, "cmd_vel clamped to the limits");
+  }
+}
+
+void ControlLoop::cycle(const ros::Time& now, double period) {
+  const double t = now.toSec();
+  hw_->read(t, period);
+
+  const std::size_t n = joints_.size();
+  Eigen::VectorXd positions(n), velocities(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    positions(i) = joints_[i].position();
+    velocities(i) = joints_[i].velocity();
+  }
+  odometry_->update(positions, velocities);
+
+  const omni_hw::HardwareHealth health = hw_->health();
+  Eigen::VectorXd commands;
+  {
+    std::lock_guard<std::mutex> lock(controller_mutex_);
+    if (health.level == omni_hw::HardwareHealth::Level::Error) controller_->halt();
+    commands = controller_->update(t, period);
+  }
+  if (health.level != last_health_) {
+    if (health.level == omni_hw::HardwareHealth::Level::Error)
+      ROS_ERROR("hardware fault, wheels stopped: %s", health.message.c_str());
+    last_health_ = health.level;
+    force_diagnostics_ = true;
+  }
+  for (std::size_t i = 0; i < n; ++i) joints_[i].setCommand(commands(i));
+  hw_->write(t, period);
+
+  if ((now - last_joint_states_).toSec() >= joint_states_period_ || now < last_joint_states_) {
+    publishJointStates(now);
+    last_joint_states_ = now;
+  }
+  if ((now - last_odom_).toSec() >= odom_period_ || now < last_odom_) {
+    publishOdometry(now);
+    last_odom_ = now;
+  }
+  if (force_diagnostics_.exchange(false))
+    diagnostics_.force_update();
+  else
+    diagnostics_.update();
+}
+
+void ControlLoop::publishJointStates(const ros::Time& now) {
+  sensor_msgs::JointState msg;
+  msg.header.stamp = now;
+  for (const auto& j : joints_) {
+    msg.name.push_back(j.name());
+    msg.position.push_back(j.position());
+    msg.velocity.push_back(j.velocity());
+    msg.effort.push_back(j.effort());
+  }
+  joint_state_pub_.publish(msg);
+}
+
+void ControlLoop::publishOdometry(const ros::Time& now) {
+  nav_msgs::Odometry odom;
+  odom.header.stamp = now;
+  odom.header.frame_id = odom_frame_;
+  odom.child_frame_id = base_frame_;
+  odom.pose.pose.position.x = odometry_->x();
+  odom.pose.pose.position.y = odometry_->y();
+  odom.pose.pose.orientation.z = std::sin(0.5 * odometry_->yaw());
+  odom.pose.pose.orientation.w = std::cos(0.5 * odometry_->yaw());
+  odom.twist.twist.linear.x = odometry_->twist().vx;
+  odom.twist.twist.linear.y = odometry_->twist().vy;
+  odom.twist.twist.angular.z = odometry_->twist().wz;
+  fillCovariance(odom.pose.covariance, pose_covariance_);
+  fillCovariance(odom.twist.covariance, twist_covariance_);
+  odom_pub_.publish(odom);
+
+  if (publish_tf_) {
+    geometry_msgs::TransformStamped tf;
+    tf.header = odom.header;
+    tf.child_frame_id = base_frame_;
+    tf.transform.translation.x = odometry_->x();
+    tf.transform.translation.y = odometry_->y();
+    tf.transform.rotation = odom.pose.pose.orientation;
+    tf_broadcaster_.sendTransform(tf);
+  }
+}
+
+void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  const double p99 = timing_.jitterQuantile(0.99);
+  if (timing_.samples() == 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "loop not started by the monotonic pacer");
+  else if (p99 > 0.5 * timing_.nominalPeriod())
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "loop period jitter above half a period");
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "on time");
+  stat.add("rate (Hz)", loop_rate_);
+  stat.add("period p50 (ms)", timing_.periodQuantile(0.5) * 1e3);
+  stat.add("jitter p50 (ms)", timing_.jitterQuantile(0.5) * 1e3);
+  stat.add("jitter p99 (ms)", p99 * 1e3);
+  stat.add("busy p99 (ms)", timing_.busyQuantile(0.99) * 1e3);
+  stat.add("overruns", timing_.overruns());
+  stat.add("cycles", timing_.cycles());
+}
+
+void ControlLoop::diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(controller_mutex_);
+  const double now = ros::Time::now().toSec();
+  const bool fresh = controller_->commandFresh(now);
+  const double inconsistency = odometry_->inconsistency();
+  if (last_refusal_ != CommandResult::Accepted) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                 std::string("last bad cmd_vel ") + toString(last_refusal_));
+    last_refusal_ = CommandResult::Accepted;
+  } else if (inconsistency > inconsistency_warn_) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "wheels disagree (slip or a stuck wheel)");
+  } else {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, fresh ? "driving" : "idle (no fresh cmd_vel)");
+  }
+  const Twist2D& t = controller_->limitedTwist();
+  stat.add("command fresh", fresh);
+  stat.add("limited vx", t.vx);
+  stat.add("limited vy", t.vy);
+  stat.add("limited wz", t.wz);
+  stat.add("wheel saturation scale", controller_->lastSaturationScale());
+  stat.add("wheel inconsistency (m/s)", inconsistency);
+  stat.add("refused commands", controller_->refusedCount());
+  stat.add("clamped commands", controller_->clampedCount());
+}
+
+void ControlLoop::diagnoseHardware(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  const omni_hw::HardwareHealth health = hw_->health();
+  const auto level = health.level == omni_hw::HardwareHealth::Level::Ok     ? diagnostic_msgs::DiagnosticStatus::OK
+                     : health.level == omni_hw::HardwareHealth::Level::Warn ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                                            : diagnostic_msgs::DiagnosticStatus::ERROR;
+  stat.summary(level, health.message);
+  stat.add("level", levelName(health.level));
+}
+
+}  // namespace omni_control

@@ -1,0 +1,77 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "omni_control/urdf_geometry.hpp"
+#include "test_helpers.hpp"
+
+using namespace omni_control;
+
+namespace {
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A minimal robot: one wheel joint whose type and collision the tests vary.
+std::string tinyUrdf(const std::string& joint_type, const std::string& wheel_collision) {
+  return R"(<robot name="t"><link name="base_link"/>
+    <link name="wheel"><collision><geometry>)" + wheel_collision + R"(</geometry></collision></link>
+    <joint name="wheel_joint" type=")" + joint_type + R"(">
+      <parent link="base_link"/><child link="wheel"/>
+      <origin xyz="0.1 0 0.05"/><axis xyz="1 0 0"/>
+      )" + (joint_type == "revolute" ? R"(<limit lower="-1" upper="1" effort="1" velocity="1"/>)" : "") +
+         R"(</joint></robot>)";
+}
+}  // namespace
+
+TEST(UrdfGeometry, DefaultRobotGivesPaperEquationOne) {
+  const std::string urdf = readFile(OMNI_URDF_PATH);
+  ASSERT_FALSE(urdf.empty()) << OMNI_URDF_PATH;
+  const auto wheels = wheelGeometryFromUrdf(urdf, defaultWheelJoints());
+  ASSERT_EQ(wheels.size(), 4u);
+  const auto expected = test::paperWheels();
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_LT((wheels[i].position - expected[i].position).norm(), 1e-9)
+        << wheels[i].joint_name << " at " << wheels[i].position.transpose();
+    EXPECT_LT((wheels[i].drive_direction - expected[i].drive_direction).norm(), 1e-6)
+        << wheels[i].joint_name << " drives " << wheels[i].drive_direction.transpose();
+    EXPECT_NEAR(wheels[i].radius, test::kRadius, 1e-12);
+  }
+  // Rows of eq. 1 at heading 0: (1 0 l), (−1 0 l), (0 −1 l), (0 1 l).
+  const OmniKinematics kin(wheels);
+  Eigen::Matrix<double, 4, 3> paper;
+  paper << 1, 0, test::kL, -1, 0, test::kL, 0, -1, test::kL, 0, 1, test::kL;
+  EXPECT_LT((kin.worldMatrix(0.0) - paper).norm(), 1e-6) << kin.worldMatrix(0.0);
+}
+
+TEST(UrdfGeometry, ErrorsNameWhatIsWrong) {
+  const std::string good = tinyUrdf("continuous", R"(<cylinder radius="0.04" length="0.02"/>)");
+  const auto w = wheelGeometryFromUrdf(good, {"wheel_joint"});
+  EXPECT_NEAR(w[0].radius, 0.04, 1e-12);
+  // Axle along +x at +x: the hub rolls along −y for a positive joint speed.
+  EXPECT_LT((w[0].drive_direction - Eigen::Vector2d(0, -1)).norm(), 1e-9);
+  EXPECT_NO_THROW(wheelGeometryFromUrdf(
+      tinyUrdf("revolute", R"(<cylinder radius="0.04" length="0.02"/>)"), {"wheel_joint"}));
+
+  auto message = [](const std::string& urdf, const std::vector<std::string>& joints) {
+    try {
+      wheelGeometryFromUrdf(urdf, joints);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(good, {"missing_joint"}).find("missing_joint"), std::string::npos);
+  EXPECT_NE(message(tinyUrdf("fixed", R"(<cylinder radius="0.04" length="0.02"/>)"), {"wheel_joint"})
+                .find("continuous"),
+            std::string::npos);
+  EXPECT_NE(message(tinyUrdf("continuous", R"(<sphere radius="0.04"/>)"), {"wheel_joint"})
+                .find("collision cylinder"),
+            std::string::npos);
+  EXPECT_NE(message("<robot", {"wheel_joint"}).find("not a valid URDF"), std::string::npos);
+  EXPECT_THROW(wheelGeometryFromUrdf(good, {"wheel_joint"}, "chassis"), std::runtime_error);
+}

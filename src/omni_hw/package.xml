@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>omni_hw</name>
+  <version>0.1.0</version>
+  <description>
+    Hardware interfaces of the four-omniwheel base in the shape of ros_control's RobotHW:
+    a ROS-free core (joint handles, loop pacing and timing, a loop-back fake), and the
+    factory that the control-loop node uses to pick the hardware.
+  </description>
+  <maintainer email="omni@example.com">Omni Stack Team</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+</package>
