@@ -10,7 +10,7 @@ BUILD_TYPE ?= RelWithDebInfo
 CMAKE_ARGS ?=
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo test lint install asan soak clean
+.PHONY: all deps build demo test bench lint install asan soak clean
 
 all: build
 
@@ -41,3 +41,8 @@ install: build
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Google Benchmarks, each beside its named baseline; results also in build/benchmarks/.
+bench: build
+	cmake --build $(BUILD_DIR) --target tests -- -j$(JOBS)
+	tools/run_benchmarks.sh $(BUILD_DIR)

@@ -9,38 +9,41 @@ find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw pluginlib roscpp
   sensor_msgs tf2 tf2_ros)
 find_package(Eigen3 REQUIRED)
+# The rosdep key of urdfdom is liburdfdom-dev (as in ROS' own urdf package); catkin_lint
+# maps the two only with a rosdep database, which an offline machine does not have.
+#catkin_lint: ignore missing_depend
 find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES omni_control_core omni_control_ros
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw
     pluginlib roscpp sensor_msgs tf2 tf2_ros
-  DEPENDS EIGEN3 urdfdom
+  DEPENDS EIGEN3
 )
 
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 
 # ROS-free core: kinematics, URDF geometry, base controller, odometry.
-add_library(omni_control_core src/kinematics.cpp src/urdf_geometry.cpp src/base_controller.cpp)
-target_link_libraries(omni_control_core ${urdfdom_LIBRARIES})
+add_library(${PROJECT_NAME}_core src/base_controller.cpp src/kinematics.cpp src/urdf_geometry.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
 
 # Thin ROS layer and its nodelet / node shells.
-add_library(omni_control_ros src/control_loop.cpp)
-target_link_libraries(omni_control_ros omni_control_core ${catkin_LIBRARIES})
-add_dependencies(omni_control_ros ${catkin_EXPORTED_TARGETS})
+add_library(${PROJECT_NAME}_ros src/control_loop.cpp)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 
-add_library(omni_control_nodelets src/control_loop_nodelet.cpp)
-target_link_libraries(omni_control_nodelets omni_control_ros ${catkin_LIBRARIES})
+add_library(${PROJECT_NAME}_nodelets src/control_loop_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
 add_executable(control_loop_node src/control_loop_node.cpp)
-target_link_libraries(control_loop_node omni_control_ros ${catkin_LIBRARIES})
+target_link_libraries(control_loop_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
 add_executable(static_transform_publisher src/static_transform_publisher.cpp)
 target_link_libraries(static_transform_publisher ${catkin_LIBRARIES})
 
-install(TARGETS omni_control_core omni_control_ros omni_control_nodelets
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -55,10 +58,15 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # The URDF under test is the real one, from the sibling description package.
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
-  catkin_add_gtest(test_omni_control_core
-    test/test_kinematics.cpp test/test_urdf_geometry.cpp test/test_base_controller.cpp)
-  target_link_libraries(test_omni_control_core omni_control_core gtest_main)
-  target_compile_definitions(test_omni_control_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
+  catkin_add_gtest(test_${PROJECT_NAME}_core
+    test/test_base_controller.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
+  target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
+
+  find_package(benchmark REQUIRED)
+  catkin_add_executable_with_gtest(bench_control_cycle test/bench_control_cycle.cpp EXCLUDE_FROM_ALL)
+  target_link_libraries(bench_control_cycle ${PROJECT_NAME}_core ${catkin_LIBRARIES} benchmark::benchmark)
+  add_dependencies(tests bench_control_cycle)
 
   add_rostest(test/control_loop.test)
   add_rostest(test/bad_parameters.test)

@@ -23,10 +23,12 @@
   <depend>tf2_ros</depend>
   <depend>omni_hw</depend>
   <depend>eigen</depend>
-  <depend>urdfdom</depend>
+  <depend>liburdfdom-dev</depend>
   <exec_depend>omni_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>libbenchmark-dev</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>omni_description</test_depend>
 

@@ -13,5 +13,5 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
   <test_depend>gtest</test_depend>
-  <test_depend>benchmark</test_depend>
+  <test_depend>libbenchmark-dev</test_depend>
 </package>

@@ -42,28 +42,33 @@ class Demo:
                 print('manual demo: no /odom from the control loop', flush=True)
                 return 1
             rospy.sleep(0.1)
-        print(f"{'pattern':<20} {'dx (m)':>8} {'dy (m)':>8} {'dyaw (deg)':>11} {'path (m)':>9}")
+        print(f"{'pattern':<20} {'dx (m)':>8} {'dy (m)':>8} {'turned (deg)':>12} {'path (m)':>9}")
         for name, vx, vy, wz, seconds in PATTERNS:
             x0, y0, th0 = self.pose()
             cmd = Twist()
             cmd.linear.x, cmd.linear.y, cmd.angular.z = vx, vy, wz
             rate = rospy.Rate(20)
             end = rospy.Time.now() + rospy.Duration(seconds)
-            path, last = 0.0, (x0, y0)
+            path, turned, last = 0.0, 0.0, (x0, y0, th0)
+
+            def accumulate():
+                nonlocal path, turned, last
+                x, y, th = self.pose()
+                path += math.hypot(x - last[0], y - last[1])
+                turned += math.remainder(th - last[2], 2 * math.pi)
+                last = (x, y, th)
+
             while rospy.Time.now() < end and not rospy.is_shutdown():
                 self.pub.publish(cmd)
-                x, y, _ = self.pose()
-                path += math.hypot(x - last[0], y - last[1])
-                last = (x, y)
+                accumulate()
                 rate.sleep()
             rospy.sleep(0.8)  # timeout (0.25 s) plus deceleration
-            x1, y1, th1 = self.pose()
-            path += math.hypot(x1 - last[0], y1 - last[1])
+            accumulate()
+            x1, y1, th1 = last
             # Displacement in the body frame at the start of the pattern.
             dx = math.cos(th0) * (x1 - x0) + math.sin(th0) * (y1 - y0)
             dy = -math.sin(th0) * (x1 - x0) + math.cos(th0) * (y1 - y0)
-            dyaw = math.degrees(math.remainder(th1 - th0, 2 * math.pi))
-            print(f'{name:<20} {dx:8.3f} {dy:8.3f} {dyaw:11.1f} {path:9.3f}', flush=True)
+            print(f'{name:<20} {dx:8.3f} {dy:8.3f} {math.degrees(turned):12.1f} {path:9.3f}', flush=True)
         print('manual demo: done', flush=True)
         return 0
 

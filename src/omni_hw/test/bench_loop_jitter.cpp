@@ -4,6 +4,9 @@
 // two rows of the same run, since machines are noisy.
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <chrono>
 #include <thread>
 
@@ -46,6 +49,23 @@ void BM_Baseline_RelativeSleep500Hz(benchmark::State& state) {
 }
 }  // namespace
 
+// The same pacer in a SCHED_FIFO thread, as the control-loop node runs with
+// ~realtime_priority > 0 (needs root or CAP_SYS_NICE).
+void BM_MonotonicRate500Hz_Fifo(benchmark::State& state) {
+  sched_param param{};
+  param.sched_priority = 50;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0) {
+    state.SkipWithError("SCHED_FIFO not permitted");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  BM_MonotonicRate500Hz(state);
+  param.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
+}
+
 BENCHMARK(BM_Baseline_RelativeSleep500Hz)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_MonotonicRate500Hz)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MonotonicRate500Hz_Fifo)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();
