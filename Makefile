@@ -8,6 +8,8 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 BUILD_TYPE ?= RelWithDebInfo
 CMAKE_ARGS ?=
+# Inside the build folder by default, which catkin does not scan for packages.
+PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
 .PHONY: all deps build demo test bench lint install asan soak clean
@@ -36,7 +38,9 @@ test: build
 lint: deps
 	catkin_lint -W2 --strict src
 
+# Installs the packages and the top-level launch files (share/omni_stack/launch).
 install: build
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_INSTALL_PREFIX=$(PREFIX)
 	cmake --build $(BUILD_DIR) --target install
 
 clean:
