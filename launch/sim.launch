@@ -1,7 +1,7 @@
 <launch>
   <!-- The whole system in simulation (shared/INTERFACES.md). Parts arrive issue by issue:
-       today the base runs on the loop-back fake with ideal wheels; the Bullet fake
-       hardware, the simulated camera, the tracker, the follower and teleop follow. -->
+       today the base runs on the Bullet fake hardware, which owns /clock; the simulated
+       camera, the tracker, the follower and teleop follow. -->
   <arg name="rviz" default="true"/>
   <arg name="start_x" default="0.0"/>
   <arg name="start_y" default="1.2"/>
@@ -20,10 +20,18 @@
   <arg name="distractors" default="false"/>
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
-  <arg name="hardware" default="loopback" doc="fake hardware: loopback (ideal wheels)"/>
+  <arg name="hardware" default="bullet" doc="fake hardware: bullet (physics) or loopback (ideal wheels)"/>
+
+  <!-- The simulator owns time. -->
+  <param name="/use_sim_time" value="$(eval hardware == 'bullet')"/>
 
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
+    <arg name="floor" value="$(arg floor)"/>
+    <arg name="start_x" value="$(arg start_x)"/>
+    <arg name="start_y" value="$(arg start_y)"/>
+    <arg name="start_yaw" value="$(arg start_yaw)"/>
+    <arg name="sim_speed" value="$(arg sim_speed)"/>
   </include>
 
   <!-- Frames (INTERFACES): world -> map identity for clients that use map; world -> odom

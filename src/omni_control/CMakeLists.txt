@@ -7,7 +7,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw pluginlib roscpp
-  sensor_msgs tf2 tf2_ros)
+  rosgraph_msgs sensor_msgs tf2 tf2_ros)
 find_package(Eigen3 REQUIRED)
 # The rosdep key of urdfdom is liburdfdom-dev (as in ROS' own urdf package); catkin_lint
 # maps the two only with a rosdep database, which an offline machine does not have.
@@ -18,7 +18,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw
-    pluginlib roscpp sensor_msgs tf2 tf2_ros
+    pluginlib roscpp rosgraph_msgs sensor_msgs tf2 tf2_ros
   DEPENDS EIGEN3
 )
 

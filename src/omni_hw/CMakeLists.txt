@@ -5,38 +5,57 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS roscpp)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs nav_msgs roscpp)
+find_package(Eigen3 REQUIRED)
+# Bullet through its own pkg-config file: the float64 build, whose flags carry
+# BT_USE_DOUBLE_PRECISION, so that the headers always match the libraries.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED bullet-float64)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS roscpp
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
+  CATKIN_DEPENDS geometry_msgs nav_msgs roscpp
+  DEPENDS EIGEN3
 )
 
 include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
 
-# ROS-free core: handles, loop-back fake, pacing and timing.
-add_library(${PROJECT_NAME}_core src/loop_timing.cpp src/robot_hw.cpp)
+# ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model.
+add_library(${PROJECT_NAME}_core src/loop_timing.cpp src/motor_model.cpp src/robot_hw.cpp)
+
+# ROS-free Bullet simulation of the base, and the RobotHW over it.
+add_library(${PROJECT_NAME}_sim src/omni_physics.cpp src/sim_robot_hw.cpp)
+target_compile_options(${PROJECT_NAME}_sim PUBLIC ${BULLET_CFLAGS_OTHER})
+target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${BULLET_LDFLAGS})
 
 # Thin ROS layer: picks the hardware from parameters.
 add_library(${PROJECT_NAME}_ros src/hardware_factory.cpp)
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_${PROJECT_NAME}_core test/test_loop_timing.cpp test/test_robot_hw.cpp)
+  catkin_add_gtest(test_${PROJECT_NAME}_core
+    test/test_loop_timing.cpp test/test_motor_model.cpp test/test_robot_hw.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
+
+  catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_sim ${PROJECT_NAME}_sim gtest_main)
 
   # Benchmarks are built with the tests and run by `make bench`, never as tests.
   find_package(benchmark REQUIRED)
   catkin_add_executable_with_gtest(bench_loop_jitter test/bench_loop_jitter.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_loop_jitter ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_loop_jitter)
+  catkin_add_executable_with_gtest(bench_physics test/bench_physics.cpp EXCLUDE_FROM_ALL)
+  target_link_libraries(bench_physics ${PROJECT_NAME}_sim benchmark::benchmark)
+  add_dependencies(tests bench_physics)
 endif()

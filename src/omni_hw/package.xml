@@ -12,6 +12,11 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>eigen</depend>
+  <depend>bullet</depend>
+  <build_depend>pkg-config</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>libbenchmark-dev</test_depend>
 </package>

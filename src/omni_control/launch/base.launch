@@ -3,13 +3,28 @@
        hardware write) and robot_state_publisher. Shared by sim.launch and robot.launch. -->
   <arg name="hardware" default="loopback" doc="loopback | bullet | cunet"/>
   <arg name="config" default="$(find omni_control)/config/base_controller.yaml"/>
+  <!-- Simulation only (hardware:=bullet). -->
+  <arg name="floor" default="carpet"/>
+  <arg name="start_x" default="0.0"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0"/>
+  <arg name="sim_speed" default="1.0"/>
 
   <param name="robot_description" textfile="$(find omni_description)/urdf/omni.urdf"/>
 
   <node pkg="omni_control" type="control_loop_node" name="control_loop" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
+    <rosparam command="load" file="$(find omni_hw)/config/motor.yaml"/>
     <param name="hardware" value="$(arg hardware)"/>
   </node>
+  <group if="$(eval hardware == 'bullet')" ns="control_loop">
+    <rosparam command="load" file="$(find omni_hw)/config/bullet.yaml"/>
+    <param name="floor" value="$(arg floor)"/>
+    <param name="start_x" value="$(arg start_x)"/>
+    <param name="start_y" value="$(arg start_y)"/>
+    <param name="start_yaw" value="$(arg start_yaw)"/>
+    <param name="sim_speed" value="$(arg sim_speed)"/>
+  </group>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 </launch>

@@ -1,16 +1,23 @@
 #include "omni_control/control_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
-#include "omni_control/ros_params.hpp"
+#include "omni_hw/ros_params.hpp"
 #include "omni_control/urdf_geometry.hpp"
 #include "omni_hw/hardware_factory.hpp"
 
 namespace omni_control {
+
+using omni_hw::ParameterError;
+using omni_hw::readParam;
+using omni_hw::readRange;
+
 namespace {
 
 std::vector<double> readCovariance(const ros::NodeHandle& pnh, const std::string& name,
@@ -78,14 +85,16 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
                          "' is not set; load the URDF (omni_description/urdf/omni.urdf)");
   const auto joint_names = readParam(pnh_, "joints", defaultWheelJoints());
   OmniKinematics kinematics(wheelGeometryFromUrdf(urdf, joint_names, base_frame_));
+  const omni_hw::SimRobotModel sim_model = simModelFromUrdf(urdf, joint_names, base_frame_);
   controller_ = std::make_unique<BaseController>(kinematics, readControllerConfig(pnh_));
   odometry_ = std::make_unique<WheelOdometry>(kinematics);
 
   const std::string hardware = readParam<std::string>(pnh_, "hardware", "loopback");
-  try {
-    hw_ = omni_hw::createRobotHW(hardware, joint_names, pnh_);
-  } catch (const std::invalid_argument& e) {
-    throw ParameterError(e.what());
+  hw_ = omni_hw::createRobotHW(hardware, joint_names, sim_model, nh_, pnh_);
+  if (hw_->simulated()) {
+    // The simulator owns time: everything else runs with use_sim_time on its /clock.
+    sim_speed_ = readRange(pnh_, "sim_speed", 1.0, 0.0, 1000.0, false);
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   }
   for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
 
@@ -106,7 +115,7 @@ ControlLoop::~ControlLoop() { stop(); }
 
 void ControlLoop::start() {
   if (running_.exchange(true)) return;
-  thread_ = std::thread(&ControlLoop::run, this);
+  thread_ = std::thread(hw_->simulated() ? &ControlLoop::runSimulated : &ControlLoop::run, this);
 }
 
 void ControlLoop::stop() {
@@ -130,12 +139,45 @@ void ControlLoop::run() {
   }
 }
 
+void ControlLoop::runSimulated() {
+  // Simulated time starts at one period: ros::Time(0) means "no time yet" to ROS.
+  const double period = 1.0 / loop_rate_;
+  std::int64_t cycle_index = 0;
+  const double wall_start = omni_hw::monotonicNow();
+  double wall_last = wall_start;
+  double rtf_wall = wall_start, rtf_sim = 0.0;
+  while (running_ && ros::ok()) {
+    ++cycle_index;
+    const double t = static_cast<double>(cycle_index) * period;  // no accumulated rounding
+    const double busy_start = omni_hw::monotonicNow();
+    const ros::Time now(t);
+    rosgraph_msgs::Clock clock;
+    clock.clock = now;
+    clock_pub_.publish(clock);
+    cycle(now, period);
+    const double busy_end = omni_hw::monotonicNow();
+    timing_.addCycle(busy_start - wall_last, busy_end - busy_start);
+    wall_last = busy_start;
+    if (busy_end - rtf_wall >= 1.0) {
+      real_time_factor_ = (t - rtf_sim) / (busy_end - rtf_wall);
+      rtf_wall = busy_end;
+      rtf_sim = t;
+    }
+    if (sim_speed_ > 0.0) {
+      // Keep simulated time at sim_speed × wall time since the start.
+      const double due = wall_start + t / sim_speed_;
+      const double wait = due - omni_hw::monotonicNow();
+      if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+    }
+  }
+}
+
 void ControlLoop::onCommand(const geometry_msgs::Twist& msg) {
   CommandResult result;
   {
     std::lock_guard<std::mutex> lock(controller_mutex_);
-    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z},
-                                     ros::Time::now().toSec());
+    // Stamped with the loop's own time, which in simulation is the simulator's clock.
+    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, now_.load());
   }
   if (result == CommandResult::RejectedNonFinite || result == CommandResult::RejectedOutOfBounds) {
     ROS_WARN_THROTTLE(1.0, "cmd_vel (%g, %g, %g) %s", msg.linear.x, msg.linear.y, msg.angular.z,
@@ -149,6 +191,7 @@ void ControlLoop::onCommand(const geometry_msgs::Twist& msg) {
 
 void ControlLoop::cycle(const ros::Time& now, double period) {
   const double t = now.toSec();
+  now_ = t;
   hw_->read(t, period);
 
   const std::size_t n = joints_.size();
@@ -230,7 +273,9 @@ void ControlLoop::publishOdometry(const ros::Time& now) {
 
 void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const double p99 = timing_.jitterQuantile(0.99);
-  if (timing_.samples() == 0)
+  if (hw_->simulated())
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "stepped on simulated time");
+  else if (timing_.samples() == 0)
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "loop not started by the monotonic pacer");
   else if (p99 > 0.5 * timing_.nominalPeriod())
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "loop period jitter above half a period");
@@ -243,12 +288,15 @@ void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("busy p99 (ms)", timing_.busyQuantile(0.99) * 1e3);
   stat.add("overruns", timing_.overruns());
   stat.add("cycles", timing_.cycles());
+  if (hw_->simulated()) {
+    stat.add("sim_speed (0 = as fast as possible)", sim_speed_);
+    stat.add("real-time factor", real_time_factor_);
+  }
 }
 
 void ControlLoop::diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(controller_mutex_);
-  const double now = ros::Time::now().toSec();
-  const bool fresh = controller_->commandFresh(now);
+  const bool fresh = controller_->commandFresh(now_.load());
   const double inconsistency = odometry_->inconsistency();
   if (last_refusal_ != CommandResult::Accepted) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,

@@ -16,17 +16,17 @@ Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
   return t;
 }
 
-// Transform from `base_link` to the frame of `joint` (its origin, before motion).
-Eigen::Isometry3d jointInBase(const urdf::ModelInterface& model, const urdf::Joint& joint,
-                              const std::string& base_link) {
-  Eigen::Isometry3d t = toEigen(joint.parent_to_joint_origin_transform);
-  std::string link = joint.parent_link_name;
+// Transform from `base_link` to the frame of `link`, through fixed joints only: geometry
+// that moved with a joint would not be geometry of the base.
+Eigen::Isometry3d linkInBase(const urdf::ModelInterface& model, std::string link,
+                             const std::string& base_link) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   while (link != base_link) {
     urdf::LinkConstSharedPtr l = model.getLink(link);
     if (!l || !l->parent_joint)
-      throw std::runtime_error("joint '" + joint.name + "' is not below link '" + base_link + "'");
+      throw std::runtime_error("link '" + link + "' is not below link '" + base_link + "'");
     if (l->parent_joint->type != urdf::Joint::FIXED)
-      throw std::runtime_error("joint '" + joint.name + "' hangs from the moving joint '" +
+      throw std::runtime_error("link '" + link + "' hangs from the moving joint '" +
                                l->parent_joint->name + "'");
     t = toEigen(l->parent_joint->parent_to_joint_origin_transform) * t;
     link = l->parent_joint->parent_link_name;
@@ -34,15 +34,34 @@ Eigen::Isometry3d jointInBase(const urdf::ModelInterface& model, const urdf::Joi
   return t;
 }
 
-double collisionCylinderRadius(const urdf::Link& link) {
-  for (const auto& collision : link.collision_array) {
+// Transform from `base_link` to the frame of `joint` (its origin, before motion).
+Eigen::Isometry3d jointInBase(const urdf::ModelInterface& model, const urdf::Joint& joint,
+                              const std::string& base_link) {
+  return linkInBase(model, joint.parent_link_name, base_link) *
+         toEigen(joint.parent_to_joint_origin_transform);
+}
+
+// The link's first collision cylinder and its origin.
+std::pair<const urdf::Cylinder*, urdf::Pose> collisionCylinder(const urdf::Link& link) {
+  std::vector<urdf::CollisionSharedPtr> all = link.collision_array;
+  if (all.empty() && link.collision) all.push_back(link.collision);
+  for (const auto& collision : all) {
     if (collision && collision->geometry && collision->geometry->type == urdf::Geometry::CYLINDER)
-      return std::static_pointer_cast<urdf::Cylinder>(collision->geometry)->radius;
+      return {static_cast<const urdf::Cylinder*>(collision->geometry.get()), collision->origin};
   }
-  if (link.collision && link.collision->geometry &&
-      link.collision->geometry->type == urdf::Geometry::CYLINDER)
-    return std::static_pointer_cast<urdf::Cylinder>(link.collision->geometry)->radius;
-  throw std::runtime_error("wheel link '" + link.name + "' has no collision cylinder");
+  throw std::runtime_error("link '" + link.name + "' has no collision cylinder");
+}
+
+double collisionCylinderRadius(const urdf::Link& link) {
+  return collisionCylinder(link).first->radius;
+}
+
+urdf::ModelInterfaceSharedPtr parse(const std::string& urdf_xml, const std::string& base_link) {
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
+  if (!model) throw std::runtime_error("robot_description is not a valid URDF");
+  if (!model->getLink(base_link))
+    throw std::runtime_error("URDF has no link '" + base_link + "'");
+  return model;
 }
 
 }  // namespace
@@ -54,11 +73,7 @@ std::vector<std::string> defaultWheelJoints() {
 std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
                                                  const std::vector<std::string>& joint_names,
                                                  const std::string& base_link) {
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
-  if (!model) throw std::runtime_error("robot_description is not a valid URDF");
-  if (!model->getLink(base_link))
-    throw std::runtime_error("URDF has no link '" + base_link + "'");
-
+  const urdf::ModelInterfaceSharedPtr model = parse(urdf_xml, base_link);
   std::vector<WheelGeometry> wheels;
   for (const std::string& name : joint_names) {
     urdf::JointConstSharedPtr joint = model->getJoint(name);
@@ -83,6 +98,75 @@ std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
     wheels.push_back(w);
   }
   return wheels;
+}
+
+omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
+                                        const std::vector<std::string>& joint_names,
+                                        const std::string& base_link,
+                                        const std::string& chassis_link) {
+  const urdf::ModelInterfaceSharedPtr model = parse(urdf_xml, base_link);
+  omni_hw::SimRobotModel out;
+
+  // Mass, COM and inertia of all links, composed in base_link (parallel-axis theorem).
+  struct Part { double mass; Eigen::Vector3d com; Eigen::Matrix3d inertia; };
+  std::vector<Part> parts;
+  std::vector<urdf::LinkSharedPtr> links;
+  model->getLinks(links);
+  for (const auto& link : links) {
+    if (!link->inertial) continue;
+    const urdf::Inertial& in = *link->inertial;
+    // A wheel's mass is where its joint is: compose through that joint at zero angle.
+    const Eigen::Isometry3d link_pose =
+        link->name == base_link ? Eigen::Isometry3d::Identity()
+        : link->parent_joint && link->parent_joint->type != urdf::Joint::FIXED
+            ? jointInBase(*model, *link->parent_joint, base_link)
+            : linkInBase(*model, link->name, base_link);
+    const Eigen::Isometry3d frame = link_pose * toEigen(in.origin);
+    Eigen::Matrix3d local;
+    local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    parts.push_back({in.mass, frame.translation(), frame.linear() * local * frame.linear().transpose()});
+    out.mass += in.mass;
+    out.com += in.mass * frame.translation();
+  }
+  if (!(out.mass > 0.0)) throw std::runtime_error("URDF has no link with a positive mass");
+  out.com /= out.mass;
+  for (const Part& p : parts) {
+    const Eigen::Vector3d r = p.com - out.com;
+    out.inertia += p.inertia + p.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  }
+
+  // The chassis collision cylinder, if the URDF has one; otherwise the defaults stand.
+  urdf::LinkConstSharedPtr chassis = model->getLink(chassis_link);
+  if (chassis) {
+    const auto [cylinder, origin] = collisionCylinder(*chassis);
+    out.body_radius = cylinder->radius;
+    out.body_height = cylinder->length;
+    out.body_z = (linkInBase(*model, chassis_link, base_link) * toEigen(origin)).translation().z();
+  }
+
+  for (const std::string& name : joint_names) {
+    const std::vector<WheelGeometry> w = wheelGeometryFromUrdf(urdf_xml, {name}, base_link);
+    urdf::JointConstSharedPtr joint = model->getJoint(name);
+    urdf::LinkConstSharedPtr link = model->getLink(joint->child_link_name);
+    const Eigen::Isometry3d pose = jointInBase(*model, *joint, base_link);
+    omni_hw::SimWheel sw;
+    sw.joint_name = name;
+    sw.hub = pose.translation();
+    sw.axle = (pose.linear() * Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z)).normalized();
+    sw.radius = w.front().radius;
+    sw.width = collisionCylinder(*link).first->length;
+    if (link->inertial) {
+      // Inertia about the axle, from the link's inertia tensor in the joint frame.
+      const urdf::Inertial& in = *link->inertial;
+      Eigen::Matrix3d local;
+      local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const Eigen::Matrix3d r = toEigen(in.origin).linear();
+      const Eigen::Vector3d a(joint->axis.x, joint->axis.y, joint->axis.z);
+      sw.axle_inertia = a.normalized().dot(r * local * r.transpose() * a.normalized());
+    }
+    out.wheels.push_back(sw);
+  }
+  return out;
 }
 
 }  // namespace omni_control

@@ -34,7 +34,8 @@ class ControlLoop {
   void cycle(const ros::Time& now, double period);
 
  private:
-  void run();
+  void run();           // paced on the monotonic clock, stamped with ROS time
+  void runSimulated();  // steps simulated time, publishes /clock, paced by sim_speed
   void onCommand(const geometry_msgs::Twist& msg);
   void publishJointStates(const ros::Time& now);
   void publishOdometry(const ros::Time& now);
@@ -67,6 +68,10 @@ class ControlLoop {
   std::atomic<bool> force_diagnostics_{false};
   omni_hw::HardwareHealth::Level last_health_ = omni_hw::HardwareHealth::Level::Ok;
   CommandResult last_refusal_ = CommandResult::Accepted;
+  std::atomic<double> now_{0.0};  // the loop's current time, for stamping commands
+  double sim_speed_ = 1.0;
+  double real_time_factor_ = 0.0;
+  ros::Publisher clock_pub_;
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "omni_control/kinematics.hpp"
+#include "omni_hw/sim_model.hpp"
 
 namespace omni_control {
 
@@ -16,6 +17,14 @@ namespace omni_control {
 std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
                                                  const std::vector<std::string>& joint_names,
                                                  const std::string& base_link = "base_link");
+
+// What the physics simulation needs: total mass, COM and inertia of every link's inertial
+// (composed about the COM), the chassis collision cylinder, and the wheels' hubs, axles,
+// radii and axle inertias. Throws std::runtime_error naming what is missing.
+omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
+                                        const std::vector<std::string>& joint_names,
+                                        const std::string& base_link = "base_link",
+                                        const std::string& chassis_link = "chassis_link");
 
 // The default wheel joint names, in the order of the paper's eq. 1.
 std::vector<std::string> defaultWheelJoints();

@@ -55,6 +55,9 @@ class RobotHW {
   // Sends the current commands to the hardware.
   virtual void write(double time, double period) = 0;
   virtual HardwareHealth health() const { return {}; }
+  // True for a simulation that owns time: the control loop then steps it on simulated time
+  // (and publishes /clock) instead of pacing itself on the monotonic clock.
+  virtual bool simulated() const { return false; }
 
   const std::vector<std::string>& jointNames() const { return names_; }
   std::size_t size() const { return names_.size(); }

@@ -10,7 +10,7 @@
 
 #include <ros/node_handle.h>
 
-namespace omni_control {
+namespace omni_hw {
 
 // Thrown for a bad parameter; the message names the parameter, its value and what is allowed.
 struct ParameterError : std::runtime_error {
@@ -81,4 +81,4 @@ inline double readRange(const ros::NodeHandle& nh, const std::string& name, doub
   return value;
 }
 
-}  // namespace omni_control
+}  // namespace omni_hw
