@@ -68,6 +68,16 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(bench_control_cycle ${PROJECT_NAME}_core ${catkin_LIBRARIES} benchmark::benchmark)
   add_dependencies(tests bench_control_cycle)
 
+  catkin_add_executable_with_gtest(bench_sim_real_time_factor test/bench_sim_real_time_factor.cpp
+    EXCLUDE_FROM_ALL)
+  target_link_libraries(bench_sim_real_time_factor ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+    benchmark::benchmark)
+  target_compile_definitions(bench_sim_real_time_factor PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
+  add_dependencies(tests bench_sim_real_time_factor)
+
   add_rostest(test/control_loop.test)
+  add_rostest(test/sim_manual_patterns.test)
+  add_rostest(test/sim_hard_floor.test)
+  add_rostest(test/sim_speed_equivalence.test)
   add_rostest(test/bad_parameters.test)
 endif()

@@ -5,17 +5,21 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs nav_msgs roscpp)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs message_generation nav_msgs roscpp std_msgs)
 find_package(Eigen3 REQUIRED)
 # Bullet through its own pkg-config file: the float64 build, whose flags carry
 # BT_USE_DOUBLE_PRECISION, so that the headers always match the libraries.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED bullet-float64)
 
+add_message_files(FILES SimSync.msg)
+add_service_files(FILES SetWheelFault.srv)
+generate_messages(DEPENDENCIES std_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
-  CATKIN_DEPENDS geometry_msgs nav_msgs roscpp
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp std_msgs
   DEPENDS EIGEN3
 )
 
@@ -33,7 +37,7 @@ target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${BULLET_LDFLAGS}
 # Thin ROS layer: picks the hardware from parameters.
 add_library(${PROJECT_NAME}_ros src/hardware_factory.cpp)
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -55,7 +59,4 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_executable_with_gtest(bench_loop_jitter test/bench_loop_jitter.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_loop_jitter ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_loop_jitter)
-  catkin_add_executable_with_gtest(bench_physics test/bench_physics.cpp EXCLUDE_FROM_ALL)
-  target_link_libraries(bench_physics ${PROJECT_NAME}_sim benchmark::benchmark)
-  add_dependencies(tests bench_physics)
 endif()

@@ -94,7 +94,13 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (hw_->simulated()) {
     // The simulator owns time: everything else runs with use_sim_time on its /clock.
     sim_speed_ = readRange(pnh_, "sim_speed", 1.0, 0.0, 1000.0, false);
+    sync_timeout_ = readRange(pnh_, "sync_timeout", 2.0, 0.0, 600.0);
+    expected_clients_ = readParam(pnh_, "sync_clients", std::vector<std::string>{});
+    for (auto& name : expected_clients_)
+      if (name.empty() || name[0] != '/') name = "/" + name;
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    sync_sub_ = nh_.subscribe("/sim/sync", 100, &ControlLoop::onSync, this,
+                              ros::TransportHints().tcpNoDelay());
   }
   for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
 
@@ -146,15 +152,34 @@ void ControlLoop::runSimulated() {
   const double wall_start = omni_hw::monotonicNow();
   double wall_last = wall_start;
   double rtf_wall = wall_start, rtf_sim = 0.0;
+  // Clients named in sync_clients are waited for before simulated time starts, so that
+  // their runs start at the same simulated time at any speed.
+  if (!expected_clients_.empty()) {
+    rosgraph_msgs::Clock clock;
+    clock.clock = ros::Time(period);
+    std::unique_lock<std::mutex> lock(sync_mutex_);
+    const double give_up = omni_hw::monotonicNow() + std::max(sync_timeout_, 10.0);
+    for (const std::string& name : expected_clients_) {
+      while (running_ && ros::ok() && !sync_clients_.count(name) && omni_hw::monotonicNow() < give_up) {
+        lock.unlock();
+        clock_pub_.publish(clock);  // lets clients with use_sim_time start their clocks
+        lock.lock();
+        sync_cv_.wait_for(lock, std::chrono::milliseconds(50));
+      }
+      if (!sync_clients_.count(name))
+        ROS_WARN("sim: lockstep client '%s' never appeared; starting without it", name.c_str());
+    }
+  }
   while (running_ && ros::ok()) {
     ++cycle_index;
     const double t = static_cast<double>(cycle_index) * period;  // no accumulated rounding
+    waitForSyncClients(t);
     const double busy_start = omni_hw::monotonicNow();
     const ros::Time now(t);
+    cycle(now, period);
     rosgraph_msgs::Clock clock;
     clock.clock = now;
     clock_pub_.publish(clock);
-    cycle(now, period);
     const double busy_end = omni_hw::monotonicNow();
     timing_.addCycle(busy_start - wall_last, busy_end - busy_start);
     wall_last = busy_start;
@@ -172,12 +197,61 @@ void ControlLoop::runSimulated() {
   }
 }
 
-void ControlLoop::onCommand(const geometry_msgs::Twist& msg) {
+void ControlLoop::onSync(const omni_hw::SimSync& msg) {
+  std::string name = msg.client;
+  if (name.empty() || name[0] != '/') name = "/" + name;
+  {
+    std::lock_guard<std::mutex> lock(sync_mutex_);
+    SyncClient& c = sync_clients_[name];
+    c.until = msg.until.toSec();
+    c.published = msg.published;
+    c.heard_wall = omni_hw::monotonicNow();
+  }
+  sync_cv_.notify_all();
+}
+
+void ControlLoop::waitForSyncClients(double t) {
+  std::unique_lock<std::mutex> lock(sync_mutex_);
+  while (running_ && ros::ok()) {
+    auto blocking = sync_clients_.end();
+    for (auto it = sync_clients_.begin(); it != sync_clients_.end(); ++it) {
+      // A client wants to see the state at `until` before the simulation moves past it,
+      // and its inputs must all have arrived.
+      const bool behind = it->second.until < t - 1e-6;  // stamps are whole nanoseconds
+      const bool inputs_in_flight = inputs_received_[it->first] < it->second.published;
+      if (behind || inputs_in_flight) {
+        blocking = it;
+        break;
+      }
+    }
+    if (blocking == sync_clients_.end()) return;
+    if (omni_hw::monotonicNow() - blocking->second.heard_wall > sync_timeout_) {
+      ROS_WARN("sim: lockstep client '%s' silent for %.1f s of wall time at %.3f s (it allowed "
+               "%.3f s; %lu of its %lu inputs arrived); dropped",
+               blocking->first.c_str(), sync_timeout_, t, blocking->second.until,
+               static_cast<unsigned long>(inputs_received_[blocking->first]),
+               static_cast<unsigned long>(blocking->second.published));
+      sync_clients_.erase(blocking);
+      continue;
+    }
+    sync_cv_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+}
+
+void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event) {
+  const geometry_msgs::Twist& msg = *event.getConstMessage();
   CommandResult result;
   {
     std::lock_guard<std::mutex> lock(controller_mutex_);
     // Stamped with the loop's own time, which in simulation is the simulator's clock.
     result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, now_.load());
+  }
+  if (hw_->simulated()) {
+    {
+      std::lock_guard<std::mutex> lock(sync_mutex_);
+      ++inputs_received_[event.getPublisherName()];
+    }
+    sync_cv_.notify_all();
   }
   if (result == CommandResult::RejectedNonFinite || result == CommandResult::RejectedOutOfBounds) {
     ROS_WARN_THROTTLE(1.0, "cmd_vel (%g, %g, %g) %s", msg.linear.x, msg.linear.y, msg.angular.z,

@@ -3,6 +3,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
 #include "omni_control/urdf_geometry.hpp"
 #include "test_helpers.hpp"
 
@@ -74,4 +77,30 @@ TEST(UrdfGeometry, ErrorsNameWhatIsWrong) {
             std::string::npos);
   EXPECT_NE(message("<robot", {"wheel_joint"}).find("not a valid URDF"), std::string::npos);
   EXPECT_THROW(wheelGeometryFromUrdf(good, {"wheel_joint"}, "chassis"), std::runtime_error);
+}
+
+TEST(UrdfGeometry, SimModelComposesMassAndWheelsFromTheUrdf) {
+  const std::string urdf = readFile(OMNI_URDF_PATH);
+  const omni_hw::SimRobotModel m = simModelFromUrdf(urdf, defaultWheelJoints());
+  // Chassis 3.0 kg and four 0.25 kg wheels (the marker links carry no mass).
+  EXPECT_NEAR(m.mass, 4.0, 0.05);
+  EXPECT_NEAR(m.com.x(), 0.0, 0.005);
+  EXPECT_NEAR(m.com.y(), 0.0, 1e-9);
+  EXPECT_GT(m.com.z(), 0.04);
+  EXPECT_LT(m.com.z(), 0.10);
+  // A symmetric, positive-definite inertia with yaw the largest principal moment.
+  EXPECT_LT((m.inertia - m.inertia.transpose()).norm(), 1e-12);
+  EXPECT_GT(m.inertia(2, 2), m.inertia(0, 0));
+  EXPECT_GT(m.inertia.determinant(), 0.0);
+  ASSERT_EQ(m.wheels.size(), 4u);
+  const auto expected = test::paperWheels();
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_LT((m.wheels[i].hub.head<2>() - expected[i].position).norm(), 1e-9);
+    EXPECT_NEAR(m.wheels[i].hub.z(), test::kRadius, 1e-9);
+    // The hub moves along axle × z for a positive joint speed: the drive direction.
+    const Eigen::Vector3d drive = m.wheels[i].axle.cross(Eigen::Vector3d::UnitZ());
+    EXPECT_LT((drive.head<2>() - expected[i].drive_direction).norm(), 1e-6);
+    EXPECT_GT(m.wheels[i].axle_inertia, 0.0);
+  }
+  EXPECT_NEAR(m.body_radius, 0.13, 1e-9);
 }

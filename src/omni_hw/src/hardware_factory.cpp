@@ -1,6 +1,9 @@
 #include "omni_hw/hardware_factory.hpp"
 
+#include <mutex>
+
 #include <nav_msgs/Odometry.h>
+#include <omni_hw/SetWheelFault.h>
 
 #include "omni_hw/ros_params.hpp"
 #include "omni_hw/sim_robot_hw.hpp"
@@ -16,9 +19,11 @@ class GroundTruthSimRobotHW : public SimRobotHW {
                         ros::NodeHandle& nh, double rate)
       : SimRobotHW(std::move(joints), std::move(physics)), period_(1.0 / rate) {
     pub_ = nh.advertise<nav_msgs::Odometry>("sim/ground_truth", 50);
+    fault_srv_ = nh.advertiseService("sim/set_wheel_fault", &GroundTruthSimRobotHW::onFault, this);
   }
 
   void read(double time, double period) override {
+    applyFaults();
     SimRobotHW::read(time, period);
     if (time + 1e-9 < next_publish_) return;
     next_publish_ = time + period_ - 1e-9;
@@ -48,7 +53,37 @@ class GroundTruthSimRobotHW : public SimRobotHW {
   }
 
  private:
+  // Service calls come on the spinner thread; the faults are applied in the loop thread.
+  bool onFault(omni_hw::SetWheelFault::Request& req, omni_hw::SetWheelFault::Response& res) {
+    try {
+      indexOf(req.joint);
+    } catch (const std::out_of_range& e) {
+      res.success = false;
+      res.message = e.what();
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(fault_mutex_);
+    faults_.push_back(req);
+    res.success = true;
+    res.message = req.joint + (req.stalled ? " stalled" : " free");
+    return true;
+  }
+
+  void applyFaults() {
+    std::lock_guard<std::mutex> lock(fault_mutex_);
+    for (const auto& f : faults_) {
+      MotorDriver& driver = physics().driver(indexOf(f.joint));
+      driver.setStalled(f.stalled);
+      if (f.encoder_glitch != 0) driver.injectEncoderGlitch(f.encoder_glitch);
+      ROS_WARN("sim: fault injected on %s: %s", f.joint.c_str(), f.stalled ? "stalled" : "free");
+    }
+    faults_.clear();
+  }
+
   ros::Publisher pub_;
+  ros::ServiceServer fault_srv_;
+  std::mutex fault_mutex_;
+  std::vector<omni_hw::SetWheelFault::Request> faults_;
   double period_;
   double next_publish_ = 0.0;
 };

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -11,6 +13,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
+#include <omni_hw/SimSync.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -36,7 +39,10 @@ class ControlLoop {
  private:
   void run();           // paced on the monotonic clock, stamped with ROS time
   void runSimulated();  // steps simulated time, publishes /clock, paced by sim_speed
-  void onCommand(const geometry_msgs::Twist& msg);
+  void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
+  void onSync(const omni_hw::SimSync& msg);
+  // Lockstep: blocks until no sync client still has to react to a time before `t`.
+  void waitForSyncClients(double t);
   void publishJointStates(const ros::Time& now);
   void publishOdometry(const ros::Time& now);
   void diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -72,6 +78,20 @@ class ControlLoop {
   double sim_speed_ = 1.0;
   double real_time_factor_ = 0.0;
   ros::Publisher clock_pub_;
+  ros::Subscriber sync_sub_;
+
+  // Lockstep clients (omni_hw/SimSync): what each allows and how many inputs it sent.
+  struct SyncClient {
+    double until = 0.0;
+    std::uint64_t published = 0;
+    double heard_wall = 0.0;
+  };
+  std::mutex sync_mutex_;
+  std::condition_variable sync_cv_;
+  std::map<std::string, SyncClient> sync_clients_;
+  std::map<std::string, std::uint64_t> inputs_received_;
+  std::vector<std::string> expected_clients_;
+  double sync_timeout_ = 2.0;
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

@@ -1,0 +1,200 @@
+"""Test helpers for the simulated base: a lockstep /cmd_vel client and the ideal motion.
+
+SimClient drives the simulator in lockstep (omni_hw/SimSync): it tells the simulator how
+far it may run, reacts at exact simulated times, and so gets the same run at any sim_speed.
+It reads time from /clock itself, so it works with or without use_sim_time.
+"""
+import math
+import threading
+import time
+
+import rospy
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from omni_hw.msg import SimSync
+from rosgraph_msgs.msg import Clock
+
+# The base controller's defaults (omni_control/config/base_controller.yaml).
+LIMITS = {'linear': (0.4, 0.8, 1.2), 'angular': (1.5, 3.0, 4.5)}  # max v, accel, decel
+CMD_TIMEOUT = 0.25
+LOOP_PERIOD = 0.002
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def pose_of(odom):
+    p = odom.pose.pose
+    return p.position.x, p.position.y, yaw_of(p.orientation)
+
+
+def relative(start, end):
+    """`end` in the frame of `start` (x, y, yaw)."""
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    c, s = math.cos(start[2]), math.sin(start[2])
+    return c * dx + s * dy, -s * dx + c * dy, math.remainder(end[2] - start[2], 2 * math.pi)
+
+
+def limit_axis(current, target, limits, dt):
+    vmax, accel, decel = limits
+    target = max(-vmax, min(vmax, target))
+    slowing = current != 0.0 and (target * current < 0.0 or abs(target) < abs(current))
+    rate = decel if slowing else accel
+    nxt = current + max(-rate * dt, min(rate * dt, target - current))
+    if slowing and nxt * current < 0.0:
+        nxt = 0.0
+    return nxt
+
+
+def ideal_motion(commands, t_start, t_end):
+    """Integrates the base controller's limited twist for a list of (stamp, vx, vy, wz)
+    commands, cycle by cycle as the control loop applies them (a command stamped at t acts
+    from the next cycle), with perfect wheels. Returns the (x, y, yaw) displacement in the
+    start frame, and the path length and the angle turned."""
+    x = y = th = 0.0
+    v = [0.0, 0.0, 0.0]
+    path = turned = 0.0
+    k = 0
+    last = None
+    t = t_start
+    while t < t_end - 1e-9:
+        t += LOOP_PERIOD
+        while k < len(commands) and commands[k][0] < t - 1e-9:
+            last = commands[k]
+            k += 1
+        target = (0.0, 0.0, 0.0)
+        if last is not None and t - last[0] <= CMD_TIMEOUT + 1e-9:
+            target = last[1:]
+        v = [limit_axis(v[0], target[0], LIMITS['linear'], LOOP_PERIOD),
+             limit_axis(v[1], target[1], LIMITS['linear'], LOOP_PERIOD),
+             limit_axis(v[2], target[2], LIMITS['angular'], LOOP_PERIOD)]
+        mid = th + 0.5 * v[2] * LOOP_PERIOD
+        x += (math.cos(mid) * v[0] - math.sin(mid) * v[1]) * LOOP_PERIOD
+        y += (math.sin(mid) * v[0] + math.cos(mid) * v[1]) * LOOP_PERIOD
+        th += v[2] * LOOP_PERIOD
+        path += math.hypot(v[0], v[1]) * LOOP_PERIOD
+        turned += abs(v[2]) * LOOP_PERIOD
+    return (x, y, math.remainder(th, 2 * math.pi)), path, turned
+
+
+class SimClient:
+    def __init__(self, command_rate=50.0):
+        self.name = rospy.get_name()
+        self.period = 1.0 / command_rate
+        self.cond = threading.Condition()
+        self.clock = 0.0
+        self.ground_truth = None
+        self.odom = None
+        self.published = 0
+        self.commands = []  # (stamp, vx, vy, wz) as sent
+        self.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=100, tcp_nodelay=True)
+        self.sync_pub = rospy.Publisher('/sim/sync', SimSync, queue_size=100, tcp_nodelay=True)
+        rospy.Subscriber('/clock', Clock, self._on_clock, tcp_nodelay=True)
+        rospy.Subscriber('/sim/ground_truth', Odometry, self._on_truth, tcp_nodelay=True)
+        rospy.Subscriber('/odom', Odometry, self._on_odom, tcp_nodelay=True)
+
+    def reset(self, timeout=10.0):
+        """Forgets the previous simulator (for a test that starts one again): waits until
+        its connections are gone, so that register() sees only the new one's."""
+        wall_end = time.monotonic() + timeout
+        while (self.sync_pub.get_num_connections() or self.cmd_pub.get_num_connections()) and \
+                time.monotonic() < wall_end:
+            time.sleep(0.02)
+        with self.cond:
+            self.clock = 0.0
+            self.ground_truth = None
+            self.odom = None
+            self.published = 0
+            self.commands = []
+
+    def _on_clock(self, msg):
+        with self.cond:
+            self.clock = max(self.clock, msg.clock.to_sec())
+            self.cond.notify_all()
+
+    def _on_truth(self, msg):
+        with self.cond:
+            self.ground_truth = msg
+            self.cond.notify_all()
+
+    def _on_odom(self, msg):
+        with self.cond:
+            self.odom = msg
+
+    def sync(self, until):
+        # Whole microseconds, so that float sums like 4.0 + 30 * 0.02 name the cycle meant.
+        until = round(until, 6)
+        msg = SimSync(client=self.name, until=rospy.Time.from_sec(until), published=self.published)
+        self.sync_pub.publish(msg)
+
+    def register(self, until=1.0, timeout=30.0):
+        """Connects and lets the simulator run to `until`, then waits there."""
+        wall_end = time.monotonic() + timeout
+        while self.sync_pub.get_num_connections() == 0 or self.cmd_pub.get_num_connections() == 0:
+            if time.monotonic() > wall_end or rospy.is_shutdown():
+                raise RuntimeError('no simulator listening on /sim/sync and /cmd_vel')
+            time.sleep(0.02)
+        # Resent until the simulator answers: a message sent while a connection is still
+        # being set up can be lost.
+        while True:
+            self.sync(until)
+            try:
+                self.wait_until(until, 0.25)
+                return until
+            except RuntimeError:
+                if time.monotonic() > wall_end or rospy.is_shutdown():
+                    raise
+
+    def wait_until(self, t, timeout=30.0):
+        """Blocks until the simulator has published the clock and ground truth for time t."""
+        wall_end = time.monotonic() + timeout
+        with self.cond:
+            while not rospy.is_shutdown():
+                gt_t = self.ground_truth.header.stamp.to_sec() if self.ground_truth else -1.0
+                if self.clock >= t - 1e-6 and gt_t >= t - 1e-6:  # stamps are whole ns
+                    return
+                remaining = wall_end - time.monotonic()
+                if remaining <= 0:
+                    raise RuntimeError(f'simulated time did not reach {t:.3f} (at {self.clock:.3f})')
+                self.cond.wait(min(remaining, 0.1))
+
+    def truth_pose(self):
+        with self.cond:
+            return pose_of(self.ground_truth)
+
+    def odom_pose(self):
+        with self.cond:
+            return pose_of(self.odom)
+
+    def drive(self, t, vx, vy, wz, seconds, on_step=None):
+        """Commands a body twist at the command rate from simulated time t for `seconds`;
+        returns the time after. on_step(t) is called at every command time."""
+        end = t + seconds
+        while t < end - 1e-9:
+            self.wait_until(t)
+            if on_step:
+                on_step(t)
+            cmd = Twist()
+            cmd.linear.x, cmd.linear.y, cmd.angular.z = vx, vy, wz
+            self.cmd_pub.publish(cmd)
+            self.published += 1
+            self.commands.append((t, vx, vy, wz))
+            t += self.period
+            self.sync(t)
+        return t
+
+    def idle(self, t, seconds, step=0.1, on_step=None):
+        """Lets the simulation run without commands; returns the time after."""
+        end = t + seconds
+        while t < end - 1e-9:
+            t = min(end, t + step)
+            self.sync(t)
+            self.wait_until(t)
+            if on_step:
+                on_step(t)
+        return t
+
+    def release(self):
+        """Lets the simulator run freely from now on."""
+        self.sync(1e9)
