@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   }
   q.normalize();
 
+  ros::NodeHandle nh;  // starts the node (and ROS time) before the stamp is read
+  tf2_ros::StaticTransformBroadcaster broadcaster;
   geometry_msgs::TransformStamped t;
   t.header.stamp = ros::Time::now();
   t.header.frame_id = args[args.size() - 2];
@@ -59,7 +61,6 @@ int main(int argc, char** argv) {
     ROS_FATAL("static_transform_publisher: parent and child are both '%s'", t.child_frame_id.c_str());
     return 1;
   }
-  tf2_ros::StaticTransformBroadcaster broadcaster;
   broadcaster.sendTransform(t);
   ros::spin();
   return 0;

@@ -169,4 +169,33 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
   return out;
 }
 
+std::vector<MarkerGeometry> markersFromUrdf(const std::string& urdf_xml,
+                                            const std::vector<std::string>& links,
+                                            const std::string& base_link) {
+  const urdf::ModelInterfaceSharedPtr model = parse(urdf_xml, base_link);
+  std::vector<MarkerGeometry> out;
+  for (const std::string& name : links) {
+    urdf::LinkConstSharedPtr link = model->getLink(name);
+    if (!link) throw std::runtime_error("URDF has no link '" + name + "'");
+    std::vector<urdf::VisualSharedPtr> visuals = link->visual_array;
+    if (visuals.empty() && link->visual) visuals.push_back(link->visual);
+    const urdf::Visual* sphere = nullptr;
+    for (const auto& v : visuals)
+      if (v && v->geometry && v->geometry->type == urdf::Geometry::SPHERE) {
+        sphere = v.get();
+        break;
+      }
+    if (!sphere) throw std::runtime_error("marker link '" + name + "' has no sphere visual");
+    MarkerGeometry m;
+    m.link = name;
+    m.position = (linkInBase(*model, name, base_link) * toEigen(sphere->origin)).translation();
+    m.radius = static_cast<const urdf::Sphere*>(sphere->geometry.get())->radius;
+    urdf::MaterialSharedPtr material = sphere->material;
+    if (!material && !sphere->material_name.empty()) material = model->getMaterial(sphere->material_name);
+    if (material) m.rgba << material->color.r, material->color.g, material->color.b, material->color.a;
+    out.push_back(m);
+  }
+  return out;
+}
+
 }  // namespace omni_control

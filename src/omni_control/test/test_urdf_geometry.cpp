@@ -104,3 +104,16 @@ TEST(UrdfGeometry, SimModelComposesMassAndWheelsFromTheUrdf) {
   }
   EXPECT_NEAR(m.body_radius, 0.13, 1e-9);
 }
+
+TEST(UrdfGeometry, MarkersAreTheTwoBallsOfInterfaces) {
+  const auto markers = markersFromUrdf(readFile(OMNI_URDF_PATH));
+  ASSERT_EQ(markers.size(), 2u);
+  // Blue at the centre, green 0.12 m ahead, both 0.20 m up, 40 mm in diameter.
+  EXPECT_LT((markers[0].position - Eigen::Vector3d(0, 0, 0.20)).norm(), 1e-9);
+  EXPECT_LT((markers[1].position - Eigen::Vector3d(0.12, 0, 0.20)).norm(), 1e-9);
+  EXPECT_NEAR(markers[0].radius, 0.02, 1e-12);
+  EXPECT_NEAR(markers[1].radius, 0.02, 1e-12);
+  EXPECT_GT(markers[0].rgba(2), markers[0].rgba(1));  // blue
+  EXPECT_GT(markers[1].rgba(1), markers[1].rgba(2));  // green
+  EXPECT_THROW(markersFromUrdf(readFile(OMNI_URDF_PATH), {"chassis_link"}), std::runtime_error);
+}

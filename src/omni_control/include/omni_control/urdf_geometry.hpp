@@ -26,6 +26,21 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
                                         const std::string& base_link = "base_link",
                                         const std::string& chassis_link = "chassis_link");
 
+// A colour marker (ping-pong ball) of the robot: its sphere visual in base_link.
+struct MarkerGeometry {
+  std::string link;
+  Eigen::Vector3d position{0.0, 0.0, 0.0};  // ball centre in base_link (m)
+  double radius = 0.0;                       // m
+  Eigen::Vector4d rgba{1.0, 1.0, 1.0, 1.0};  // the visual's material colour, if given
+};
+
+// The sphere visuals of the named links (by default the blue centre ball and the green
+// heading ball). Throws std::runtime_error naming what is missing.
+std::vector<MarkerGeometry> markersFromUrdf(
+    const std::string& urdf_xml,
+    const std::vector<std::string>& links = {"marker_center_link", "marker_heading_link"},
+    const std::string& base_link = "base_link");
+
 // The default wheel joint names, in the order of the paper's eq. 1.
 std::vector<std::string> defaultWheelJoints();
 
