@@ -1,0 +1,108 @@
+// Colour-marker tracker (ROS-free): finds the blue centre ball and the green heading ball
+// in a BGR image and turns them into the pose of base_link in world.
+//
+// Pipeline: a coarse scan over a grid finer than the smallest ball the camera can see,
+// through a colour lookup table; around each hit an exact HSV threshold, labelling, noise
+// removal (area against the ball's expected image size, fill of the bounding box) and a
+// sub-pixel centroid weighted by colour coverage (edge pixels count by how much ball they
+// hold); then the blue/green pair whose distance on its planes fits the robot; then the
+// exact pixel-to-world of CameraModel. When the pair is missing, ambiguous, or a ball is
+// partly hidden (too small for where it is), it reports nothing rather than a wrong pose.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "omni_vision/camera_model.hpp"
+
+namespace omni_vision {
+
+// Hue in degrees 0-360 (a min above the max wraps through 0); saturation and value 0-255.
+struct HsvRange {
+  double hue_min = 0.0, hue_max = 360.0;
+  int sat_min = 0, sat_max = 255;
+  int val_min = 0, val_max = 255;
+  bool contains(double hue, double sat, double val) const;
+};
+std::string validate(const HsvRange& range, const std::string& name);
+
+// Hue (deg), saturation and value (0-255) of an 8-bit BGR pixel, as OpenCV defines them.
+void bgrToHsv(std::uint8_t b, std::uint8_t g, std::uint8_t r, double& hue, double& sat, double& val);
+
+struct TrackerConfig {
+  HsvRange blue{205.0, 250.0, 100, 255, 40, 255};
+  HsvRange green{100.0, 150.0, 100, 255, 40, 255};
+  int min_area = 3;               // px: smaller blobs are noise
+  double size_tolerance = 2.5;    // blob area within [1/t, t] × the ball's expected area
+  double min_fill = 0.45;         // blob area / bounding-box area
+  double pair_tolerance = 0.025;  // m: the balls' distance may differ this much from the URDF's
+  double centroid_sigma = 0.15;   // px: centroid noise, for the covariance
+  bool use_roi = true;            // search near the last detection first
+};
+std::string validate(const TrackerConfig& config);
+
+// The two balls in base_link (from the URDF).
+struct MarkerLayout {
+  Eigen::Vector3d centre{0.0, 0.0, 0.20};   // blue
+  Eigen::Vector3d heading{0.12, 0.0, 0.20}; // green
+  double radius = 0.02;
+};
+
+struct Blob {
+  cv::Point2d centroid;  // sub-pixel, image coordinates
+  double area = 0.0;     // px (weighted)
+  cv::Rect box;
+};
+
+struct Detection {
+  bool valid = false;
+  std::string reason;  // why there is no pose
+  double x = 0.0, y = 0.0, yaw = 0.0;  // base_link in world
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, yaw)
+  Blob centre, heading;
+  bool used_roi = false;
+};
+
+class MarkerTracker {
+ public:
+  MarkerTracker(const CameraModel& camera, const MarkerLayout& layout, const TrackerConfig& config);
+
+  void setConfig(const TrackerConfig& config);
+  const TrackerConfig& config() const { return config_; }
+  // One frame (BGR8, the camera's size). Keeps the last pose for region-of-interest search.
+  Detection process(const cv::Mat& bgr);
+  void reset() { have_last_ = false; }
+  // Threshold masks of the last frame's searched regions (blue 255, green 128), for tuning.
+  cv::Mat masks(const cv::Mat& bgr) const;
+  int coarseStep() const { return step_; }
+
+ private:
+  struct Candidate {
+    Blob blob;
+    Eigen::Vector3d world;  // on the ball's plane
+  };
+  void buildLookupTable();
+  void scan(const cv::Mat& bgr, const cv::Rect& area, std::vector<cv::Point>& blue,
+            std::vector<cv::Point>& green) const;
+  void collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds, const HsvRange& range,
+               int colour, double plane_z, std::vector<Candidate>& out) const;
+  bool measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range, Blob& blob) const;
+  Detection search(const cv::Mat& bgr, const std::vector<cv::Rect>& areas);
+  Detection choosePair(const std::vector<Candidate>& blue, const std::vector<Candidate>& green) const;
+
+  CameraModel camera_;
+  MarkerLayout layout_;
+  TrackerConfig config_;
+  std::vector<std::uint8_t> lut_;  // 32×32×32 BGR bins: bit 1 blue, bit 2 green candidate
+  int step_ = 1;
+  double max_radius_px_ = 0.0;
+  bool have_last_ = false;
+  Detection last_;
+};
+
+}  // namespace omni_vision

@@ -1,0 +1,101 @@
+#include "omni_vision/camera_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/calib3d.hpp>
+
+namespace omni_vision {
+
+Eigen::Isometry3d worldFromOptical(double height, double tilt) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  const double c = std::cos(tilt), s = std::sin(tilt);
+  // Columns: optical x (right), y (down in the image), z (the optical axis).
+  t.linear() << 1.0, 0.0, 0.0,  //
+      0.0, -c, s,               //
+      0.0, -s, -c;
+  t.translation() << 0.0, 0.0, height;
+  return t;
+}
+
+Eigen::Isometry3d opticalFromLink() {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  // camera_link x = optical z, y = -optical x, z = -optical y.
+  t.linear() << 0.0, -1.0, 0.0,  //
+      0.0, 0.0, -1.0,            //
+      1.0, 0.0, 0.0;
+  return t;
+}
+
+CameraModel::CameraModel(CameraIntrinsics intrinsics, const Eigen::Isometry3d& world_from_optical)
+    : intrinsics_(std::move(intrinsics)), world_from_optical_(world_from_optical) {
+  if (intrinsics_.width <= 0 || intrinsics_.height <= 0)
+    throw std::invalid_argument("camera image size " + std::to_string(intrinsics_.width) + "x" +
+                                std::to_string(intrinsics_.height) + " is not positive");
+  const double fx = intrinsics_.K(0, 0), fy = intrinsics_.K(1, 1);
+  if (!(fx > 0.0) || !(fy > 0.0) || !std::isfinite(fx) || !std::isfinite(fy))
+    throw std::invalid_argument("camera focal length (" + std::to_string(fx) + ", " +
+                                std::to_string(fy) + ") must be positive");
+  for (double d : intrinsics_.D)
+    if (!std::isfinite(d)) throw std::invalid_argument("camera distortion must be finite");
+  K_ = cv::Mat(intrinsics_.K);
+  D_ = intrinsics_.D.empty() ? cv::Mat() : cv::Mat(intrinsics_.D).clone();
+}
+
+Eigen::Vector3d CameraModel::rayInWorld(const cv::Point2d& pixel) const {
+  std::vector<cv::Point2d> in{pixel}, out;
+  cv::undistortPoints(in, out, K_, D_);
+  const Eigen::Vector3d ray(out[0].x, out[0].y, 1.0);
+  return (world_from_optical_.linear() * ray).normalized();
+}
+
+bool CameraModel::pixelToPlane(const cv::Point2d& pixel, double plane_z, Eigen::Vector3d& world) const {
+  const Eigen::Vector3d d = rayInWorld(pixel);
+  const Eigen::Vector3d& c = world_from_optical_.translation();
+  if (std::abs(d.z()) < 1e-12) return false;
+  const double s = (plane_z - c.z()) / d.z();
+  if (!(s > 0.0)) return false;
+  world = c + s * d;
+  return true;
+}
+
+Eigen::Matrix2d CameraModel::planeJacobian(const cv::Point2d& pixel, double plane_z) const {
+  Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
+  const double h = 0.5;
+  for (int axis = 0; axis < 2; ++axis) {
+    cv::Point2d lo = pixel, hi = pixel;
+    (axis == 0 ? lo.x : lo.y) -= h;
+    (axis == 0 ? hi.x : hi.y) += h;
+    Eigen::Vector3d a, b;
+    if (!pixelToPlane(lo, plane_z, a) || !pixelToPlane(hi, plane_z, b)) continue;
+    j.col(axis) = (b - a).head<2>() / (2.0 * h);
+  }
+  return j;
+}
+
+cv::Point2d CameraModel::worldToPixel(const Eigen::Vector3d& world) const {
+  const Eigen::Isometry3d optical_from_world = world_from_optical_.inverse();
+  const Eigen::Vector3d p = optical_from_world * world;
+  std::vector<cv::Point3d> in{cv::Point3d(p.x(), p.y(), p.z())};
+  std::vector<cv::Point2d> out;
+  cv::projectPoints(in, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K_, D_, out);
+  return out[0];
+}
+
+double CameraModel::sphereRadiusPx(const Eigen::Vector3d& world, double radius) const {
+  const double depth = (world_from_optical_.inverse() * world).z();
+  return depth > 0.0 ? intrinsics_.K(0, 0) * radius / depth : 0.0;
+}
+
+Eigen::Vector2d paperPixelToWorld(const cv::Point2d& pixel, double f, double cx, double cy,
+                                  double camera_height, double tilt) {
+  const double xp = pixel.x - cx;  // X' right
+  const double yp = cy - pixel.y;  // Y' up
+  const double theta_cx = std::atan(xp / f);
+  const double theta_cy = std::atan(yp / f);
+  const double y = camera_height * std::tan(tilt + theta_cy);
+  return {y * std::tan(theta_cx), y};
+}
+
+}  // namespace omni_vision

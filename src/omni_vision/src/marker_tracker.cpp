@@ -1,0 +1,350 @@
+#include "omni_vision/marker_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace omni_vision {
+namespace {
+
+constexpr int kBlue = 1, kGreen = 2;
+
+double chroma(const cv::Vec3b& p) {
+  return static_cast<double>(std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}));
+}
+
+bool hueIn(double hue, double lo, double hi) {
+  return lo <= hi ? (hue >= lo && hue <= hi) : (hue >= lo || hue <= hi);
+}
+
+}  // namespace
+
+bool HsvRange::contains(double hue, double sat, double val) const {
+  return hueIn(hue, hue_min, hue_max) && sat >= sat_min && sat <= sat_max && val >= val_min &&
+         val <= val_max;
+}
+
+std::string validate(const HsvRange& r, const std::string& name) {
+  std::ostringstream s;
+  auto bad = [&](const std::string& what, double v, const char* allowed) {
+    s << "parameter '" << name << "_" << what << "' is " << v << "; allowed: " << allowed;
+    return s.str();
+  };
+  if (!(r.hue_min >= 0.0 && r.hue_min <= 360.0)) return bad("hue_min", r.hue_min, "0 ... 360");
+  if (!(r.hue_max >= 0.0 && r.hue_max <= 360.0)) return bad("hue_max", r.hue_max, "0 ... 360");
+  if (r.sat_min < 0 || r.sat_min > 255) return bad("sat_min", r.sat_min, "0 ... 255");
+  if (r.sat_max < r.sat_min || r.sat_max > 255) return bad("sat_max", r.sat_max, "sat_min ... 255");
+  if (r.val_min < 0 || r.val_min > 255) return bad("val_min", r.val_min, "0 ... 255");
+  if (r.val_max < r.val_min || r.val_max > 255) return bad("val_max", r.val_max, "val_min ... 255");
+  return {};
+}
+
+std::string validate(const TrackerConfig& c) {
+  for (const std::string& e : {validate(c.blue, "blue"), validate(c.green, "green")})
+    if (!e.empty()) return e;
+  std::ostringstream s;
+  if (c.min_area < 1) s << "parameter 'min_area' is " << c.min_area << "; allowed: >= 1";
+  else if (!(c.size_tolerance >= 1.0)) s << "parameter 'size_tolerance' is " << c.size_tolerance << "; allowed: >= 1";
+  else if (!(c.min_fill >= 0.0 && c.min_fill <= 1.0)) s << "parameter 'min_fill' is " << c.min_fill << "; allowed: 0 ... 1";
+  else if (!(c.pair_tolerance > 0.0)) s << "parameter 'pair_tolerance' is " << c.pair_tolerance << "; allowed: > 0";
+  else if (!(c.centroid_sigma > 0.0)) s << "parameter 'centroid_sigma' is " << c.centroid_sigma << "; allowed: > 0";
+  return s.str();
+}
+
+void bgrToHsv(std::uint8_t b, std::uint8_t g, std::uint8_t r, double& hue, double& sat, double& val) {
+  const int mx = std::max({b, g, r}), mn = std::min({b, g, r});
+  val = mx;
+  const double delta = mx - mn;
+  sat = mx > 0 ? 255.0 * delta / mx : 0.0;
+  if (delta <= 0.0) {
+    hue = 0.0;
+    return;
+  }
+  if (mx == r) hue = 60.0 * (g - b) / delta;
+  else if (mx == g) hue = 120.0 + 60.0 * (b - r) / delta;
+  else hue = 240.0 + 60.0 * (r - g) / delta;
+  if (hue < 0.0) hue += 360.0;
+}
+
+MarkerTracker::MarkerTracker(const CameraModel& camera, const MarkerLayout& layout,
+                             const TrackerConfig& config)
+    : camera_(camera), layout_(layout) {
+  if (!(layout_.radius > 0.0)) throw std::invalid_argument("marker radius must be > 0");
+  if ((layout_.heading - layout_.centre).head<2>().norm() < 1e-3)
+    throw std::invalid_argument("the heading marker must not sit above the centre marker");
+  // The smallest and largest ball the camera can see, over a grid of the image: the coarse
+  // scan must not step over the smallest, the search windows must hold the largest.
+  double min_r = 1e9, max_r = 0.0;
+  const auto& in = camera_.intrinsics();
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; j <= 8; ++j) {
+      Eigen::Vector3d w;
+      if (!camera_.pixelToPlane({in.width * i / 8.0, in.height * j / 8.0}, layout_.centre.z(), w)) continue;
+      const double r = camera_.sphereRadiusPx(w, layout_.radius);
+      if (r > 0.3) {
+        min_r = std::min(min_r, r);
+        max_r = std::max(max_r, r);
+      }
+    }
+  if (max_r <= 0.0) throw std::invalid_argument("the markers' plane is not in view of the camera");
+  // A disc of radius r always holds a grid point when the step is below r·√2.
+  step_ = std::clamp(static_cast<int>(std::floor(min_r * 1.2)), 1, 8);
+  max_radius_px_ = max_r;
+  setConfig(config);
+}
+
+void MarkerTracker::setConfig(const TrackerConfig& config) {
+  if (const std::string e = validate(config); !e.empty()) throw std::invalid_argument(e);
+  config_ = config;
+  buildLookupTable();
+  have_last_ = false;
+}
+
+void MarkerTracker::buildLookupTable() {
+  // 32 levels per channel; a bin is a candidate when any of its corners passes a range
+  // widened by the bin's size, so that the coarse scan never misses what the exact test keeps.
+  lut_.assign(32 * 32 * 32, 0);
+  for (int b = 0; b < 32; ++b)
+    for (int g = 0; g < 32; ++g)
+      for (int r = 0; r < 32; ++r) {
+        std::uint8_t bits = 0;
+        for (int corner = 0; corner < 8; ++corner) {
+          const int bb = std::min(255, b * 8 + ((corner & 1) ? 7 : 0));
+          const int gg = std::min(255, g * 8 + ((corner & 2) ? 7 : 0));
+          const int rr = std::min(255, r * 8 + ((corner & 4) ? 7 : 0));
+          double h, s, v;
+          bgrToHsv(static_cast<std::uint8_t>(bb), static_cast<std::uint8_t>(gg),
+                   static_cast<std::uint8_t>(rr), h, s, v);
+          if (config_.blue.contains(h, s, v)) bits |= kBlue;
+          if (config_.green.contains(h, s, v)) bits |= kGreen;
+        }
+        lut_[static_cast<std::size_t>((b << 10) | (g << 5) | r)] = bits;
+      }
+}
+
+void MarkerTracker::scan(const cv::Mat& bgr, const cv::Rect& area, std::vector<cv::Point>& blue,
+                         std::vector<cv::Point>& green) const {
+  const int half = step_ / 2;
+  for (int y = area.y + half; y < area.y + area.height; y += step_) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+    for (int x = area.x + half; x < area.x + area.width; x += step_) {
+      const cv::Vec3b& p = row[x];
+      const std::uint8_t bits = lut_[static_cast<std::size_t>(((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3))];
+      if (!bits) continue;
+      if (bits & kBlue) blue.emplace_back(x, y);
+      if (bits & kGreen) green.emplace_back(x, y);
+    }
+  }
+}
+
+bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range,
+                            Blob& blob) const {
+  // Exact threshold in the window, then the largest connected component.
+  cv::Mat mask(window.size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < window.height; ++y) {
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(window.y + y) + window.x;
+    std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < window.width; ++x) {
+      double h, s, v;
+      bgrToHsv(row[x][0], row[x][1], row[x][2], h, s, v);
+      m[x] = range.contains(h, s, v) ? 255 : 0;
+    }
+  }
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = 0, best_area = 0;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
+      best_area = stats.at<int>(i, cv::CC_STAT_AREA);
+      best = i;
+    }
+  if (best == 0 || best_area < config_.min_area) return false;
+  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  const double fill = static_cast<double>(best_area) / box.area();
+  if (fill < config_.min_fill) return false;
+  const double aspect = static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
+  if (aspect > 2.0) return false;
+
+  // Coverage-weighted centroid over the component and a one-pixel ring around it: a pixel
+  // that the ball half covers counts half, judged by its colour saturation against the
+  // ball's core. This removes the half-pixel quantisation of a plain binary centroid.
+  double ref = 0.0;
+  for (int y = box.y; y < box.y + box.height; ++y)
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (labels.at<int>(y, x) == best) ref = std::max(ref, chroma(bgr.at<cv::Vec3b>(window.y + y, window.x + x)));
+  if (ref <= 0.0) return false;
+  const double widen = 20.0;
+  const HsvRange hue_only{range.hue_min - widen < 0 ? range.hue_min - widen + 360 : range.hue_min - widen,
+                          range.hue_max + widen > 360 ? range.hue_max + widen - 360 : range.hue_max + widen,
+                          0, 255, 0, 255};
+  double sw = 0.0, sx = 0.0, sy = 0.0;
+  const cv::Rect ring = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, window.width, window.height);
+  for (int y = ring.y; y < ring.y + ring.height; ++y)
+    for (int x = ring.x; x < ring.x + ring.width; ++x) {
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
+      double w;
+      if (labels.at<int>(y, x) == best) {
+        w = std::min(1.0, chroma(p) / ref);
+      } else {
+        if (labels.at<int>(y, x) != 0) continue;
+        double h, s, v;
+        bgrToHsv(p[0], p[1], p[2], h, s, v);
+        if (!hue_only.contains(h, s, v)) continue;
+        w = std::min(1.0, chroma(p) / ref);
+      }
+      sw += w;
+      sx += w * (window.x + x);
+      sy += w * (window.y + y);
+    }
+  if (sw <= 0.0) return false;
+  blob.centroid = cv::Point2d(sx / sw, sy / sw);
+  blob.area = sw;
+  blob.box = box + window.tl();
+  return true;
+}
+
+void MarkerTracker::collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds,
+                            const HsvRange& range, int /*colour*/, double plane_z,
+                            std::vector<Candidate>& out) const {
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  std::vector<cv::Rect> done;
+  const int reach = static_cast<int>(std::ceil(2.0 * max_radius_px_)) + step_ + 2;
+  for (const cv::Point& seed : seeds) {
+    bool covered = false;
+    for (const cv::Rect& r : done)
+      if (r.contains(seed)) {
+        covered = true;
+        break;
+      }
+    if (covered) continue;
+    const cv::Rect window = cv::Rect(seed.x - reach, seed.y - reach, 2 * reach + 1, 2 * reach + 1) & image;
+    Blob blob;
+    if (!measure(bgr, window, range, blob)) {
+      done.push_back(cv::Rect(seed.x - step_, seed.y - step_, 2 * step_ + 1, 2 * step_ + 1));
+      continue;
+    }
+    done.push_back(blob.box + cv::Size(2 * step_ + 2, 2 * step_ + 2) - cv::Point(step_ + 1, step_ + 1));
+    Candidate c;
+    c.blob = blob;
+    if (!camera_.pixelToPlane(blob.centroid, plane_z, c.world)) continue;
+    // Noise removal by size: a ball at this place has a known image size.
+    const double r = camera_.sphereRadiusPx(c.world, layout_.radius);
+    const double expected = std::max(1.0, M_PI * r * r);
+    if (blob.area < expected / config_.size_tolerance || blob.area > expected * config_.size_tolerance) continue;
+    bool duplicate = false;
+    for (const Candidate& other : out)
+      if (cv::norm(other.blob.centroid - c.blob.centroid) < 1.0) duplicate = true;
+    if (!duplicate) out.push_back(c);
+  }
+}
+
+Detection MarkerTracker::choosePair(const std::vector<Candidate>& blue,
+                                    const std::vector<Candidate>& green) const {
+  Detection d;
+  if (blue.empty() || green.empty()) {
+    d.reason = blue.empty() ? "no blue ball" : "no green ball";
+    return d;
+  }
+  const Eigen::Vector2d offset = (layout_.heading - layout_.centre).head<2>();
+  const double spacing = offset.norm();
+  int found = 0;
+  const Candidate *best_b = nullptr, *best_g = nullptr;
+  for (const Candidate& b : blue)
+    for (const Candidate& g : green) {
+      const double dist = (g.world - b.world).head<2>().norm();
+      if (std::abs(dist - spacing) > config_.pair_tolerance) continue;
+      ++found;
+      best_b = &b;
+      best_g = &g;
+    }
+  if (found == 0) {
+    d.reason = "no blue/green pair at the robot's spacing";
+    return d;
+  }
+  if (found > 1) {
+    d.reason = "ambiguous: several pairs fit";
+    return d;
+  }
+  const Eigen::Vector2d bw = best_b->world.head<2>(), gw = best_g->world.head<2>();
+  const Eigen::Vector2d along = gw - bw;
+  d.yaw = std::atan2(along.y(), along.x()) - std::atan2(offset.y(), offset.x());
+  d.yaw = std::remainder(d.yaw, 2.0 * M_PI);
+  const Eigen::Rotation2Dd rot(d.yaw);
+  const Eigen::Vector2d base = bw - rot * layout_.centre.head<2>();
+  d.x = base.x();
+  d.y = base.y();
+
+  // Covariance from the centroid noise through the exact camera model.
+  const double var = config_.centroid_sigma * config_.centroid_sigma;
+  const Eigen::Matrix2d jb = camera_.planeJacobian(best_b->blob.centroid, layout_.centre.z());
+  const Eigen::Matrix2d jg = camera_.planeJacobian(best_g->blob.centroid, layout_.heading.z());
+  const Eigen::Matrix2d sb = var * jb * jb.transpose(), sg = var * jg * jg.transpose();
+  const double length = along.norm();
+  const Eigen::Vector2d normal(-along.y() / length, along.x() / length);
+  d.covariance.topLeftCorner<2, 2>() = sb;
+  d.covariance(2, 2) = normal.dot((sb + sg) * normal) / (length * length);
+  const Eigen::Vector2d cross = -sb * normal / length;
+  d.covariance.block<2, 1>(0, 2) = cross;
+  d.covariance.block<1, 2>(2, 0) = cross.transpose();
+  d.centre = best_b->blob;
+  d.heading = best_g->blob;
+  d.valid = true;
+  return d;
+}
+
+Detection MarkerTracker::search(const cv::Mat& bgr, const std::vector<cv::Rect>& areas) {
+  std::vector<cv::Point> blue_seeds, green_seeds;
+  for (const cv::Rect& a : areas) scan(bgr, a, blue_seeds, green_seeds);
+  std::vector<Candidate> blue, green;
+  collect(bgr, blue_seeds, config_.blue, kBlue, layout_.centre.z(), blue);
+  collect(bgr, green_seeds, config_.green, kGreen, layout_.heading.z(), green);
+  return choosePair(blue, green);
+}
+
+Detection MarkerTracker::process(const cv::Mat& bgr) {
+  const auto& in = camera_.intrinsics();
+  if (bgr.empty() || bgr.type() != CV_8UC3 || bgr.cols != in.width || bgr.rows != in.height) {
+    Detection d;
+    d.reason = "image is not BGR8 at the camera's size";
+    have_last_ = false;
+    return d;
+  }
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  if (config_.use_roi && have_last_) {
+    // Near the last detection: both balls' windows, widened for the motion between frames.
+    std::vector<cv::Rect> areas;
+    for (const Blob* b : {&last_.centre, &last_.heading}) {
+      const int margin = static_cast<int>(std::ceil(1.5 * max_radius_px_)) + 6;
+      areas.push_back((b->box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) & image);
+    }
+    Detection d = search(bgr, areas);
+    if (d.valid) {
+      d.used_roi = true;
+      last_ = d;
+      return d;
+    }
+  }
+  Detection d = search(bgr, {image});
+  have_last_ = d.valid;
+  if (d.valid) last_ = d;
+  return d;
+}
+
+cv::Mat MarkerTracker::masks(const cv::Mat& bgr) const {
+  cv::Mat out(bgr.size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(y, x);
+      double h, s, v;
+      bgrToHsv(p[0], p[1], p[2], h, s, v);
+      if (config_.blue.contains(h, s, v)) out.at<std::uint8_t>(y, x) = 255;
+      else if (config_.green.contains(h, s, v)) out.at<std::uint8_t>(y, x) = 128;
+    }
+  return out;
+}
+
+}  // namespace omni_vision

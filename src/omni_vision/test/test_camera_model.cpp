@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/calib3d.hpp>
+
+#include "omni_vision/camera_model.hpp"
+
+using namespace omni_vision;
+
+namespace {
+constexpr double kHeight = 1.83;
+const double kTilt = 45.47 * M_PI / 180.0;
+
+CameraIntrinsics seed(std::vector<double> d = {}) {
+  CameraIntrinsics in;
+  in.width = 320;
+  in.height = 240;
+  in.K = cv::Matx33d(343, 0, 160, 0, 343, 120, 0, 0, 1);
+  in.D = std::move(d);
+  return in;
+}
+}  // namespace
+
+TEST(CameraModel, PoseConvention) {
+  const Eigen::Isometry3d t = worldFromOptical(kHeight, kTilt);
+  // Optical axis: (0, sin, -cos); image right is world +x; focal point at (0, 0, h).
+  EXPECT_LT((t.linear().col(2) - Eigen::Vector3d(0, std::sin(kTilt), -std::cos(kTilt))).norm(), 1e-12);
+  EXPECT_LT((t.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_NEAR(t.linear().determinant(), 1.0, 1e-12);
+  EXPECT_LT((t.translation() - Eigen::Vector3d(0, 0, kHeight)).norm(), 1e-12);
+  // camera_link: x along the optical axis, z up-ish.
+  const Eigen::Isometry3d link = t * opticalFromLink();
+  EXPECT_LT((link.linear().col(0) - t.linear().col(2)).norm(), 1e-12);
+  EXPECT_GT(link.linear().col(2).z(), 0.0);
+}
+
+TEST(CameraModel, RoundTripAgainstProjectPointsWithDistortion) {
+  for (const auto& d : {std::vector<double>{}, std::vector<double>{-0.12, 0.03, 0.001, -0.0005, 0.0}}) {
+    const CameraModel cam(seed(d), worldFromOptical(kHeight, kTilt));
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> ux(-0.7, 0.7), uy(1.0, 3.0), uz(0.0, 0.25);
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::Vector3d w(ux(rng), uy(rng), uz(rng));
+      // Independent projection: cv::projectPoints with the world -> optical extrinsics.
+      const Eigen::Isometry3d o = worldFromOptical(kHeight, kTilt).inverse();
+      cv::Mat rvec;
+      cv::Rodrigues(cv::Matx33d(o(0, 0), o(0, 1), o(0, 2), o(1, 0), o(1, 1), o(1, 2), o(2, 0), o(2, 1), o(2, 2)), rvec);
+      const cv::Vec3d tvec(o.translation().x(), o.translation().y(), o.translation().z());
+      std::vector<cv::Point2d> px;
+      cv::projectPoints(std::vector<cv::Point3d>{{w.x(), w.y(), w.z()}}, rvec, tvec, cv::Mat(seed().K),
+                        d.empty() ? cv::Mat() : cv::Mat(d), px);
+      EXPECT_LT(cv::norm(cam.worldToPixel(w) - px[0]), 1e-6);
+      Eigen::Vector3d back;
+      ASSERT_TRUE(cam.pixelToPlane(px[0], w.z(), back));
+      EXPECT_LT((back - w).norm(), 1e-6) << "distortion " << d.size();
+    }
+  }
+}
+
+TEST(CameraModel, SeedNotesFiguresForThePaperFormula) {
+  // SEED_NOTES: a floor point at (0.40, 2.00) comes out of eq. 6 at x = 0.295, not 0.400.
+  const CameraModel cam(seed(), worldFromOptical(kHeight, kTilt));
+  const cv::Point2d px = cam.worldToPixel({0.40, 2.00, 0.0});
+  const Eigen::Vector2d paper = paperPixelToWorld(px, 343, 160, 120, kHeight, kTilt);
+  EXPECT_NEAR(paper.y(), 2.00, 1e-6);
+  EXPECT_NEAR(paper.x(), 0.295, 0.002);
+  // A marker 0.20 m up at (0.40, 2.00): eq. 5 meets the floor, y = 2.245.
+  const cv::Point2d up = cam.worldToPixel({0.40, 2.00, 0.20});
+  EXPECT_NEAR(paperPixelToWorld(up, 343, 160, 120, kHeight, kTilt).y(), 2.245, 0.002);
+  // The exact model has neither error.
+  Eigen::Vector3d w;
+  ASSERT_TRUE(cam.pixelToPlane(up, 0.20, w));
+  EXPECT_NEAR(w.x(), 0.40, 1e-9);
+  EXPECT_NEAR(w.y(), 2.00, 1e-9);
+}
+
+TEST(CameraModel, RaysAboveTheHorizonMissThePlaneAndBadIntrinsicsThrow) {
+  const CameraModel cam(seed(), worldFromOptical(kHeight, 80.0 * M_PI / 180.0));
+  Eigen::Vector3d w;
+  EXPECT_FALSE(cam.pixelToPlane({160, 0}, 0.0, w));  // 80° + half the view: above the horizon
+  EXPECT_FALSE(cam.pixelToPlane({160, 120}, 5.0, w));  // a plane above the camera
+  CameraIntrinsics bad = seed();
+  bad.K(0, 0) = 0.0;
+  EXPECT_THROW(CameraModel(bad, Eigen::Isometry3d::Identity()), std::invalid_argument);
+  bad = seed();
+  bad.width = 0;
+  EXPECT_THROW(CameraModel(bad, Eigen::Isometry3d::Identity()), std::invalid_argument);
+}
+
+TEST(CameraModel, JacobianMatchesFiniteMotion) {
+  const CameraModel cam(seed(), worldFromOptical(kHeight, kTilt));
+  const cv::Point2d px(200, 80);
+  const Eigen::Matrix2d j = cam.planeJacobian(px, 0.2);
+  Eigen::Vector3d a, b;
+  ASSERT_TRUE(cam.pixelToPlane(px, 0.2, a));
+  ASSERT_TRUE(cam.pixelToPlane(px + cv::Point2d(0.1, 0.0), 0.2, b));
+  EXPECT_LT(((b - a).head<2>() - 0.1 * j.col(0)).norm(), 1e-6);
+}

@@ -1,0 +1,152 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "omni_vision/marker_tracker.hpp"
+
+using namespace omni_vision;
+
+namespace {
+const double kTilt = 45.47 * M_PI / 180.0;
+
+CameraModel seedCamera(int scale = 1) {
+  CameraIntrinsics in;
+  in.width = 320 * scale;
+  in.height = 240 * scale;
+  in.K = cv::Matx33d(343.0 * scale, 0, 160.0 * scale, 0, 343.0 * scale, 120.0 * scale, 0, 0, 1);
+  return CameraModel(in, worldFromOptical(1.83, kTilt));
+}
+
+// A quick synthetic frame: grey floor, the balls as anti-aliased discs of the marker
+// colours (the accuracy tests use the simulated camera; these check the logic).
+void drawBall(cv::Mat& img, const CameraModel& cam, const Eigen::Vector3d& w, const cv::Scalar& bgr,
+              double radius = 0.02) {
+  const cv::Point2d c = cam.worldToPixel(w);
+  const double r = cam.sphereRadiusPx(w, radius);
+  const int shift = 4;
+  cv::circle(img, cv::Point(std::lround(c.x * 16), std::lround(c.y * 16)), std::lround(r * 16), bgr, cv::FILLED,
+             cv::LINE_AA, shift);
+}
+
+const cv::Scalar kBlue(255, 51, 0), kGreen(25, 204, 0);
+
+cv::Mat frame(const CameraModel& cam, double x, double y, double yaw, bool heading = true) {
+  cv::Mat img(cam.intrinsics().height, cam.intrinsics().width, CV_8UC3, cv::Scalar(120, 125, 130));
+  drawBall(img, cam, {x, y, 0.20}, kBlue);
+  if (heading) drawBall(img, cam, {x + 0.12 * std::cos(yaw), y + 0.12 * std::sin(yaw), 0.20}, kGreen);
+  return img;
+}
+}  // namespace
+
+TEST(Hsv, ConversionAndWrapAround) {
+  double h, s, v;
+  bgrToHsv(255, 51, 0, h, s, v);
+  EXPECT_NEAR(h, 228.0, 0.1);
+  EXPECT_NEAR(s, 255.0, 1e-9);
+  EXPECT_NEAR(v, 255.0, 1e-9);
+  const HsvRange red{340.0, 20.0, 50, 255, 50, 255};  // wraps through 0
+  EXPECT_TRUE(red.contains(350.0, 200, 200));
+  EXPECT_TRUE(red.contains(10.0, 200, 200));
+  EXPECT_FALSE(red.contains(180.0, 200, 200));
+  EXPECT_FALSE(red.contains(350.0, 20, 200));
+}
+
+TEST(TrackerConfig, ValidationNamesTheParameter) {
+  TrackerConfig c;
+  EXPECT_EQ(validate(c), "");
+  c.blue.hue_max = 400;
+  EXPECT_NE(validate(c).find("blue_hue_max"), std::string::npos);
+  c = TrackerConfig{};
+  c.green.sat_min = 300;
+  EXPECT_NE(validate(c).find("green_sat_min"), std::string::npos);
+  c = TrackerConfig{};
+  c.pair_tolerance = 0;
+  EXPECT_NE(validate(c).find("pair_tolerance"), std::string::npos);
+}
+
+TEST(MarkerTracker, FindsThePoseAcrossTheWorkspace) {
+  for (int scale : {1, 2}) {
+    const CameraModel cam = seedCamera(scale);
+    MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+    for (double x : {-0.6, 0.0, 0.6})
+      for (double y : {1.1, 2.0, 2.9})
+        for (double yaw : {0.0, 1.0, -2.5}) {
+          tracker.reset();
+          const Detection d = tracker.process(frame(cam, x, y, yaw));
+          ASSERT_TRUE(d.valid) << d.reason << " at " << x << " " << y << " scale " << scale;
+          // Drawn discs, not shaded spheres: a few millimetres is what this checks.
+          EXPECT_NEAR(d.x, x, 0.006);
+          EXPECT_NEAR(d.y, y, 0.006);
+          EXPECT_NEAR(std::remainder(d.yaw - yaw, 2 * M_PI), 0.0, 0.06);
+          EXPECT_GT(d.covariance(0, 0), 0.0);
+          EXPECT_GT(d.covariance(2, 2), 0.0);
+        }
+  }
+}
+
+TEST(MarkerTracker, UsesTheRegionOfInterestThenFallsBack) {
+  const CameraModel cam = seedCamera(2);
+  MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+  EXPECT_FALSE(tracker.process(frame(cam, 0.0, 2.0, 0.3)).used_roi);
+  const Detection near = tracker.process(frame(cam, 0.01, 2.01, 0.32));
+  EXPECT_TRUE(near.valid);
+  EXPECT_TRUE(near.used_roi);
+  // A jump far away: the ROI misses, the full frame finds it.
+  const Detection far = tracker.process(frame(cam, -0.5, 1.3, 0.3));
+  EXPECT_TRUE(far.valid);
+  EXPECT_FALSE(far.used_roi);
+  EXPECT_NEAR(far.x, -0.5, 0.006);
+}
+
+TEST(MarkerTracker, SaysNothingWhenUnsure) {
+  const CameraModel cam = seedCamera();
+  MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+  // No robot.
+  cv::Mat empty(240, 320, CV_8UC3, cv::Scalar(120, 125, 130));
+  EXPECT_FALSE(tracker.process(empty).valid);
+  // Only the blue ball.
+  EXPECT_FALSE(tracker.process(frame(cam, 0.0, 2.0, 0.0, false)).valid);
+  // Two robots: two pairs fit.
+  cv::Mat two = frame(cam, -0.4, 2.0, 0.0);
+  drawBall(two, cam, {0.4, 2.0, 0.2}, kBlue);
+  drawBall(two, cam, {0.52, 2.0, 0.2}, kGreen);
+  const Detection ambiguous = tracker.process(two);
+  EXPECT_FALSE(ambiguous.valid);
+  EXPECT_NE(ambiguous.reason.find("ambiguous"), std::string::npos);
+  // The green ball half hidden (a grey box over its lower half): too small for where it is.
+  tracker.reset();
+  cv::Mat hidden = frame(cam, 0.0, 2.0, 0.0);
+  const cv::Point2d g = cam.worldToPixel({0.12, 2.0, 0.2});
+  const double r = cam.sphereRadiusPx({0.12, 2.0, 0.2}, 0.02);
+  cv::rectangle(hidden, cv::Point(int(g.x - 2 * r), int(g.y - 0.5 * r)), cv::Point(int(g.x + 2 * r), int(g.y + 2 * r)),
+                cv::Scalar(120, 125, 130), cv::FILLED);
+  EXPECT_FALSE(tracker.process(hidden).valid);
+  // A wrong image size.
+  EXPECT_FALSE(tracker.process(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0, 0, 0))).valid);
+}
+
+TEST(MarkerTracker, RejectsDistractorsOfNearbyColourOrWrongSize) {
+  const CameraModel cam = seedCamera(2);
+  MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+  cv::Mat img = frame(cam, 0.2, 2.2, 0.7);
+  // Cyan and yellow-green balls (outside the hue ranges), and a blue ball twice the size.
+  drawBall(img, cam, {-0.5, 1.5, 0.02}, cv::Scalar(230, 200, 0));
+  drawBall(img, cam, {-0.38, 1.5, 0.02}, cv::Scalar(0, 220, 160));
+  drawBall(img, cam, {0.5, 1.3, 0.04}, kBlue, 0.04);
+  drawBall(img, cam, {0.62, 1.3, 0.02}, kGreen);
+  const Detection d = tracker.process(img);
+  ASSERT_TRUE(d.valid) << d.reason;
+  EXPECT_NEAR(d.x, 0.2, 0.006);
+  EXPECT_NEAR(d.y, 2.2, 0.006);
+}
+
+TEST(MarkerTracker, LayoutAndViewAreChecked) {
+  MarkerLayout same;
+  same.heading = same.centre;
+  EXPECT_THROW(MarkerTracker(seedCamera(), same, TrackerConfig{}), std::invalid_argument);
+  TrackerConfig bad;
+  bad.min_fill = 2.0;
+  EXPECT_THROW(MarkerTracker(seedCamera(), MarkerLayout{}, bad), std::invalid_argument);
+}
