@@ -41,12 +41,21 @@ CameraModel::CameraModel(CameraIntrinsics intrinsics, const Eigen::Isometry3d& w
     if (!std::isfinite(d)) throw std::invalid_argument("camera distortion must be finite");
   K_ = cv::Mat(intrinsics_.K);
   D_ = intrinsics_.D.empty() ? cv::Mat() : cv::Mat(intrinsics_.D).clone();
+  distorted_ = !D_.empty() && cv::countNonZero(D_) > 0;
 }
 
 Eigen::Vector3d CameraModel::rayInWorld(const cv::Point2d& pixel) const {
-  std::vector<cv::Point2d> in{pixel}, out;
-  cv::undistortPoints(in, out, K_, D_);
-  const Eigen::Vector3d ray(out[0].x, out[0].y, 1.0);
+  Eigen::Vector3d ray;
+  if (!distorted_) {
+    // No distortion: the pinhole inverse, without undistortPoints' iterations and allocations.
+    const cv::Matx33d& k = intrinsics_.K;
+    const double yn = (pixel.y - k(1, 2)) / k(1, 1);
+    ray << (pixel.x - k(0, 2) - k(0, 1) * yn) / k(0, 0), yn, 1.0;
+  } else {
+    std::vector<cv::Point2d> in{pixel}, out;
+    cv::undistortPoints(in, out, K_, D_);
+    ray << out[0].x, out[0].y, 1.0;
+  }
   return (world_from_optical_.linear() * ray).normalized();
 }
 

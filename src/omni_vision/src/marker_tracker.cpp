@@ -75,24 +75,28 @@ MarkerTracker::MarkerTracker(const CameraModel& camera, const MarkerLayout& layo
   if (!(layout_.radius > 0.0)) throw std::invalid_argument("marker radius must be > 0");
   if ((layout_.heading - layout_.centre).head<2>().norm() < 1e-3)
     throw std::invalid_argument("the heading marker must not sit above the centre marker");
-  // The smallest and largest ball the camera can see, over a grid of the image: the coarse
-  // scan must not step over the smallest, the search windows must hold the largest.
-  double min_r = 1e9, max_r = 0.0;
+  // Per image row, the smallest and largest image of a ball there: the coarse scan must not
+  // step over the smallest, the search windows must hold the largest. Rows whose rays miss
+  // the markers' plane (above the horizon) are never scanned.
   const auto& in = camera_.intrinsics();
-  for (int i = 0; i <= 8; ++i)
-    for (int j = 0; j <= 8; ++j) {
-      Eigen::Vector3d w;
-      if (!camera_.pixelToPlane({in.width * i / 8.0, in.height * j / 8.0}, layout_.centre.z(), w)) continue;
-      const double r = camera_.sphereRadiusPx(w, layout_.radius);
-      if (r > 0.3) {
-        min_r = std::min(min_r, r);
-        max_r = std::max(max_r, r);
-      }
+  row_step_.assign(static_cast<std::size_t>(in.height), 0);
+  row_radius_.assign(static_cast<std::size_t>(in.height), 0.0f);
+  bool any = false;
+  for (int v = 0; v < in.height; ++v) {
+    double min_r = 1e9, max_r = 0.0;
+    for (int i = 0; i <= 4; ++i) {
+      const double r = expectedRadius({(in.width - 1) * i / 4.0, static_cast<double>(v)}, layout_.centre.z());
+      if (r <= 0.0) continue;
+      min_r = std::min(min_r, r);
+      max_r = std::max(max_r, r);
     }
-  if (max_r <= 0.0) throw std::invalid_argument("the markers' plane is not in view of the camera");
-  // A disc of radius r always holds a grid point when the step is below r·√2.
-  step_ = std::clamp(static_cast<int>(std::floor(min_r * 1.2)), 1, 8);
-  max_radius_px_ = max_r;
+    if (max_r <= 0.0) continue;
+    // A disc of radius r always holds a point of a square grid whose step is below r·√2.
+    row_step_[static_cast<std::size_t>(v)] = std::clamp(static_cast<int>(std::floor(min_r * 1.2)), 1, 8);
+    row_radius_[static_cast<std::size_t>(v)] = static_cast<float>(max_r);
+    any = true;
+  }
+  if (!any) throw std::invalid_argument("the markers' plane is not in view of the camera");
   setConfig(config);
 }
 
@@ -127,43 +131,86 @@ void MarkerTracker::buildLookupTable() {
 
 void MarkerTracker::scan(const cv::Mat& bgr, const cv::Rect& area, std::vector<cv::Point>& blue,
                          std::vector<cv::Point>& green) const {
-  const int half = step_ / 2;
-  for (int y = area.y + half; y < area.y + area.height; y += step_) {
+  int y = area.y;
+  while (y < area.y + area.height) {
+    const int step = row_step_[static_cast<std::size_t>(y)];
+    if (step == 0) {
+      ++y;
+      continue;
+    }
     const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
-    for (int x = area.x + half; x < area.x + area.width; x += step_) {
+    for (int x = area.x + step / 2; x < area.x + area.width; x += step) {
       const cv::Vec3b& p = row[x];
       const std::uint8_t bits = lut_[static_cast<std::size_t>(((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3))];
       if (!bits) continue;
       if (bits & kBlue) blue.emplace_back(x, y);
       if (bits & kGreen) green.emplace_back(x, y);
     }
+    y += step;
   }
 }
 
+double MarkerTracker::expectedRadius(const cv::Point2d& pixel, double plane_z) const {
+  Eigen::Vector3d w;
+  if (!camera_.pixelToPlane(pixel, plane_z, w)) return 0.0;
+  return camera_.sphereRadiusPx(w, layout_.radius);
+}
+
 bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range,
-                            Blob& blob) const {
-  // Exact threshold in the window, then the largest connected component.
+                            int colour, Blob& blob) const {
+  // Exact threshold in the window (the lookup table first rules out most pixels), then the
+  // largest connected component.
   cv::Mat mask(window.size(), CV_8U, cv::Scalar(0));
   for (int y = 0; y < window.height; ++y) {
     const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(window.y + y) + window.x;
     std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < window.width; ++x) {
+      const cv::Vec3b& p = row[x];
+      if (!(lut_[static_cast<std::size_t>(((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3))] & colour))
+        continue;
       double h, s, v;
-      bgrToHsv(row[x][0], row[x][1], row[x][2], h, s, v);
+      bgrToHsv(p[0], p[1], p[2], h, s, v);
       m[x] = range.contains(h, s, v) ? 255 : 0;
     }
   }
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  int best = 0, best_area = 0;
-  for (int i = 1; i < n; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) {
-      best_area = stats.at<int>(i, cv::CC_STAT_AREA);
-      best = i;
+  // Labelling of the small window by flood fill (8-connected), keeping the largest
+  // component. OpenCV's connectedComponents would dispatch to its thread pool, whose wake-up
+  // costs more than the whole window.
+  cv::Mat labels(window.size(), CV_32S, cv::Scalar(0));
+  int best = 0, best_area = 0, next = 0;
+  cv::Rect box;
+  std::vector<cv::Point> stack;
+  for (int y0 = 0; y0 < mask.rows; ++y0)
+    for (int x0 = 0; x0 < mask.cols; ++x0) {
+      if (!mask.at<std::uint8_t>(y0, x0) || labels.at<int>(y0, x0)) continue;
+      const int label = ++next;
+      int area = 0, x_min = x0, x_max = x0, y_min = y0, y_max = y0;
+      stack.assign(1, cv::Point(x0, y0));
+      labels.at<int>(y0, x0) = label;
+      while (!stack.empty()) {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        ++area;
+        x_min = std::min(x_min, p.x);
+        x_max = std::max(x_max, p.x);
+        y_min = std::min(y_min, p.y);
+        y_max = std::max(y_max, p.y);
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = p.x + dx, y = p.y + dy;
+            if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
+            if (!mask.at<std::uint8_t>(y, x) || labels.at<int>(y, x)) continue;
+            labels.at<int>(y, x) = label;
+            stack.emplace_back(x, y);
+          }
+      }
+      if (area > best_area) {
+        best_area = area;
+        best = label;
+        box = cv::Rect(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
+      }
     }
   if (best == 0 || best_area < config_.min_area) return false;
-  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
-                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
   const double fill = static_cast<double>(best_area) / box.area();
   if (fill < config_.min_fill) return false;
   const double aspect = static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
@@ -207,12 +254,25 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const Hs
   return true;
 }
 
-void MarkerTracker::collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds,
-                            const HsvRange& range, int /*colour*/, double plane_z,
-                            std::vector<Candidate>& out) const {
+bool MarkerTracker::candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range,
+                                int colour, double plane_z, Candidate& out) const {
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  const int row = std::clamp(pixel.y, 0, bgr.rows - 1);
+  const double r = std::max<double>(row_radius_[static_cast<std::size_t>(row)], 1.0);
+  const int reach = static_cast<int>(std::ceil(2.0 * r)) + 3;
+  const cv::Rect window = cv::Rect(pixel.x - reach, pixel.y - reach, 2 * reach + 1, 2 * reach + 1) & image;
+  if (window.area() == 0 || !measure(bgr, window, range, colour, out.blob)) return false;
+  if (!camera_.pixelToPlane(out.blob.centroid, plane_z, out.world)) return false;
+  // Noise removal by size: a ball at this place has a known image size.
+  const double expected_r = camera_.sphereRadiusPx(out.world, layout_.radius);
+  const double expected = std::max(1.0, M_PI * expected_r * expected_r);
+  return out.blob.area >= expected / config_.size_tolerance && out.blob.area <= expected * config_.size_tolerance;
+}
+
+void MarkerTracker::collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds,
+                            const HsvRange& range, int colour, double plane_z,
+                            std::vector<Candidate>& out) const {
   std::vector<cv::Rect> done;
-  const int reach = static_cast<int>(std::ceil(2.0 * max_radius_px_)) + step_ + 2;
   for (const cv::Point& seed : seeds) {
     bool covered = false;
     for (const cv::Rect& r : done)
@@ -221,20 +281,14 @@ void MarkerTracker::collect(const cv::Mat& bgr, const std::vector<cv::Point>& se
         break;
       }
     if (covered) continue;
-    const cv::Rect window = cv::Rect(seed.x - reach, seed.y - reach, 2 * reach + 1, 2 * reach + 1) & image;
-    Blob blob;
-    if (!measure(bgr, window, range, blob)) {
-      done.push_back(cv::Rect(seed.x - step_, seed.y - step_, 2 * step_ + 1, 2 * step_ + 1));
-      continue;
-    }
-    done.push_back(blob.box + cv::Size(2 * step_ + 2, 2 * step_ + 2) - cv::Point(step_ + 1, step_ + 1));
     Candidate c;
-    c.blob = blob;
-    if (!camera_.pixelToPlane(blob.centroid, plane_z, c.world)) continue;
-    // Noise removal by size: a ball at this place has a known image size.
-    const double r = camera_.sphereRadiusPx(c.world, layout_.radius);
-    const double expected = std::max(1.0, M_PI * r * r);
-    if (blob.area < expected / config_.size_tolerance || blob.area > expected * config_.size_tolerance) continue;
+    const bool ok = candidateAt(bgr, seed, range, colour, plane_z, c);
+    const int step = std::max(1, row_step_[static_cast<std::size_t>(seed.y)]);
+    if (c.blob.box.area() > 0)
+      done.push_back(c.blob.box + cv::Size(2 * step + 2, 2 * step + 2) - cv::Point(step + 1, step + 1));
+    else
+      done.push_back(cv::Rect(seed.x - step, seed.y - step, 2 * step + 1, 2 * step + 1));
+    if (!ok) continue;
     bool duplicate = false;
     for (const Candidate& other : out)
       if (cv::norm(other.blob.centroid - c.blob.centroid) < 1.0) duplicate = true;
@@ -315,17 +369,19 @@ Detection MarkerTracker::process(const cv::Mat& bgr) {
   }
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   if (config_.use_roi && have_last_) {
-    // Near the last detection: both balls' windows, widened for the motion between frames.
-    std::vector<cv::Rect> areas;
-    for (const Blob* b : {&last_.centre, &last_.heading}) {
-      const int margin = static_cast<int>(std::ceil(1.5 * max_radius_px_)) + 6;
-      areas.push_back((b->box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) & image);
-    }
-    Detection d = search(bgr, areas);
-    if (d.valid) {
-      d.used_roi = true;
-      last_ = d;
-      return d;
+    // Near the last detection: each ball is measured in a window around where it was,
+    // which holds a motion of about a ball diameter between frames.
+    Candidate b, g;
+    const cv::Point bp(std::lround(last_.centre.centroid.x), std::lround(last_.centre.centroid.y));
+    const cv::Point gp(std::lround(last_.heading.centroid.x), std::lround(last_.heading.centroid.y));
+    if (candidateAt(bgr, bp, config_.blue, kBlue, layout_.centre.z(), b) &&
+        candidateAt(bgr, gp, config_.green, kGreen, layout_.heading.z(), g)) {
+      Detection d = choosePair({b}, {g});
+      if (d.valid) {
+        d.used_roi = true;
+        last_ = d;
+        return d;
+      }
     }
   }
   Detection d = search(bgr, {image});

@@ -52,6 +52,7 @@ class CameraModel {
   CameraIntrinsics intrinsics_;
   Eigen::Isometry3d world_from_optical_;
   cv::Mat K_, D_;
+  bool distorted_ = false;
 };
 
 // The paper's eq. 3-7 (image origin at the centre, X' right, Y' up, f in pixels, camera

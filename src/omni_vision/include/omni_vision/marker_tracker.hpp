@@ -79,7 +79,8 @@ class MarkerTracker {
   void reset() { have_last_ = false; }
   // Threshold masks of the last frame's searched regions (blue 255, green 128), for tuning.
   cv::Mat masks(const cv::Mat& bgr) const;
-  int coarseStep() const { return step_; }
+  // The coarse scan's grid step in the image's middle row (px); it varies with the row.
+  int coarseStep() const { return row_step_.empty() ? 1 : row_step_[row_step_.size() / 2]; }
 
  private:
   struct Candidate {
@@ -91,7 +92,12 @@ class MarkerTracker {
             std::vector<cv::Point>& green) const;
   void collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds, const HsvRange& range,
                int colour, double plane_z, std::vector<Candidate>& out) const;
-  bool measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range, Blob& blob) const;
+  bool measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range, int colour,
+               Blob& blob) const;
+  // Measures the ball near `pixel` and checks its size; false when it is not a ball.
+  bool candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range, int colour,
+                   double plane_z, Candidate& out) const;
+  double expectedRadius(const cv::Point2d& pixel, double plane_z) const;
   Detection search(const cv::Mat& bgr, const std::vector<cv::Rect>& areas);
   Detection choosePair(const std::vector<Candidate>& blue, const std::vector<Candidate>& green) const;
 
@@ -99,8 +105,8 @@ class MarkerTracker {
   MarkerLayout layout_;
   TrackerConfig config_;
   std::vector<std::uint8_t> lut_;  // 32×32×32 BGR bins: bit 1 blue, bit 2 green candidate
-  int step_ = 1;
-  double max_radius_px_ = 0.0;
+  std::vector<int> row_step_;     // per image row: grid step, 0 where no ball can appear
+  std::vector<float> row_radius_; // per image row: the ball's largest image radius (px)
   bool have_last_ = false;
   Detection last_;
 };
