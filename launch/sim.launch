@@ -1,7 +1,7 @@
 <launch>
   <!-- The whole system in simulation (shared/INTERFACES.md). Parts arrive issue by issue:
-       today the base runs on the Bullet fake hardware, which owns /clock; the simulated
-       camera, the tracker, the follower and teleop follow. -->
+       the base on the Bullet fake hardware, which owns /clock, and the simulated camera and
+       the tracker in one nodelet manager; the follower and teleop follow. -->
   <arg name="rviz" default="true"/>
   <arg name="start_x" default="0.0"/>
   <arg name="start_y" default="1.2"/>
@@ -13,10 +13,10 @@
   <arg name="floor" default="carpet" doc="carpet | hard"/>
   <arg name="camera_height" default="1.83"/>
   <arg name="camera_tilt_deg" default="45.47"/>
-  <arg name="camera_info_url" default=""/>
+  <arg name="camera_info_url" default="package://omni_vision/config/seed_camera.yaml"/>
   <arg name="true_camera_height" default="$(arg camera_height)"/>
   <arg name="true_camera_tilt_deg" default="$(arg camera_tilt_deg)"/>
-  <arg name="camera_noise" default="0.0"/>
+  <arg name="camera_noise" default="1.0" doc="pixel noise, grey levels (1: the clean default)"/>
   <arg name="distractors" default="false"/>
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
@@ -40,6 +40,24 @@
         args="0 0 0 0 0 0 world map"/>
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
         args="$(arg start_x) $(arg start_y) 0 $(arg start_yaw) 0 0 world odom"/>
+
+  <!-- The simulated camera and the tracker share one nodelet manager: frames are not copied. -->
+  <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="sim_camera" output="screen"
+        args="load omni_vision/SimCamera camera_manager">
+    <param name="camera_info_url" value="$(arg camera_info_url)"/>
+    <param name="true_camera_height" value="$(arg true_camera_height)"/>
+    <param name="true_camera_tilt_deg" value="$(arg true_camera_tilt_deg)"/>
+    <param name="noise" value="$(arg camera_noise)"/>
+    <param name="distractors" value="$(arg distractors)"/>
+  </node>
+  <include file="$(dirname)/vision.launch">
+    <arg name="manager" value="camera_manager"/>
+    <arg name="start_manager" value="false"/>
+    <arg name="load_description" value="false"/>
+    <arg name="camera_height" value="$(arg camera_height)"/>
+    <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+  </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find omni_description)/rviz/omni.rviz"/>

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <opencv2/calib3d.hpp>
@@ -97,4 +98,44 @@ TEST(CameraModel, JacobianMatchesFiniteMotion) {
   ASSERT_TRUE(cam.pixelToPlane(px, 0.2, a));
   ASSERT_TRUE(cam.pixelToPlane(px + cv::Point2d(0.1, 0.0), 0.2, b));
   EXPECT_LT(((b - a).head<2>() - 0.1 * j.col(0)).norm(), 1e-6);
+}
+
+// Figures for the README: what a calibration error costs, over the workspace, for a marker
+// 0.20 m up, with exact pixels; and what the paper's eq. 3-7 costs on the same pixels.
+TEST(CameraModel, CostOfCalibrationErrorsAndOfThePaperFormula) {
+  const CameraModel truth(seed(), worldFromOptical(kHeight, kTilt));
+  const CameraModel high(seed(), worldFromOptical(kHeight + 0.01, kTilt));
+  const CameraModel tilted(seed(), worldFromOptical(kHeight, kTilt + M_PI / 180.0));
+  double sq[3] = {0, 0, 0}, worst[3] = {0, 0, 0};
+  int n = 0;
+  for (double x = -0.7; x <= 0.7 + 1e-9; x += 0.1)
+    for (double y = 1.0; y <= 3.0 + 1e-9; y += 0.1) {
+      const Eigen::Vector3d w(x, y, 0.20);
+      const cv::Point2d px = truth.worldToPixel(w);
+      Eigen::Vector3d a, b;
+      ASSERT_TRUE(high.pixelToPlane(px, 0.20, a));
+      ASSERT_TRUE(tilted.pixelToPlane(px, 0.20, b));
+      const Eigen::Vector2d paper = paperPixelToWorld(px, 343, 160, 120, kHeight, kTilt);
+      const double e[3] = {(a - w).head<2>().norm(), (b - w).head<2>().norm(), (paper - w.head<2>()).norm()};
+      for (int k = 0; k < 3; ++k) {
+        sq[k] += e[k] * e[k];
+        worst[k] = std::max(worst[k], e[k]);
+      }
+      ++n;
+    }
+  const char* names[3] = {"1 cm camera height error", "1 deg tilt error", "the paper's eq. 3-7"};
+  double rms[3];
+  for (int k = 0; k < 3; ++k) {
+    rms[k] = std::sqrt(sq[k] / n);
+    std::printf("%-26s position error over the workspace: RMS %.1f mm, max %.1f mm\n", names[k],
+                rms[k] * 1e3, worst[k] * 1e3);
+    RecordProperty(std::string("rms_mm_") + std::to_string(k), std::to_string(rms[k] * 1e3));
+  }
+  // Height error scales the ray's reach: about (y/(h - 0.2)) × 1 cm. Tilt moves the far end most.
+  EXPECT_GT(rms[0], 0.005);
+  EXPECT_LT(rms[0], 0.02);
+  EXPECT_GT(rms[1], 0.03);
+  EXPECT_LT(rms[1], 0.15);
+  // The paper: hundreds of millimetres.
+  EXPECT_GT(rms[2], 0.1);
 }
