@@ -51,7 +51,7 @@
     <param name="noise" value="$(arg camera_noise)"/>
     <param name="distractors" value="$(arg distractors)"/>
   </node>
-  <include file="$(dirname)/vision.launch">
+  <include file="$(find omni_vision)/launch/tracker.launch">
     <arg name="manager" value="camera_manager"/>
     <arg name="start_manager" value="false"/>
     <arg name="load_description" value="false"/>

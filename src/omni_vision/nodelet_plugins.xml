@@ -6,6 +6,20 @@
       give the pose of base_link in world (/omni_vision/pose), through the exact camera model.
     </description>
   </class>
-  <!-- @@SIM_CAMERA_PLUGIN@@ -->
-  <!-- @@CAPTURE_PLUGIN@@ -->
+  <class name="omni_vision/SimCamera" type="omni_vision::SimCameraNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      Simulated overhead camera: renders the robot's marker balls and chassis on a textured
+      floor from /sim/ground_truth at k / fps of simulated time, publishes camera/image_raw +
+      camera/camera_info, and keeps in lockstep with the simulator through /sim/sync.
+    </description>
+  </class>
+  <class name="omni_vision/Capture" type="omni_vision::CaptureNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      Camera capture: frames from a V4L2 device, a device index or a video file
+      (cv::VideoCapture) on camera/image_raw + camera/camera_info (bgr8, camera_info_manager),
+      reconnecting when the device vanishes, with diagnostics.
+    </description>
+  </class>
 </library>

@@ -11,6 +11,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>camera_calibration_parsers</depend>
   <depend>camera_info_manager</depend>
   <depend>cv_bridge</depend>
   <depend>diagnostic_msgs</depend>
@@ -35,6 +36,8 @@
   <exec_depend>rospy</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>libbenchmark-dev</test_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-opencv</test_depend>
   <test_depend>rostest</test_depend>
 
   <export>

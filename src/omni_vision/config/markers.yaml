@@ -15,7 +15,7 @@ green_val_min: 40
 green_val_max: 255
 min_area: 3              # px
 size_tolerance: 2.5      # blob area within [1/t, t] x the ball's expected area there
-min_fill: 0.45           # blob area / bounding box
+min_fill: 0.45          # blob area / bounding box
 pair_tolerance: 0.025    # m, error allowed on the balls' 0.12 m spacing
 centroid_sigma: 0.15     # px, centroid noise for the published covariance
 use_roi: true

@@ -12,10 +12,6 @@ namespace {
 
 constexpr int kBlue = 1, kGreen = 2;
 
-double chroma(const cv::Vec3b& p) {
-  return static_cast<double>(std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}));
-}
-
 bool hueIn(double hue, double lo, double hi) {
   return lo <= hi ? (hue >= lo && hue <= hi) : (hue >= lo || hue <= hi);
 }
@@ -156,8 +152,8 @@ double MarkerTracker::expectedRadius(const cv::Point2d& pixel, double plane_z) c
   return camera_.sphereRadiusPx(w, layout_.radius);
 }
 
-bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range,
-                            int colour, Blob& blob) const {
+bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
+                            const HsvRange& range, int colour, Blob& blob) const {
   // Exact threshold in the window (the lookup table first rules out most pixels), then the
   // largest connected component.
   cv::Mat mask(window.size(), CV_8U, cv::Scalar(0));
@@ -177,8 +173,9 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const Hs
   // component. OpenCV's connectedComponents would dispatch to its thread pool, whose wake-up
   // costs more than the whole window.
   cv::Mat labels(window.size(), CV_32S, cv::Scalar(0));
-  int best = 0, best_area = 0, next = 0;
-  cv::Rect box;
+  int next = 0;
+  std::vector<int> areas{0};
+  std::vector<cv::Rect> boxes{cv::Rect()};
   std::vector<cv::Point> stack;
   for (int y0 = 0; y0 < mask.rows; ++y0)
     for (int x0 = 0; x0 < mask.cols; ++x0) {
@@ -204,25 +201,42 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const Hs
             stack.emplace_back(x, y);
           }
       }
-      if (area > best_area) {
-        best_area = area;
-        best = label;
-        box = cv::Rect(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
-      }
+      areas.push_back(area);
+      boxes.emplace_back(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
     }
-  if (best == 0 || best_area < config_.min_area) return false;
+  // The component at the seed, or the nearest one within a few pixels: not simply the
+  // largest, so that a marker next to a bigger ball of its colour is still measured.
+  int best = 0;
+  const cv::Point at = seed - window.tl();
+  for (int r = 0; r <= 4 && best == 0; ++r)
+    for (int dy = -r; dy <= r && best == 0; ++dy)
+      for (int dx = -r; dx <= r && best == 0; ++dx) {
+        const cv::Point q(at.x + dx, at.y + dy);
+        if (q.x >= 0 && q.y >= 0 && q.x < labels.cols && q.y < labels.rows) best = labels.at<int>(q);
+      }
+  if (best == 0 || areas[static_cast<std::size_t>(best)] < config_.min_area) return false;
+  const int best_area = areas[static_cast<std::size_t>(best)];
+  const cv::Rect box = boxes[static_cast<std::size_t>(best)];
   const double fill = static_cast<double>(best_area) / box.area();
   if (fill < config_.min_fill) return false;
   const double aspect = static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
-  if (aspect > 2.0) return false;
+  if (aspect > 2.0) return false;  // a ball is round
 
   // Coverage-weighted centroid over the component and a one-pixel ring around it: a pixel
-  // that the ball half covers counts half, judged by its colour saturation against the
-  // ball's core. This removes the half-pixel quantisation of a plain binary centroid.
+  // that the ball half covers counts half, judged by its saturation against the ball's
+  // core. Saturation, unlike brightness or chroma, does not change over a shaded ball, so
+  // the lit side does not pull the centroid. This removes the half-pixel quantisation of
+  // a plain binary centroid.
   double ref = 0.0;
+  double hue_x = 0.0, hue_y = 0.0;  // circular mean hue of the blob
   for (int y = box.y; y < box.y + box.height; ++y)
-    for (int x = box.x; x < box.x + box.width; ++x)
-      if (labels.at<int>(y, x) == best) ref = std::max(ref, chroma(bgr.at<cv::Vec3b>(window.y + y, window.x + x)));
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (labels.at<int>(y, x) != best) continue;
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
+      double h, s, v;
+      bgrToHsv(p[0], p[1], p[2], h, s, v);
+      ref = std::max(ref, s);
+    }
   if (ref <= 0.0) return false;
   const double widen = 20.0;
   const HsvRange hue_only{range.hue_min - widen < 0 ? range.hue_min - widen + 360 : range.hue_min - widen,
@@ -232,21 +246,27 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const Hs
   const cv::Rect ring = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, window.width, window.height);
   for (int y = ring.y; y < ring.y + ring.height; ++y)
     for (int x = ring.x; x < ring.x + ring.width; ++x) {
+      const int label = labels.at<int>(y, x);
+      if (label != best && label != 0) continue;
       const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
-      double w;
-      if (labels.at<int>(y, x) == best) {
-        w = std::min(1.0, chroma(p) / ref);
-      } else {
-        if (labels.at<int>(y, x) != 0) continue;
-        double h, s, v;
-        bgrToHsv(p[0], p[1], p[2], h, s, v);
-        if (!hue_only.contains(h, s, v)) continue;
-        w = std::min(1.0, chroma(p) / ref);
+      double h, s, v;
+      bgrToHsv(p[0], p[1], p[2], h, s, v);
+      // Every coloured pixel in the box votes for the blob's hue, in or out of the range:
+      // a ball of a nearby colour has its mean outside the range even if noise lets some
+      // of its pixels in, and a marker merged with such a ball is no longer one colour.
+      if (s >= 0.5 * range.sat_min && v >= 0.5 * range.val_min) {
+        hue_x += s * std::cos(h * M_PI / 180.0);
+        hue_y += s * std::sin(h * M_PI / 180.0);
       }
+      if (label != best && !hue_only.contains(h, s, v)) continue;
+      const double w = std::min(1.0, s / ref);
       sw += w;
       sx += w * (window.x + x);
       sy += w * (window.y + y);
     }
+  double mean_hue = std::atan2(hue_y, hue_x) * 180.0 / M_PI;
+  if (mean_hue < 0.0) mean_hue += 360.0;
+  if (!hueIn(mean_hue, range.hue_min, range.hue_max)) return false;
   if (sw <= 0.0) return false;
   blob.centroid = cv::Point2d(sx / sw, sy / sw);
   blob.area = sw;
@@ -261,7 +281,7 @@ bool MarkerTracker::candidateAt(const cv::Mat& bgr, const cv::Point& pixel, cons
   const double r = std::max<double>(row_radius_[static_cast<std::size_t>(row)], 1.0);
   const int reach = static_cast<int>(std::ceil(2.0 * r)) + 3;
   const cv::Rect window = cv::Rect(pixel.x - reach, pixel.y - reach, 2 * reach + 1, 2 * reach + 1) & image;
-  if (window.area() == 0 || !measure(bgr, window, range, colour, out.blob)) return false;
+  if (window.area() == 0 || !measure(bgr, window, pixel, range, colour, out.blob)) return false;
   if (!camera_.pixelToPlane(out.blob.centroid, plane_z, out.world)) return false;
   // Noise removal by size: a ball at this place has a known image size.
   const double expected_r = camera_.sphereRadiusPx(out.world, layout_.radius);

@@ -51,8 +51,9 @@ struct ExtrinsicEstimate {
 // cv::solvePnPGeneric with SOLVEPNP_IPPE (planar) and refines with Levenberg-Marquardt.
 // Throws std::invalid_argument, with a message saying what is wrong, for: fewer than 4 points,
 // different counts, non-finite values, a bad K or D, coincident or collinear world points (or
-// pixels), and a solution that puts the camera below the floor or the points behind it (world
-// axes not right-handed as in shared/INTERFACES.md, or points mismatched to pixels).
+// pixels), world points that fit only when mirrored (x or y measured the wrong way, axes not
+// right-handed as in shared/INTERFACES.md), and a best fit that puts the camera below the floor
+// or the points behind it (points mismatched to pixels).
 ExtrinsicEstimate estimateExtrinsics(const std::vector<cv::Point2d>& world_xy,
                                      const std::vector<cv::Point2d>& pixels, const cv::Matx33d& K,
                                      const std::vector<double>& D = {});

@@ -92,8 +92,8 @@ class MarkerTracker {
             std::vector<cv::Point>& green) const;
   void collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds, const HsvRange& range,
                int colour, double plane_z, std::vector<Candidate>& out) const;
-  bool measure(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range, int colour,
-               Blob& blob) const;
+  bool measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
+               const HsvRange& range, int colour, Blob& blob) const;
   // Measures the ball near `pixel` and checks its size; false when it is not a ball.
   bool candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range, int colour,
                    double plane_z, Candidate& out) const;

@@ -59,7 +59,8 @@ struct SimRobotScene {
 };
 
 struct SimRenderSettings {
-  double noise = 1.0;        // Gaussian pixel noise σ per channel, grey levels (1 = "clean")
+  double noise = 1.0;        // Gaussian pixel noise σ per channel, grey levels, in [0, 25]
+                             // (1 = "clean")
   double blur = 0.0;         // Gaussian optical blur σ, pixels (0 = none)
   double light = 1.0;        // multiplies the whole image before the noise
   bool distractors = false;  // extra balls on the floor (see distractors())

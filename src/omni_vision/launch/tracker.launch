@@ -1,0 +1,28 @@
+<launch>
+  <!-- The marker tracker on /camera/image_raw + /camera/camera_info, in a nodelet manager
+       (its own, or the camera's), plus the static camera transform. Used by the top-level
+       vision.launch, sim.launch and robot.launch. -->
+  <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's value"/>
+  <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the YAML's"/>
+  <arg name="extrinsics" default="$(find omni_vision)/config/extrinsics_seed.yaml"/>
+  <arg name="markers" default="$(find omni_vision)/config/markers.yaml"/>
+  <arg name="manager" default="vision_manager" doc="nodelet manager the tracker loads into"/>
+  <arg name="start_manager" default="true" doc="false: join a manager started elsewhere (with the camera)"/>
+  <arg name="load_description" default="true" doc="load robot_description (the markers' geometry)"/>
+
+  <param if="$(arg load_description)" name="robot_description"
+         textfile="$(find omni_description)/urdf/omni.urdf"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+        output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="marker_tracker" output="screen"
+        args="load omni_vision/MarkerTracker $(arg manager)">
+    <rosparam command="load" file="$(arg markers)"/>
+  </node>
+
+  <node pkg="omni_vision" type="camera_tf_publisher" name="camera_tf" output="screen">
+    <rosparam command="load" file="$(arg extrinsics)"/>
+    <param if="$(eval camera_height != '')" name="camera_height" value="$(arg camera_height)"/>
+    <param if="$(eval camera_tilt_deg != '')" name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+  </node>
+</launch>

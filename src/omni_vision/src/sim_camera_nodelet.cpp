@@ -1,0 +1,497 @@
+// omni_vision/SimCamera: the simulated overhead camera, a lockstep client of the simulator.
+//
+// Frame k is captured at the simulated time t_k = k / fps, rendered from the ground truth
+// (/sim/ground_truth, interpolated between the two samples around t_k) and published on
+// camera/image_raw + camera/camera_info at t_k + latency, stamped t_k. After each frame it
+// tells the simulator (/sim/sync, omni_hw/SimSync) how far it may run: to the first cycle
+// at or after the next publication time, so that every image reaches its subscribers at the
+// simulated time it is due, at any sim_speed.
+//
+// All the work is done on one thread of its own; the subscriber callbacks only store the
+// clock and the ground truth.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <boost/make_shared.hpp>
+#include <camera_info_manager/camera_info_manager.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <image_transport/image_transport.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <omni_hw/SimSync.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include "omni_control/urdf_geometry.hpp"
+#include "omni_hw/ros_params.hpp"
+#include "omni_vision/sim_camera_renderer.hpp"
+
+namespace omni_vision {
+
+using omni_hw::ParameterError;
+using omni_hw::readParam;
+using omni_hw::readRange;
+
+namespace {
+
+constexpr double kTimeEps = 1e-6;  // s: stamps are whole nanoseconds, frame times are not
+constexpr double kDefaultStep = 0.002;  // the control loop's default period, until measured
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string quoted(const ros::NodeHandle& nh, const std::string& name) {
+  return "parameter '" + nh.resolveName(name) + "'";
+}
+
+// The calibration file's name without folder and extension, as the camera name (so that
+// camera_info_manager finds the name it expects in the file).
+std::string cameraNameOf(const std::string& url) {
+  std::string stem = url.substr(url.find_last_of('/') + 1);
+  stem = stem.substr(0, stem.find_last_of('.'));
+  const bool ok = !stem.empty() && std::all_of(stem.begin(), stem.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+  return ok ? stem : "camera";
+}
+
+struct TruthSample {
+  double stamp = 0.0;
+  Eigen::Vector3d position{0.0, 0.0, 0.0};
+  Eigen::Quaterniond orientation{1.0, 0.0, 0.0, 0.0};
+};
+
+}  // namespace
+
+class SimCameraNodelet : public nodelet::Nodelet {
+ public:
+  ~SimCameraNodelet() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  struct Pending {
+    std::uint64_t k = 0;
+    sensor_msgs::ImagePtr image;
+  };
+
+  void onInit() override {
+    try {
+      readParameters();
+    } catch (const std::exception& e) {
+      NODELET_FATAL("sim camera not started: %s", e.what());
+      throw;
+    }
+    ros::NodeHandle& nh = getNodeHandle();
+    image_transport::ImageTransport it(nh);
+    camera_pub_ = it.advertiseCamera("camera/image_raw", 30);
+    sync_pub_ = nh.advertise<omni_hw::SimSync>("/sim/sync", 100);
+    clock_sub_ = nh.subscribe("/clock", 100, &SimCameraNodelet::onClock, this, ros::TransportHints().tcpNoDelay());
+    truth_sub_ = nh.subscribe("/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this,
+                              ros::TransportHints().tcpNoDelay());
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, getPrivateNodeHandle(), getName());
+    updater_->setHardwareID("sim_camera");
+    updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
+    NODELET_INFO("sim camera: %dx%d at %.1f fps (latency %.3f s), true camera h = %.3f m, tilt %.2f deg, "
+                 "%zu markers%s; lockstep client '%s'",
+                 intrinsics_.width, intrinsics_.height, fps_, latency_, pose_.height,
+                 pose_.tilt * 180.0 / M_PI, scene_.markers.size(),
+                 settings_.distractors ? ", distractors" : "", getName().c_str());
+    thread_ = std::thread(&SimCameraNodelet::run, this);
+  }
+
+  void readParameters() {
+    const ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const ros::NodeHandle& nh = getNodeHandle();
+
+    // Intrinsics: the calibration file of the camera simulated.
+    const std::string url =
+        readParam<std::string>(pnh, "camera_info_url", "package://omni_vision/config/seed_camera.yaml");
+    camera_info_manager::CameraInfoManager manager(ros::NodeHandle(nh, "camera"), cameraNameOf(url));
+    if (!manager.validateURL(url))
+      throw ParameterError(quoted(pnh, "camera_info_url") + " is '" + url +
+                           "'; allowed: a file:// or package:// URL of a camera_info YAML");
+    if (!manager.loadCameraInfo(url) || !manager.isCalibrated())
+      throw ParameterError(quoted(pnh, "camera_info_url") + " is '" + url +
+                           "': no calibration could be read from it; allowed: a camera_info YAML");
+    info_ = manager.getCameraInfo();
+    const std::string& model = info_.distortion_model;
+    const std::size_t nd = info_.D.size();
+    const bool model_ok = nd == 0 || std::all_of(info_.D.begin(), info_.D.end(), [](double d) { return d == 0.0; }) ||
+                          (model == "plumb_bob" && (nd == 4 || nd == 5)) ||
+                          (model == "rational_polynomial" && nd == 8);
+    if (!model_ok)
+      throw ParameterError(quoted(pnh, "camera_info_url") + " ('" + url + "') has distortion model '" + model +
+                           "' with " + std::to_string(nd) +
+                           " coefficients; allowed: plumb_bob (5) or rational_polynomial (8)");
+    intrinsics_.width = static_cast<int>(info_.width);
+    intrinsics_.height = static_cast<int>(info_.height);
+    intrinsics_.K = cv::Matx33d(info_.K[0], info_.K[1], info_.K[2], info_.K[3], info_.K[4], info_.K[5],
+                                info_.K[6], info_.K[7], info_.K[8]);
+    intrinsics_.D.assign(info_.D.begin(), info_.D.end());
+
+    // The true camera pose (what the calibration should find).
+    pose_.height = readRange(pnh, "true_camera_height", 1.83, 0.0, 100.0);
+    const double tilt_deg = readParam(pnh, "true_camera_tilt_deg", 45.47);
+    if (!(std::isfinite(tilt_deg) && tilt_deg > 0.0 && tilt_deg < 90.0)) {
+      std::ostringstream s;
+      s << quoted(pnh, "true_camera_tilt_deg") << " is " << tilt_deg << "; allowed: a number in (0, 90)";
+      throw ParameterError(s.str());
+    }
+    pose_.tilt = tilt_deg * M_PI / 180.0;
+
+    fps_ = readRange(pnh, "fps", 30.0, 0.0, 1000.0);
+    latency_ = readRange(pnh, "latency", 0.0, 0.0, 10.0, false);
+    settings_.noise = readRange(pnh, "noise", 1.0, 0.0, 25.0, false);
+    settings_.blur = readRange(pnh, "blur", 0.0, 0.0, 20.0, false);
+    settings_.light = readRange(pnh, "light", 1.0, 0.0, 10.0, false);
+    settings_.distractors = readParam(pnh, "distractors", false);
+    const int seed = readParam(pnh, "seed", 1);
+    if (seed < 0)
+      throw ParameterError(quoted(pnh, "seed") + " is " + std::to_string(seed) + "; allowed: an integer >= 0");
+    settings_.seed = static_cast<std::uint64_t>(seed);
+    frame_id_ = readParam<std::string>(pnh, "frame_id", "camera_optical_frame");
+    if (frame_id_.empty()) throw ParameterError(quoted(pnh, "frame_id") + " is ''; allowed: a frame name");
+
+    // The robot as the URDF describes it: the marker balls, and the chassis cylinder.
+    const std::string urdf = readParam<std::string>(nh, "robot_description", "");
+    if (urdf.empty())
+      throw ParameterError(quoted(nh, "robot_description") +
+                           " is not set; load the URDF (omni_description/urdf/omni.urdf)");
+    try {
+      for (const auto& m : omni_control::markersFromUrdf(urdf)) {
+        SimBall b;
+        b.centre = m.position;
+        b.radius = m.radius;
+        b.rgb = m.rgba.head<3>().cwiseMax(0.0).cwiseMin(1.0);
+        scene_.markers.push_back(b);
+      }
+      const omni_hw::SimRobotModel model = omni_control::simModelFromUrdf(urdf, omni_control::defaultWheelJoints());
+      scene_.chassis_radius = model.body_radius;
+      scene_.chassis_height = model.body_height;
+      scene_.chassis_centre_z = model.body_z;
+    } catch (const std::runtime_error& e) {
+      throw ParameterError(quoted(nh, "robot_description") + ": " + e.what());
+    }
+
+    try {
+      SimCameraRenderer::validate(intrinsics_, pose_, scene_, settings_);
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(std::string("the simulated camera from ") + quoted(pnh, "camera_info_url") + " ('" +
+                           url + "') and the URDF: " + e.what());
+    }
+  }
+
+  // ---- callbacks: store and wake the camera thread ----
+
+  void onClock(const rosgraph_msgs::Clock& msg) {
+    const double t = msg.clock.toSec();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (clock_ >= 0.0 && t < clock_ - 1e-3) {
+        restart_ = true;  // a new simulation
+        truth_.clear();
+        clock_step_ = 0.0;
+        truth_step_ = 0.0;
+      } else if (clock_ >= 0.0 && t > clock_ + 1e-9) {
+        const double step = t - clock_;
+        clock_step_ = clock_step_ > 0.0 ? std::min(clock_step_, step) : step;
+      }
+      if (clock_ < 0.0) first_clock_ = t;
+      clock_ = t;
+    }
+    cv_.notify_all();
+  }
+
+  void onTruth(const nav_msgs::Odometry::ConstPtr& msg) {
+    TruthSample s;
+    s.stamp = msg->header.stamp.toSec();
+    const auto& p = msg->pose.pose;
+    s.position = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+    s.orientation = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+    if (!(s.position.allFinite() && s.orientation.coeffs().allFinite()) || s.orientation.norm() < 1e-6) return;
+    s.orientation.normalize();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!truth_.empty() && s.stamp < truth_.back().stamp - 1e-3) {
+        restart_ = true;
+        truth_.clear();
+        truth_step_ = 0.0;
+      } else if (!truth_.empty() && s.stamp <= truth_.back().stamp + 1e-9) {
+        return;  // a repeat
+      }
+      if (!truth_.empty()) {
+        const double step = s.stamp - truth_.back().stamp;
+        truth_step_ = truth_step_ > 0.0 ? std::min(truth_step_, step) : step;
+      }
+      if (!start_pose_known_) {
+        start_pose_ = s;
+        start_pose_known_ = true;
+      }
+      truth_.push_back(s);
+      if (truth_.size() > 100000) truth_.pop_front();  // nobody is capturing: bound the history
+      ++truth_received_;
+    }
+    cv_.notify_all();
+  }
+
+  // ---- the camera thread ----
+
+  // The newest simulated time known to have been reached (lock held).
+  double simNow() const { return std::max(clock_, truth_.empty() ? -1.0 : truth_.back().stamp); }
+
+  // The simulator's cycle period, measured from /clock (lock held).
+  double simStep() const {
+    if (clock_step_ > 0.0) return clock_step_;
+    if (truth_step_ > 0.0) return truth_step_;
+    if (first_clock_ > 0.0 && first_clock_ < kDefaultStep) return first_clock_;  // time starts at one period
+    return kDefaultStep;
+  }
+
+  // Lets the simulator run to the first cycle at or after `target`, and waits there for us.
+  void sendSync(double target) {
+    omni_hw::SimSync msg;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      sync_target_ = target;
+      msg.until = ros::Time(std::max(0.0, target + simStep() - 2.0 * kTimeEps));
+      last_sync_wall_ = wallNow();
+    }
+    msg.client = getName();
+    msg.published = 0;
+    sync_pub_.publish(msg);
+  }
+
+  // The pose at t, interpolated between the samples around it (lock held, truth_ not empty).
+  Eigen::Isometry3d poseAt(double t, bool& interpolated) const {
+    auto after = std::lower_bound(truth_.begin(), truth_.end(), t,
+                                  [](const TruthSample& s, double time) { return s.stamp < time; });
+    TruthSample a, b;
+    double w = 0.0;
+    interpolated = false;
+    if (after == truth_.end()) {
+      a = b = truth_.back();
+    } else if (after == truth_.begin()) {
+      a = b = truth_.front();
+      interpolated = std::abs(a.stamp - t) < kTimeEps;
+    } else {
+      b = *after;
+      a = *(after - 1);
+      w = std::clamp((t - a.stamp) / (b.stamp - a.stamp), 0.0, 1.0);
+      interpolated = true;
+    }
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = a.orientation.slerp(w, b.orientation).toRotationMatrix();
+    pose.translation() = (1.0 - w) * a.position + w * b.position;
+    return pose;
+  }
+
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    std::uint64_t k = 0;        // next frame to capture
+    bool started = false;
+    double capture_blocked_since = -1.0;  // wall time the clock passed t_k without a pose
+    std::deque<Pending> pending;          // captured, waiting for t_k + latency
+    while (!stop_ && ros::ok()) {
+      if (restart_) {
+        restart_ = false;
+        started = false;
+        pending.clear();
+        NODELET_WARN("sim camera: simulated time went back; starting again");
+      }
+      if (!started) {
+        if (simNow() < 0.0) {
+          cv_.wait_for(lock, std::chrono::milliseconds(50));
+          continue;
+        }
+        // The first frame after the time we joined at.
+        k = static_cast<std::uint64_t>(std::floor(simNow() * fps_ + kTimeEps)) + 1;
+        started = true;
+        lock.unlock();
+        sendSync(k / fps_ + latency_);
+        lock.lock();
+        continue;
+      }
+
+      const double t_cap = k / fps_;
+      // Capture: once the ground truth at t_k is in, or the clock is past t_k and no newer
+      // sample is due (or none came within a grace period).
+      bool capture = false;
+      if (!truth_.empty() && truth_.back().stamp >= t_cap - kTimeEps) {
+        capture = true;
+      } else if (clock_ >= t_cap - kTimeEps) {
+        const bool none_due = truth_step_ > 0.0 && !truth_.empty() && truth_.back().stamp + truth_step_ > clock_ + kTimeEps;
+        if (capture_blocked_since < 0.0) capture_blocked_since = wallNow();
+        capture = none_due || wallNow() - capture_blocked_since > 0.2;
+      }
+      if (capture) {
+        capture_blocked_since = -1.0;
+        if (truth_.empty()) {
+          ++frames_skipped_;
+          ++k;
+          NODELET_WARN_THROTTLE(5.0, "sim camera: no ground truth on /sim/ground_truth; frame at %.3f s skipped",
+                                t_cap);
+          if (pending.empty()) {
+            lock.unlock();
+            sendSync(k / fps_ + latency_);
+            lock.lock();
+          }
+          continue;
+        }
+        bool interpolated = false;
+        const Eigen::Isometry3d pose = poseAt(t_cap, interpolated);
+        if (!interpolated) ++frames_from_newest_;
+        // The oldest sample still needed is the last one at or before the next capture.
+        const double next_cap = (k + 1) / fps_;
+        while (truth_.size() >= 2 && truth_[1].stamp <= next_cap) truth_.pop_front();
+        const Eigen::Vector2d start = start_pose_.position.head<2>();
+        lock.unlock();
+        Pending p;
+        p.k = k;
+        p.image = renderFrame(pose, k, start);
+        lock.lock();
+        pending.push_back(std::move(p));
+        ++k;
+        continue;
+      }
+
+      // Publish: once the simulation has reached t_k + latency.
+      if (!pending.empty() && simNow() >= pending.front().k / fps_ + latency_ - kTimeEps) {
+        Pending p = std::move(pending.front());
+        pending.pop_front();
+        const double next = (pending.empty() ? k : pending.front().k) / fps_ + latency_;
+        ++frames_published_;
+        lock.unlock();
+        auto info = boost::make_shared<sensor_msgs::CameraInfo>(info_);
+        info->header = p.image->header;
+        camera_pub_.publish(p.image, info);
+        sendSync(next);
+        updater_->update();
+        lock.lock();
+        continue;
+      }
+
+      // Nothing to do until the simulation moves on. A sync lost while the connection was
+      // being set up (or a changed estimate of the cycle period) is made good by resending.
+      cv_.wait_for(lock, std::chrono::milliseconds(20));
+      if (wallNow() - last_sync_wall_ > 0.1) {
+        const double target = sync_target_;
+        lock.unlock();
+        sendSync(target);
+        updater_->update();
+        lock.lock();
+      }
+    }
+  }
+
+  sensor_msgs::ImagePtr renderFrame(const Eigen::Isometry3d& pose, std::uint64_t k, const Eigen::Vector2d& start) {
+    if (!renderer_) {
+      // Built at the first frame: the distractors keep away from where the robot starts.
+      SimRenderSettings s = settings_;
+      s.robot_start = start;
+      const double t0 = wallNow();
+      renderer_ = std::make_unique<SimCameraRenderer>(intrinsics_, pose_, scene_, s);
+      NODELET_INFO("sim camera: scene ready in %.0f ms (robot starts at %.3f, %.3f)", (wallNow() - t0) * 1e3,
+                   start.x(), start.y());
+    }
+    auto image = boost::make_shared<sensor_msgs::Image>();
+    image->header.stamp = ros::Time(k / fps_);
+    image->header.frame_id = frame_id_;
+    image->height = static_cast<std::uint32_t>(intrinsics_.height);
+    image->width = static_cast<std::uint32_t>(intrinsics_.width);
+    image->encoding = sensor_msgs::image_encodings::BGR8;
+    image->is_bigendian = 0;
+    image->step = static_cast<std::uint32_t>(3 * intrinsics_.width);
+    image->data.resize(static_cast<std::size_t>(image->step) * image->height);
+    cv::Mat view(intrinsics_.height, intrinsics_.width, CV_8UC3, image->data.data(), image->step);
+    const double t0 = wallNow();
+    renderer_->render(pose, k, view);
+    const double dt = wallNow() - t0;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++frames_rendered_;
+    render_last_ = dt;
+    render_sum_ += dt;
+    render_max_ = std::max(render_max_, dt);
+    last_stamp_ = k / fps_;
+    return image;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (frames_rendered_ == 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no frame yet (waiting for /sim/ground_truth)");
+    else if (frames_skipped_ > 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "frames skipped for want of ground truth");
+    else
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "rendering in lockstep with the simulator");
+    stat.add("frames rendered", frames_rendered_);
+    stat.add("frames published", frames_published_);
+    stat.add("frames skipped (no ground truth)", frames_skipped_);
+    stat.add("frames from the newest ground truth (not interpolated)", frames_from_newest_);
+    stat.add("ground truth samples received", truth_received_);
+    stat.add("render time last (ms)", render_last_ * 1e3);
+    stat.add("render time mean (ms)", frames_rendered_ ? render_sum_ / frames_rendered_ * 1e3 : 0.0);
+    stat.add("render time max (ms)", render_max_ * 1e3);
+    stat.add("last frame stamp (s)", last_stamp_);
+    stat.add("fps", fps_);
+    stat.add("latency (s)", latency_);
+    stat.add("image size", std::to_string(intrinsics_.width) + "x" + std::to_string(intrinsics_.height));
+    stat.add("simulator cycle (s)", simStep());
+  }
+
+  // Parameters.
+  SimCameraIntrinsics intrinsics_;
+  SimCameraPose pose_;
+  SimRobotScene scene_;
+  SimRenderSettings settings_;
+  sensor_msgs::CameraInfo info_;
+  double fps_ = 30.0;
+  double latency_ = 0.0;
+  std::string frame_id_;
+
+  // ROS.
+  image_transport::CameraPublisher camera_pub_;
+  ros::Publisher sync_pub_;
+  ros::Subscriber clock_sub_, truth_sub_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+
+  // Camera thread only.
+  std::unique_ptr<SimCameraRenderer> renderer_;
+  std::thread thread_;
+
+  // Shared, under mutex_.
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  bool restart_ = false;
+  double clock_ = -1.0, first_clock_ = -1.0, clock_step_ = 0.0, truth_step_ = 0.0;
+  std::deque<TruthSample> truth_;
+  TruthSample start_pose_;
+  bool start_pose_known_ = false;
+  double sync_target_ = 0.0, last_sync_wall_ = 0.0;
+  std::uint64_t truth_received_ = 0, frames_rendered_ = 0, frames_published_ = 0, frames_skipped_ = 0,
+                frames_from_newest_ = 0;
+  double render_last_ = 0.0, render_sum_ = 0.0, render_max_ = 0.0, last_stamp_ = 0.0;
+};
+
+}  // namespace omni_vision
+
+PLUGINLIB_EXPORT_CLASS(omni_vision::SimCameraNodelet, nodelet::Nodelet)
