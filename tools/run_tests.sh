@@ -13,6 +13,9 @@ mkdir -p "$ROS_HOME"
 rm -rf "$build/test_results"
 
 cmake --build "$build" --target tests -- -j"$(nproc)" || { echo "0 passed, 1 failed"; exit 1; }
+# Configure once more: catkin caches the test environment at configure time, and on a first
+# build the generated Python messages (lib/python3/dist-packages) did not exist yet then.
+cmake "$build" > /dev/null
 # One test at a time: rostests each start a master, and timing tests need the cores.
 cmake --build "$build" --target run_tests -- -j1 -k
 /usr/bin/python3 tools/test_summary.py "$build/test_results"
