@@ -64,9 +64,6 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
   find_package(benchmark REQUIRED)
-  catkin_add_executable_with_gtest(bench_control_cycle test/bench_control_cycle.cpp EXCLUDE_FROM_ALL)
-  target_link_libraries(bench_control_cycle ${PROJECT_NAME}_core ${catkin_LIBRARIES} benchmark::benchmark)
-  add_dependencies(tests bench_control_cycle)
 
   catkin_add_executable_with_gtest(bench_sim_real_time_factor test/bench_sim_real_time_factor.cpp
     EXCLUDE_FROM_ALL)

@@ -16,6 +16,13 @@ Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
   return t;
 }
 
+// A link's inertia tensor in its inertial frame.
+Eigen::Matrix3d inertiaOf(const urdf::Inertial& in) {
+  Eigen::Matrix3d m;
+  m << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  return m;
+}
+
 // Transform from `base_link` to the frame of `link`, through fixed joints only: geometry
 // that moved with a joint would not be geometry of the base.
 Eigen::Isometry3d linkInBase(const urdf::ModelInterface& model, std::string link,
@@ -122,9 +129,7 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
             ? jointInBase(*model, *link->parent_joint, base_link)
             : linkInBase(*model, link->name, base_link);
     const Eigen::Isometry3d frame = link_pose * toEigen(in.origin);
-    Eigen::Matrix3d local;
-    local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    parts.push_back({in.mass, frame.translation(), frame.linear() * local * frame.linear().transpose()});
+    parts.push_back({in.mass, frame.translation(), frame.linear() * inertiaOf(in) * frame.linear().transpose()});
     out.mass += in.mass;
     out.com += in.mass * frame.translation();
   }
@@ -158,11 +163,9 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
     if (link->inertial) {
       // Inertia about the axle, from the link's inertia tensor in the joint frame.
       const urdf::Inertial& in = *link->inertial;
-      Eigen::Matrix3d local;
-      local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       const Eigen::Matrix3d r = toEigen(in.origin).linear();
-      const Eigen::Vector3d a(joint->axis.x, joint->axis.y, joint->axis.z);
-      sw.axle_inertia = a.normalized().dot(r * local * r.transpose() * a.normalized());
+      const Eigen::Vector3d a = Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
+      sw.axle_inertia = a.dot(r * inertiaOf(in) * r.transpose() * a);
     }
     out.wheels.push_back(sw);
   }
