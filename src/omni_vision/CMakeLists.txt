@@ -81,13 +81,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/vision_accuracy.test ARGS label:=clean_640 size:=640 max_rms_mm:=1.0 max_error_mm:=3.0 max_yaw_rms_deg:=0.5)
   # On hard frames a marker seen right in front of a distractor is measured with part of it:
   # the worst single frame is allowed 15 mm (a pair of the wrong balls would be 100 mm off).
-  # Detection: the issue asks 99 %; at light 1.3 the tracker now reaches 98.9 % (frames at
-  # the far row with the heading ball behind the centre one), so the bar here is 98.5 %
-  # until that is fixed (see the README's open points).
   add_rostest(test/vision_accuracy.test ARGS label:=hard_dim light:=0.6 noise:=4.0 blur:=1.0
     distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
   add_rostest(test/vision_accuracy.test ARGS label:=hard_bright light:=1.3 noise:=4.0 blur:=1.0
-    distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5 min_detection:=0.985)
+    distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
 
   catkin_add_executable_with_gtest(bench_tracker test/bench_tracker.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_tracker ${PROJECT_NAME}_core benchmark::benchmark)

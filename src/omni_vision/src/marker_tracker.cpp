@@ -251,14 +251,15 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv
       const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
       double h, s, v;
       bgrToHsv(p[0], p[1], p[2], h, s, v);
-      // Every coloured pixel in the box votes for the blob's hue, in or out of the range:
-      // a ball of a nearby colour has its mean outside the range even if noise lets some
-      // of its pixels in, and a marker merged with such a ball is no longer one colour.
-      if (s >= 0.5 * range.sat_min && v >= 0.5 * range.val_min) {
+      if (label != best && !hue_only.contains(h, s, v)) continue;
+      // Saturated pixels of nearby hues vote for the blob's hue, in or out of the range: a
+      // ball of a nearby colour has its mean outside the range even if noise lets some of
+      // its pixels in, and a marker merged with such a ball is no longer one colour. (The
+      // floor, of other hues and lower saturation, has no vote.)
+      if (s >= range.sat_min && v >= range.val_min) {
         hue_x += s * std::cos(h * M_PI / 180.0);
         hue_y += s * std::sin(h * M_PI / 180.0);
       }
-      if (label != best && !hue_only.contains(h, s, v)) continue;
       const double w = std::min(1.0, s / ref);
       sw += w;
       sx += w * (window.x + x);
