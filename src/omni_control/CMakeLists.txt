@@ -26,7 +26,8 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 
 # ROS-free core: kinematics, URDF geometry, base controller, odometry.
-add_library(${PROJECT_NAME}_core src/base_controller.cpp src/kinematics.cpp src/urdf_geometry.cpp)
+add_library(${PROJECT_NAME}_core
+  src/base_controller.cpp src/joystick.cpp src/kinematics.cpp src/urdf_geometry.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
 
 # Thin ROS layer and its nodelet / node shells.
@@ -59,7 +60,7 @@ if(CATKIN_ENABLE_TESTING)
   # The URDF under test is the real one, from the sibling description package.
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
   catkin_add_gtest(test_${PROJECT_NAME}_core
-    test/test_base_controller.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp)
+    test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
