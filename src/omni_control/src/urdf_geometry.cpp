@@ -77,20 +77,21 @@ std::vector<std::string> defaultWheelJoints() {
   return {"wheel_0_joint", "wheel_1_joint", "wheel_2_joint", "wheel_3_joint"};
 }
 
-std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
-                                                 const std::vector<std::string>& joint_names,
-                                                 const std::string& base_link) {
-  const urdf::ModelInterfaceSharedPtr model = parse(urdf_xml, base_link);
+namespace {
+
+std::vector<WheelGeometry> wheelGeometry(const urdf::ModelInterface& model,
+                                         const std::vector<std::string>& joint_names,
+                                         const std::string& base_link) {
   std::vector<WheelGeometry> wheels;
   for (const std::string& name : joint_names) {
-    urdf::JointConstSharedPtr joint = model->getJoint(name);
+    urdf::JointConstSharedPtr joint = model.getJoint(name);
     if (!joint) throw std::runtime_error("URDF has no joint '" + name + "'");
     if (joint->type != urdf::Joint::CONTINUOUS && joint->type != urdf::Joint::REVOLUTE)
       throw std::runtime_error("joint '" + name + "' must be continuous or revolute");
-    urdf::LinkConstSharedPtr child = model->getLink(joint->child_link_name);
+    urdf::LinkConstSharedPtr child = model.getLink(joint->child_link_name);
     if (!child) throw std::runtime_error("joint '" + name + "' has no child link");
 
-    const Eigen::Isometry3d pose = jointInBase(*model, *joint, base_link);
+    const Eigen::Isometry3d pose = jointInBase(model, *joint, base_link);
     const Eigen::Vector3d axle =
         pose.linear() * Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
     const Eigen::Vector3d drive = axle.cross(Eigen::Vector3d::UnitZ());
@@ -105,6 +106,14 @@ std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
     wheels.push_back(w);
   }
   return wheels;
+}
+
+}  // namespace
+
+std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
+                                                 const std::vector<std::string>& joint_names,
+                                                 const std::string& base_link) {
+  return wheelGeometry(*parse(urdf_xml, base_link), joint_names, base_link);
 }
 
 omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
@@ -149,8 +158,10 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
     out.body_z = (linkInBase(*model, chassis_link, base_link) * toEigen(origin)).translation().z();
   }
 
-  for (const std::string& name : joint_names) {
-    const std::vector<WheelGeometry> w = wheelGeometryFromUrdf(urdf_xml, {name}, base_link);
+  // Checks the joints and reads the radii once, from the model parsed here.
+  const std::vector<WheelGeometry> wheels = wheelGeometry(*model, joint_names, base_link);
+  for (std::size_t i = 0; i < joint_names.size(); ++i) {
+    const std::string& name = joint_names[i];
     urdf::JointConstSharedPtr joint = model->getJoint(name);
     urdf::LinkConstSharedPtr link = model->getLink(joint->child_link_name);
     const Eigen::Isometry3d pose = jointInBase(*model, *joint, base_link);
@@ -158,7 +169,7 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
     sw.joint_name = name;
     sw.hub = pose.translation();
     sw.axle = (pose.linear() * Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z)).normalized();
-    sw.radius = w.front().radius;
+    sw.radius = wheels[i].radius;
     sw.width = collisionCylinder(*link).first->length;
     if (link->inertial) {
       // Inertia about the axle, from the link's inertia tensor in the joint frame.
