@@ -34,12 +34,15 @@
     <arg name="sim_speed" value="$(arg sim_speed)"/>
   </include>
 
-  <!-- Frames (INTERFACES): world -> map identity for clients that use map; world -> odom
-       is identity until camera fusion corrects it. The start pose is where odom begins. -->
+  <!-- Frames (INTERFACES): world -> map identity for clients that use map. -->
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
         args="0 0 0 0 0 0 world map"/>
-  <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
-        args="$(arg start_x) $(arg start_y) 0 $(arg start_yaw) 0 0 world odom"/>
+  <!-- world -> odom: camera + odometry fusion, in the camera's manager (the fixes are not
+       copied). As INTERFACES says, it is identity until the first camera fix (one frame,
+       33 ms, after the start). -->
+  <include file="$(find omni_control)/launch/pose_fusion.launch">
+    <arg name="manager" value="camera_manager"/>
+  </include>
 
   <!-- The simulated camera and the tracker share one nodelet manager: frames are not copied. -->
   <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>

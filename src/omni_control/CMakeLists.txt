@@ -6,49 +6,71 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw pluginlib roscpp
-  rosgraph_msgs sensor_msgs tf2 tf2_ros)
+  actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs
+  move_base_msgs nav_msgs nodelet omni_hw pluginlib roscpp rosgraph_msgs sensor_msgs std_srvs tf2
+  tf2_geometry_msgs tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 # The rosdep key of urdfdom is liburdfdom-dev (as in ROS' own urdf package); catkin_lint
 # maps the two only with a rosdep database, which an offline machine does not have.
 #catkin_lint: ignore missing_depend
 find_package(urdfdom REQUIRED)
 
+generate_dynamic_reconfigure_options(cfg/Follower.cfg)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet omni_hw
-    pluginlib roscpp rosgraph_msgs sensor_msgs tf2 tf2_ros
+  CATKIN_DEPENDS actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure
+    geometry_msgs move_base_msgs nav_msgs nodelet omni_hw pluginlib roscpp rosgraph_msgs sensor_msgs
+    std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 
-# ROS-free core: kinematics, URDF geometry, base controller, odometry.
+# ROS-free core: kinematics, URDF geometry, base controller and odometry, trajectory and PID
+# follower, goal checks, command mux, teleop, joystick events, pose fusion.
 add_library(${PROJECT_NAME}_core
-  src/base_controller.cpp src/joystick.cpp src/kinematics.cpp src/urdf_geometry.cpp)
+  src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_validation.cpp
+  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/pid.cpp src/pose_fusion.cpp
+  src/teleop.cpp src/trajectory.cpp src/urdf_geometry.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
 
 # Thin ROS layer and its nodelet / node shells.
-add_library(${PROJECT_NAME}_ros src/control_loop.cpp)
+add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp)
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-add_library(${PROJECT_NAME}_nodelets src/control_loop_nodelet.cpp)
+add_library(${PROJECT_NAME}_nodelets src/control_loop_nodelet.cpp src/follower_nodelet.cpp
+  src/pose_fusion_nodelet.cpp
+  src/teleop_nodelet.cpp src/teleop_ros.cpp)
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
 add_executable(control_loop_node src/control_loop_node.cpp)
 target_link_libraries(control_loop_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+add_executable(follower_node src/follower_node.cpp)
+target_link_libraries(follower_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+
+# Pose fusion in its own process: a nodelet loader with the PoseFusion nodelet.
+add_executable(pose_fusion_node src/pose_fusion_node.cpp)
+target_link_libraries(pose_fusion_node ${catkin_LIBRARIES})
 
 add_executable(static_transform_publisher src/static_transform_publisher.cpp)
 target_link_libraries(static_transform_publisher ${catkin_LIBRARIES})
+
+# Joystick driver (/joy as the joy package's joy_node) and teleop (also the Teleop nodelet).
+add_executable(joy_node src/joy_driver.cpp src/joy_node.cpp)
+target_link_libraries(joy_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_executable(teleop_node src/teleop_node.cpp src/teleop_ros.cpp)
+target_link_libraries(teleop_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+install(TARGETS joy_node teleop_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS control_loop_node static_transform_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS control_loop_node follower_node pose_fusion_node static_transform_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -60,7 +82,10 @@ if(CATKIN_ENABLE_TESTING)
   # The URDF under test is the real one, from the sibling description package.
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
   catkin_add_gtest(test_${PROJECT_NAME}_core
-    test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp)
+    test/test_teleop.cpp test/test_joy_publishing.cpp
+    test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp
+    test/test_trajectory.cpp test/test_follower.cpp test/test_goal_validation.cpp
+    test/test_pose_fusion.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
@@ -78,4 +103,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_hard_floor.test)
   add_rostest(test/sim_speed_equivalence.test)
   add_rostest(test/bad_parameters.test)
+  add_rostest(test/joystick_fifo.test)
+  add_rostest(test/follower_straight_run.test)
+  add_rostest(test/pose_fusion.test)
+  add_rostest(test/pose_fusion_no_camera.test)
 endif()

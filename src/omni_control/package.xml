@@ -12,6 +12,13 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>move_base_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>geometry_msgs</depend>
@@ -31,6 +38,9 @@
   <test_depend>gtest</test_depend>
   <test_depend>libbenchmark-dev</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>tf2_msgs</test_depend>
   <test_depend>omni_description</test_depend>
 
   <export>

@@ -212,6 +212,7 @@ void ControlLoop::onSync(const omni_hw::SimSync& msg) {
 
 void ControlLoop::waitForSyncClients(double t) {
   std::unique_lock<std::mutex> lock(sync_mutex_);
+  const double wait_start = omni_hw::monotonicNow();
   while (running_ && ros::ok()) {
     auto blocking = sync_clients_.end();
     for (auto it = sync_clients_.begin(); it != sync_clients_.end(); ++it) {
@@ -234,6 +235,11 @@ void ControlLoop::waitForSyncClients(double t) {
       sync_clients_.erase(blocking);
       continue;
     }
+    if (omni_hw::monotonicNow() - wait_start > 1.0)
+      ROS_WARN_THROTTLE(1.0, "sim: waiting at %.3f s for lockstep client '%s' (it allowed %.3f s; %lu of its %lu inputs arrived)",
+                      t, blocking->first.c_str(), blocking->second.until,
+                      static_cast<unsigned long>(inputs_received_[blocking->first]),
+                      static_cast<unsigned long>(blocking->second.published));
     sync_cv_.wait_for(lock, std::chrono::milliseconds(20));
   }
 }

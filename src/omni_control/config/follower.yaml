@@ -1,0 +1,38 @@
+# Trajectory follower, goal inputs and command mux (private parameters of the follower).
+rate: 50.0                  # Hz: control steps, on ROS time
+world_frame: world
+pose_topic: /omni_control/pose   # nav_msgs/Odometry of base_link in world (pose fusion)
+# In simulation (use_sim_time) the follower is a lockstep client of the simulator, so a
+# run is the same at any sim_speed.
+lockstep: true
+
+# The trajectory runs at 90 % of the base controller's limits (base_controller.yaml:
+# 0.4 m/s, 0.8 / 1.2 m/s^2 per axis, 1.5 rad/s, 3 / 4.5 rad/s^2), leaving 10 % of every
+# axis to the feedback, so that the base's own limiter never clips a correction.
+trajectory:
+  linear: {max_velocity: 0.36, max_acceleration: 0.7, max_deceleration: 1.0}
+  angular: {max_velocity: 1.35, max_acceleration: 2.7, max_deceleration: 4.0}
+
+# Paper eq. 2 per world axis (x and y share the linear gains). Kp = 3/s puts the loop's
+# corner well below the 50 Hz pose rate and the base's ramps; Ki removes the creep offset.
+linear:  {kp: 3.0, ki: 2.0, kd: 0.0, integral_limit: 0.05, output_limit: 0.15, derivative_filter: 0.04}
+angular: {kp: 3.0, ki: 2.0, kd: 0.0, integral_limit: 0.2, output_limit: 0.6, derivative_filter: 0.04}
+feedforward_lead: 0.02      # s: the reference velocity one control period ahead
+
+xy_tolerance: 0.002         # m
+yaw_tolerance: 0.004        # rad (0.23 deg)
+settle_time: 0.2            # s within both tolerances
+pose_timeout: 0.2           # s: an older pose is stale; stop and hold the goal
+lost_timeout: 2.0           # s of stale pose before the goal is aborted
+max_tracking_error: 0.1     # m behind the reference before the goal is aborted (blocked)
+settle_timeout: 10.0        # s after the trajectory's end before the goal is aborted
+
+# Goals are accepted inside this polygon of world (x, y) vertices, less the margin.
+# The default is the workspace of shared/INTERFACES.md, which the seed camera sees whole.
+workspace: [-0.7, 1.0,  0.7, 1.0,  0.7, 3.0,  -0.7, 3.0]
+workspace_margin: 0.0       # m
+
+# Command mux: teleop outranks the follower.
+teleop_topic: /teleop/cmd_vel
+teleop_timeout: 0.5         # s
+follower_timeout: 0.1       # s (the follower commands every control step)

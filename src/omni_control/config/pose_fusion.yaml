@@ -1,0 +1,20 @@
+# Pose fusion (private parameters of omni_control/PoseFusion). Times are ROS time, seconds.
+world_frame: world
+odom_frame: odom
+base_frame: base_link
+# world -> odom until the first camera fix (the start pose, if odometry starts at zero there).
+initial_x: 0.0
+initial_y: 0.0
+initial_yaw: 0.0
+# A fix stamped later than now + max_future is refused (camera clock ahead?).
+max_future: 0.05
+# A fix stamped earlier than now - max_age is refused (clock behind, or a huge latency).
+max_age: 1.0
+# Odometry kept for looking up the pose at a fix's stamp; at least max_age.
+history_length: 2.0
+# How far odometry may be extrapolated past its newest sample (a fix that beat odometry in).
+max_extrapolation: 0.05
+# /omni_control/pose falls silent when the last accepted fix is older than this.
+camera_timeout: 0.2
+# Share of each fix's innovation taken, in (0, 1]; 1 takes each fix whole.
+correction_gain: 1.0

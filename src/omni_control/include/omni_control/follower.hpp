@@ -1,0 +1,97 @@
+// The trajectory follower (ROS-free): the paper's eq. 2 around a straight-line trajectory.
+//
+//   Ẋm = Ẋr + Kp·e + Ki·∫e + Kd·ė   per world axis x, y, θ (θ error wrapped),
+//
+// with Xr from LineTrajectory, then rotated into the body frame by the measured heading.
+// After the trajectory ends the reference is the goal; the goal is reached when the pose
+// stays within the tolerances for settle_time. A stale pose stops the robot and holds
+// the goal; the goal is aborted when the pose stays away, when the robot falls too far
+// behind the reference (blocked) or when it does not settle in time.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "omni_control/pid.hpp"
+#include "omni_control/trajectory.hpp"
+
+namespace omni_control {
+
+struct FollowerConfig {
+  TrajectoryLimits limits;
+  PidGains linear{3.0, 2.0, 0.0, 0.05, 0.15, 0.04};  // x and y
+  PidGains angular{3.0, 2.0, 0.0, 0.2, 0.6, 0.04};
+  double xy_tolerance = 0.002;      // m
+  double yaw_tolerance = 0.004;     // rad (0.23°)
+  double settle_time = 0.2;         // s within both tolerances
+  double pose_timeout = 0.2;        // s: an older pose is stale, so stop and hold
+  double lost_timeout = 2.0;        // s of stale pose before the goal is aborted
+  double max_tracking_error = 0.1;  // m from the reference before the goal is aborted
+  double settle_timeout = 10.0;     // s after the trajectory's end before the goal is aborted
+  // The reference velocity is taken this far ahead: a command holds for a control period
+  // and the base ramps to it, so the velocity due mid-period is the one to send.
+  double feedforward_lead = 0.02;   // s: one control period, measured best
+};
+// Empty when valid; otherwise a message naming the parameter, its value and what is allowed.
+std::string validate(const FollowerConfig& config);
+
+enum class FollowerState { Idle, Tracking, Settling, Holding, Succeeded, Aborted };
+const char* toString(FollowerState state);
+
+struct FollowerOutput {
+  bool active = false;   // a command to send (also zero while holding)
+  Twist2D body;          // the command, body frame
+  Twist2D world;         // the same in world
+  Pose2D reference;      // where the robot should be now
+  double position_error = 0.0;  // |reference − pose| (m)
+  double yaw_error = 0.0;       // reference − pose (rad)
+  double goal_distance = 0.0;   // |goal − pose| (m)
+};
+
+class PoseFollower {
+ public:
+  explicit PoseFollower(FollowerConfig config = {});
+  // Empty when valid; the config is unchanged otherwise. Gains change bumplessly.
+  std::string setConfig(const FollowerConfig& config);
+  const FollowerConfig& config() const { return config_; }
+
+  // Plans from `from` to `goal` starting at `now` (s). Throws std::invalid_argument for
+  // non-finite poses.
+  void start(const Pose2D& from, const Pose2D& goal, double now);
+  // Ends the goal without a result: no more commands.
+  void cancel();
+  // One control step at `now`: `pose` measured at `pose_stamp` (nullopt when none yet).
+  FollowerOutput update(double now, const std::optional<Pose2D>& pose, double pose_stamp);
+
+  FollowerState state() const { return state_; }
+  bool busy() const {
+    return state_ == FollowerState::Tracking || state_ == FollowerState::Settling || state_ == FollowerState::Holding;
+  }
+  const std::string& abortReason() const { return abort_reason_; }
+  const LineTrajectory& trajectory() const { return trajectory_; }
+  const Pose2D& goal() const { return goal_; }
+  // Largest distance from the planned line seen during this goal (m).
+  double maxLineDeviation() const { return max_line_deviation_; }
+  double trajectoryStart() const { return t0_; }
+  // Bumped whenever a new trajectory is planned (start, or resuming after a hold).
+  unsigned planCount() const { return plans_; }
+
+ private:
+  void abort(const std::string& reason);
+  void plan(const Pose2D& from, double now);
+
+  FollowerConfig config_;
+  FollowerState state_ = FollowerState::Idle;
+  LineTrajectory trajectory_;
+  Pose2D goal_;
+  PidAxis pid_x_, pid_y_, pid_yaw_;
+  double t0_ = 0.0;
+  double last_update_ = -1.0;
+  double hold_since_ = 0.0;
+  double in_tolerance_since_ = -1.0;
+  double max_line_deviation_ = 0.0;
+  std::string abort_reason_;
+  unsigned plans_ = 0;
+};
+
+}  // namespace omni_control

@@ -1,0 +1,117 @@
+// The follower's ROS layer: goals from rviz (/move_base_simple/goal) and the /move_base
+// action, the pose in, the command mux (teleop over follower) out to /cmd_vel, paths,
+// the stop service, dynamic_reconfigure and diagnostics. The control itself is
+// PoseFollower's; this class only converts and schedules.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <actionlib/server/action_server.h>
+#include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "omni_control/FollowerParamsConfig.h"
+#include "omni_control/command_mux.hpp"
+#include "omni_control/follower.hpp"
+#include "omni_control/goal_validation.hpp"
+
+namespace omni_control {
+
+class FollowerRos {
+ public:
+  // Reads and validates parameters; throws omni_hw::ParameterError naming a bad one.
+  FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~FollowerRos();
+  void start();
+  void stop();
+
+ private:
+  using ActionServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
+  using GoalHandle = ActionServer::GoalHandle;
+
+  struct Finished {  // a goal outcome, sent to actionlib outside our lock
+    std::optional<GoalHandle> handle;
+    bool succeeded = false;
+    bool preempted = false;
+    std::string text;
+  };
+
+  void onPose(const nav_msgs::Odometry::ConstPtr& msg);
+  void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onActionGoal(GoalHandle handle);
+  void onActionCancel(GoalHandle handle);
+  void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
+  bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
+
+  // Checks and transforms a goal into world; empty reason when accepted (lock not held).
+  std::optional<Pose2D> checkGoal(const geometry_msgs::PoseStamped& goal, std::string& reason);
+  // Queues an accepted goal for the next control step (lock held); returns the goal it replaces.
+  Finished queueGoal(const Pose2D& goal, std::optional<GoalHandle> handle, const std::string& source);
+  void finish(const Finished& f);
+
+  void tick(const ros::Time& now);
+  void runLockstep();
+  void sendSync(double until);
+  void publishPlannedPath();
+  void publishWorkspace();
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_, pnh_;
+  double rate_ = 50.0;
+  std::string world_frame_;
+  bool lockstep_ = false;
+  double teleop_timeout_ = 0.5, follower_timeout_ = 0.1;
+
+  std::mutex mutex_;  // everything below; never held while calling actionlib
+  PoseFollower follower_;
+  Workspace workspace_;
+  CommandMux mux_;
+  std::size_t follower_input_ = 0, teleop_input_ = 1;
+  std::optional<Pose2D> pose_;
+  double pose_stamp_ = -1.0;
+  double pose_period_ = 0.0;  // measured spacing of pose stamps
+  std::optional<GoalHandle> active_handle_;  // the action goal being run, if any
+  std::optional<Pose2D> pending_goal_;       // accepted, starts at the next step
+  std::optional<GoalHandle> pending_handle_;
+  std::string goal_source_;
+  FollowerState last_state_ = FollowerState::Idle;
+  std::string last_outcome_ = "none yet";
+  std::string last_refusal_;
+  std::uint64_t goals_accepted_ = 0, goals_refused_ = 0, bad_poses_ = 0, bad_teleop_ = 0;
+  std::uint64_t published_ = 0;
+  FollowerOutput last_output_;
+  nav_msgs::Path actual_path_;
+  unsigned ticks_ = 0;
+  bool force_diagnostics_ = false;
+
+  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_;
+  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, sync_pub_;
+  ros::ServiceServer stop_srv_;
+  ros::Timer timer_;
+  std::unique_ptr<ActionServer> action_server_;
+  std::unique_ptr<dynamic_reconfigure::Server<omni_control::FollowerParamsConfig>> reconfigure_;
+  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure wants boost's
+  tf2_ros::Buffer tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::thread lockstep_thread_;
+  std::atomic<bool> running_{false};
+};
+
+}  // namespace omni_control

@@ -1,0 +1,147 @@
+// Camera + wheel-odometry fusion (ROS-free): the world -> odom correction.
+//
+// The camera measures T_wb, the pose of base_link in world, at the image's capture stamp,
+// which arrives late by the camera latency. Odometry gives T_ob, base_link in odom, at
+// 50 Hz. The correction T_wo = T_wb(camera) · T_ob(stamp)⁻¹ uses odometry AT THE FIX'S
+// STAMP (from a short history), so that world -> base_link = T_wo · T_ob(now) is right
+// now and not one latency behind: at 0.3 m/s a 50 ms latency would otherwise cost 15 mm.
+//
+// Clock offsets: only arrival − stamp = latency − offset (offset: camera clock ahead) is
+// observable, so an offset cannot be told from latency and is NOT estimated or corrected
+// here: "correcting" it would mean assuming some latency. A camera clock ahead by more
+// than latency + max_future makes every fix a Future rejection; one behind by more than
+// max_age − latency makes every fix TooOld. Either way the fused pose goes silent (the
+// follower stops) and the rejection carries the measured arrival − stamp, so the warning
+// tells the operator how far off the clock is: fix the clock (chrony/NTP). A smaller offset
+// is accepted and costs what a latency error would: speed × offset (3 mm per 10 ms at
+// 0.3 m/s).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+
+#include "omni_control/kinematics.hpp"  // wrapAngle
+
+namespace omni_control {
+
+// A planar pose: position (m) and heading (rad). (Named apart from trajectory.hpp's
+// Pose2D so that both headers can be included together.)
+struct PlanarPose {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+};
+
+// a ∘ b: b expressed in a's frame, mapped to a's parent.
+PlanarPose compose(const PlanarPose& a, const PlanarPose& b);
+PlanarPose inverse(const PlanarPose& p);
+// From a to b by w ∈ [0, 1] (beyond it, extrapolated): position linearly, yaw the short way.
+PlanarPose interpolate(const PlanarPose& a, const PlanarPose& b, double w);
+
+// Odometry poses at their stamps, newest last, bounded to `length` seconds.
+class PoseHistory {
+ public:
+  explicit PoseHistory(double length = 2.0) : length_(length) {}
+
+  // False (and nothing stored) for a non-finite sample or one not newer than the newest.
+  bool add(double t, const PlanarPose& pose);
+  // The pose at t: interpolated between the samples around it; past the newest sample,
+  // extrapolated from the last two by at most max_extrapolation seconds. Empty before
+  // the oldest sample, or further ahead.
+  std::optional<PlanarPose> at(double t, double max_extrapolation = 0.0) const;
+
+  bool empty() const { return samples_.empty(); }
+  std::size_t size() const { return samples_.size(); }
+  double oldest() const;  // NaN when empty
+  double newest() const;  // NaN when empty
+  const PlanarPose& newestPose() const { return samples_.back().pose; }  // not empty
+  double length() const { return length_; }
+  void clear() { samples_.clear(); }
+
+ private:
+  struct Sample {
+    double t;
+    PlanarPose pose;
+  };
+  double length_;
+  std::deque<Sample> samples_;
+};
+
+enum class FixResult {
+  Accepted,
+  NonFinite,   // NaN or infinity in the stamp, pose or time
+  Future,      // stamp later than now + max_future (camera clock ahead?)
+  TooOld,      // stamp earlier than now − max_age, or than the odometry history
+  OutOfOrder,  // stamp not later than the last accepted fix
+  NoOdometry,  // the odometry does not reach the stamp (odometry missing or late)
+};
+constexpr std::size_t kFixResultCount = 6;
+const char* toString(FixResult result);
+
+struct PoseFusionConfig {
+  double max_future = 0.05;         // s a stamp may be ahead of now (clock jitter)
+  double max_age = 1.0;             // s a stamp may be behind now
+  double camera_timeout = 0.2;      // s after its stamp a fix is no longer fresh
+  double correction_gain = 1.0;     // (0, 1]: share of each fix's innovation taken
+  double history_length = 2.0;      // s of odometry kept; >= max_age
+  double max_extrapolation = 0.05;  // s odometry may be extrapolated past its newest sample
+  double rate_window = 1.0;         // s over which the fix rate is counted
+  PlanarPose initial;                   // world -> odom until the first fix
+};
+
+// Empty when valid; otherwise a message naming the field, its value and what is allowed.
+std::string validate(const PoseFusionConfig& config);
+
+class PoseFusion {
+ public:
+  // Throws std::invalid_argument for an invalid config (see validate()).
+  explicit PoseFusion(PoseFusionConfig config);
+
+  // Odometry base_link in odom at t. False when refused: non-finite, or not newer than the
+  // previous sample (a clock that went back needs reset()).
+  bool addOdometry(double t, const PlanarPose& odom);
+
+  // A camera fix: base_link in world at `stamp`, received at time `now`.
+  FixResult addFix(double stamp, const PlanarPose& world_pose, double now);
+
+  // world -> odom: the initial value until the first fix.
+  const PlanarPose& correction() const { return correction_; }
+  // base_link in world for an odometry pose: correction ∘ odom.
+  PlanarPose fuse(const PlanarPose& odom) const { return compose(correction_, odom); }
+
+  bool hasFix() const { return has_fix_; }
+  double lastFixStamp() const { return last_fix_stamp_; }
+  // now − stamp of the last accepted fix; infinity before the first.
+  double fixAge(double now) const;
+  // True while the last accepted fix is at most camera_timeout old (to a nanosecond, the
+  // resolution of stamps: exactly camera_timeout old is fresh despite rounding).
+  bool fresh(double now) const { return fixAge(now) <= config_.camera_timeout + 1e-9; }
+  // Accepted fixes per second, by arrival time, over the last rate_window.
+  double fixRate(double now) const;
+  // arrival − stamp of the last fix seen (accepted or not): latency + clock offset.
+  double lastDelay() const { return last_delay_; }
+
+  std::uint64_t accepted() const { return counts_[0]; }
+  std::uint64_t count(FixResult result) const { return counts_[static_cast<std::size_t>(result)]; }
+  std::uint64_t rejected() const;
+
+  const PoseFusionConfig& config() const { return config_; }
+  const PoseHistory& history() const { return history_; }
+  // Back to the start: no history, no fix, the initial correction; counters are kept.
+  void reset();
+
+ private:
+  PoseFusionConfig config_;
+  PoseHistory history_;
+  PlanarPose correction_;
+  bool has_fix_ = false;
+  double last_fix_stamp_ = 0.0;
+  double last_delay_;
+  std::deque<double> arrivals_;  // of accepted fixes, within rate_window
+  std::array<std::uint64_t, kFixResultCount> counts_{};
+};
+
+}  // namespace omni_control

@@ -1,0 +1,179 @@
+#include "omni_control/follower.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace omni_control {
+
+namespace {
+std::string positive(const char* name, double value) {
+  if (std::isfinite(value) && value > 0.0) return "";
+  std::ostringstream s;
+  s << name << " is " << value << "; allowed: a number > 0";
+  return s.str();
+}
+}  // namespace
+
+std::string validate(const FollowerConfig& c) {
+  std::string e = validate(c.limits);
+  if (e.empty()) e = validate(c.linear, "linear/");
+  if (e.empty()) e = validate(c.angular, "angular/");
+  const std::pair<const char*, double> fields[] = {
+      {"xy_tolerance", c.xy_tolerance}, {"yaw_tolerance", c.yaw_tolerance}, {"settle_time", c.settle_time},
+      {"pose_timeout", c.pose_timeout}, {"lost_timeout", c.lost_timeout},
+      {"max_tracking_error", c.max_tracking_error}, {"settle_timeout", c.settle_timeout}};
+  if (e.empty() && !(c.feedforward_lead >= 0.0 && c.feedforward_lead <= 1.0)) {
+    std::ostringstream s;
+    s << "feedforward_lead is " << c.feedforward_lead << "; allowed: a number in [0, 1]";
+    e = s.str();
+  }
+  for (const auto& [name, value] : fields)
+    if (e.empty()) e = positive(name, value);
+  return e;
+}
+
+const char* toString(FollowerState state) {
+  switch (state) {
+    case FollowerState::Idle: return "idle";
+    case FollowerState::Tracking: return "tracking";
+    case FollowerState::Settling: return "settling";
+    case FollowerState::Holding: return "holding (pose stale)";
+    case FollowerState::Succeeded: return "succeeded";
+    case FollowerState::Aborted: return "aborted";
+  }
+  return "?";
+}
+
+PoseFollower::PoseFollower(FollowerConfig config) {
+  const std::string error = setConfig(config);
+  if (!error.empty()) throw std::invalid_argument(error);
+}
+
+std::string PoseFollower::setConfig(const FollowerConfig& config) {
+  std::string error = validate(config);
+  if (!error.empty()) return error;
+  config_ = config;
+  pid_x_.setGains(config.linear);
+  pid_y_.setGains(config.linear);
+  pid_yaw_.setGains(config.angular);
+  return "";
+}
+
+void PoseFollower::plan(const Pose2D& from, double now) {
+  trajectory_ = LineTrajectory(from, goal_, config_.limits);
+  t0_ = now;
+  last_update_ = -1.0;
+  in_tolerance_since_ = -1.0;
+  pid_x_.reset();
+  pid_y_.reset();
+  pid_yaw_.reset();
+  state_ = FollowerState::Tracking;
+  ++plans_;
+}
+
+void PoseFollower::start(const Pose2D& from, const Pose2D& goal, double now) {
+  goal_ = goal;
+  max_line_deviation_ = 0.0;
+  abort_reason_.clear();
+  plan(from, now);
+}
+
+void PoseFollower::cancel() {
+  if (busy()) state_ = FollowerState::Idle;
+}
+
+void PoseFollower::abort(const std::string& reason) {
+  state_ = FollowerState::Aborted;
+  abort_reason_ = reason;
+}
+
+FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pose, double pose_stamp) {
+  FollowerOutput out;
+  if (!busy()) return out;
+  const bool fresh = pose && std::isfinite(pose->x) && std::isfinite(pose->y) && std::isfinite(pose->yaw) &&
+                     now - pose_stamp <= config_.pose_timeout;
+  if (!fresh) {
+    if (state_ != FollowerState::Holding) {
+      state_ = FollowerState::Holding;
+      hold_since_ = now;
+    }
+    if (now - hold_since_ > config_.lost_timeout) {
+      char reason[96];
+      std::snprintf(reason, sizeof reason, "pose lost for %.1f s (pose_timeout %.2f s)", now - hold_since_,
+                    config_.pose_timeout);
+      abort(reason);
+      return out;
+    }
+    out.active = true;  // an explicit zero: stop, and keep the goal
+    return out;
+  }
+  if (state_ == FollowerState::Holding) plan(*pose, now);  // the old timing is void
+
+  const double dt = last_update_ >= 0.0 ? now - last_update_ : 0.0;
+  last_update_ = now;
+  const double t = now - t0_;
+  const LineTrajectory::Sample ref = trajectory_.at(t);
+  const Pose2D& p = *pose;
+  const double ex = ref.pose.x - p.x, ey = ref.pose.y - p.y;
+  const double eyaw = wrapAngle(ref.pose.yaw - p.yaw);
+  out.reference = ref.pose;
+  out.position_error = std::hypot(ex, ey);
+  out.yaw_error = eyaw;
+  out.goal_distance = std::hypot(goal_.x - p.x, goal_.y - p.y);
+  const double goal_yaw_error = wrapAngle(goal_.yaw - p.yaw);
+  max_line_deviation_ = std::max(max_line_deviation_, trajectory_.distanceFromLine(p.x, p.y));
+
+  if (out.position_error > config_.max_tracking_error) {
+    char reason[128];
+    std::snprintf(reason, sizeof reason, "%.3f m behind the reference (max_tracking_error %.3f m): blocked?",
+                  out.position_error, config_.max_tracking_error);
+    abort(reason);
+    return out;
+  }
+  if (t >= trajectory_.duration()) {
+    state_ = FollowerState::Settling;
+    const bool inside = out.goal_distance <= config_.xy_tolerance && std::abs(goal_yaw_error) <= config_.yaw_tolerance;
+    if (!inside) {
+      in_tolerance_since_ = -1.0;
+    } else if (in_tolerance_since_ < 0.0) {
+      in_tolerance_since_ = now;
+    }
+    if (inside && now - in_tolerance_since_ >= config_.settle_time - 1e-9) {
+      state_ = FollowerState::Succeeded;
+      return out;
+    }
+    if (t > trajectory_.duration() + config_.settle_timeout) {
+      char reason[128];
+      std::snprintf(reason, sizeof reason, "not within tolerance %.1f s after the trajectory's end (%.1f mm, %.2f deg off)",
+                    config_.settle_timeout, out.goal_distance * 1e3, goal_yaw_error * 180.0 / M_PI);
+      abort(reason);
+      return out;
+    }
+  }
+
+  const LineTrajectory::Sample ahead = trajectory_.at(t + config_.feedforward_lead);
+  double ux = ahead.velocity.vx, uy = ahead.velocity.vy, uw = ahead.velocity.wz;
+  if (dt > 0.0) {
+    ux += pid_x_.update(ex, dt);
+    uy += pid_y_.update(ey, dt);
+    uw += pid_yaw_.update(eyaw, dt);
+  } else {
+    // First step of a plan: proportional only, the integral and derivative need a dt.
+    const auto p_only = [](const PidGains& g, double e) {
+      return g.output_limit > 0.0 ? std::clamp(g.kp * e, -g.output_limit, g.output_limit) : g.kp * e;
+    };
+    ux += p_only(config_.linear, ex);
+    uy += p_only(config_.linear, ey);
+    uw += p_only(config_.angular, eyaw);
+  }
+  out.active = true;
+  out.world = {ux, uy, uw};
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  out.body = {c * ux + s * uy, -s * ux + c * uy, uw};
+  return out;
+}
+
+}  // namespace omni_control

@@ -1,0 +1,603 @@
+#include "omni_control/follower_ros.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <omni_hw/SimSync.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <visualization_msgs/Marker.h>
+
+#include "omni_hw/ros_params.hpp"
+
+namespace omni_control {
+
+namespace {
+using omni_hw::ParameterError;
+using omni_hw::readParam;
+using omni_hw::readRange;
+
+constexpr double kTimeEps = 1e-6;  // stamps are whole nanoseconds
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+AxisLimits readLimits(const ros::NodeHandle& pnh, const std::string& ns, const AxisLimits& d) {
+  return {readRange(pnh, ns + "/max_velocity", d.max_velocity, 0.0, 100.0),
+          readRange(pnh, ns + "/max_acceleration", d.max_acceleration, 0.0, 1000.0),
+          readRange(pnh, ns + "/max_deceleration", d.max_deceleration, 0.0, 1000.0)};
+}
+
+PidGains readGains(const ros::NodeHandle& pnh, const std::string& ns, const PidGains& d) {
+  PidGains g;
+  g.kp = readRange(pnh, ns + "/kp", d.kp, 0.0, 50.0, false);
+  g.ki = readRange(pnh, ns + "/ki", d.ki, 0.0, 50.0, false);
+  g.kd = readRange(pnh, ns + "/kd", d.kd, 0.0, 5.0, false);
+  g.integral_limit = readRange(pnh, ns + "/integral_limit", d.integral_limit, 0.0, 2.0, false);
+  g.output_limit = readRange(pnh, ns + "/output_limit", d.output_limit, 0.0, 5.0, false);
+  g.derivative_filter = readRange(pnh, ns + "/derivative_filter", d.derivative_filter, 0.0, 1.0, false);
+  return g;
+}
+
+Workspace readWorkspace(const ros::NodeHandle& pnh) {
+  const std::vector<double> flat =
+      readParam(pnh, "workspace", std::vector<double>{-0.7, 1.0, 0.7, 1.0, 0.7, 3.0, -0.7, 3.0});
+  const double margin = readRange(pnh, "workspace_margin", 0.0, 0.0, 10.0, false);
+  const std::string what = "parameter '" + pnh.resolveName("workspace") + "'";
+  if (flat.size() < 6 || flat.size() % 2 != 0)
+    throw ParameterError(what + " has " + std::to_string(flat.size()) +
+                         " numbers; allowed: x, y pairs of at least three vertices in world (m)");
+  std::vector<Eigen::Vector2d> vertices;
+  for (std::size_t i = 0; i < flat.size(); i += 2) vertices.emplace_back(flat[i], flat[i + 1]);
+  try {
+    return Workspace(vertices, margin);
+  } catch (const std::invalid_argument& e) {
+    throw ParameterError(what + ": " + e.what());
+  }
+}
+
+double yawOf(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+geometry_msgs::PoseStamped toPoseStamped(const Pose2D& p, const std::string& frame, const ros::Time& stamp) {
+  geometry_msgs::PoseStamped out;
+  out.header.frame_id = frame;
+  out.header.stamp = stamp;
+  out.pose.position.x = p.x;
+  out.pose.position.y = p.y;
+  tf2::Quaternion q;
+  q.setRPY(0.0, 0.0, p.yaw);
+  out.pose.orientation = tf2::toMsg(q);
+  return out;
+}
+}  // namespace
+
+FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), mux_({{"follower", 10, 0.1}, {"teleop", 100, 0.5}}) {
+  rate_ = readRange(pnh_, "rate", 50.0, 0.0, 1000.0);
+  world_frame_ = readParam<std::string>(pnh_, "world_frame", "world");
+  if (world_frame_.empty()) throw ParameterError("parameter '" + pnh_.resolveName("world_frame") + "' is empty; allowed: a frame name");
+  lockstep_ = readParam(pnh_, "lockstep", true) && ros::Time::isSimTime();
+  teleop_timeout_ = readRange(pnh_, "teleop_timeout", 0.5, 0.0, 10.0);
+  follower_timeout_ = readRange(pnh_, "follower_timeout", 0.1, 0.0, 10.0);
+  mux_ = CommandMux({{"follower", 10, follower_timeout_}, {"teleop", 100, teleop_timeout_}});
+
+  FollowerConfig c;
+  c.limits.linear = readLimits(pnh_, "trajectory/linear", c.limits.linear);
+  c.limits.angular = readLimits(pnh_, "trajectory/angular", c.limits.angular);
+  c.linear = readGains(pnh_, "linear", c.linear);
+  c.angular = readGains(pnh_, "angular", c.angular);
+  c.feedforward_lead = readRange(pnh_, "feedforward_lead", c.feedforward_lead, 0.0, 1.0, false);
+  c.xy_tolerance = readRange(pnh_, "xy_tolerance", c.xy_tolerance, 0.0, 0.5);
+  c.yaw_tolerance = readRange(pnh_, "yaw_tolerance", c.yaw_tolerance, 0.0, 1.0);
+  c.settle_time = readRange(pnh_, "settle_time", c.settle_time, 0.0, 10.0);
+  c.pose_timeout = readRange(pnh_, "pose_timeout", c.pose_timeout, 0.0, 10.0);
+  c.lost_timeout = readRange(pnh_, "lost_timeout", c.lost_timeout, 0.0, 600.0);
+  c.max_tracking_error = readRange(pnh_, "max_tracking_error", c.max_tracking_error, 0.0, 10.0);
+  c.settle_timeout = readRange(pnh_, "settle_timeout", c.settle_timeout, 0.0, 600.0);
+  const std::string error = follower_.setConfig(c);
+  if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
+  workspace_ = readWorkspace(pnh_);
+  actual_path_.header.frame_id = world_frame_;
+}
+
+FollowerRos::~FollowerRos() { stop(); }
+
+void FollowerRos::start() {
+  running_ = true;
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_);
+  cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+  planned_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/planned_path", 1, true);
+  actual_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/actual_path", 1, true);
+  workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
+  if (lockstep_) sync_pub_ = nh_.advertise<omni_hw::SimSync>("/sim/sync", 100);
+  pose_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
+                            &FollowerRos::onPose, this, ros::TransportHints().tcpNoDelay());
+  simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &FollowerRos::onSimpleGoal, this);
+  teleop_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "teleop_topic", "/teleop/cmd_vel"), 10,
+                              &FollowerRos::onTeleop, this, ros::TransportHints().tcpNoDelay());
+  stop_srv_ = nh_.advertiseService("omni_control/stop", &FollowerRos::onStop, this);
+
+  action_server_ = std::make_unique<ActionServer>(nh_, "move_base", false);
+  action_server_->registerGoalCallback([this](GoalHandle gh) { onActionGoal(gh); });
+  action_server_->registerCancelCallback([this](GoalHandle gh) { onActionCancel(gh); });
+  action_server_->start();
+
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<omni_control::FollowerParamsConfig>>(
+      reconfigure_mutex_, pnh_);
+  {
+    // Start dynamic_reconfigure from the YAML values, not the .cfg defaults.
+    const FollowerConfig& c = follower_.config();
+    omni_control::FollowerParamsConfig d;
+    d.linear_kp = c.linear.kp; d.linear_ki = c.linear.ki; d.linear_kd = c.linear.kd;
+    d.linear_integral_limit = c.linear.integral_limit; d.linear_output_limit = c.linear.output_limit;
+    d.linear_derivative_filter = c.linear.derivative_filter;
+    d.angular_kp = c.angular.kp; d.angular_ki = c.angular.ki; d.angular_kd = c.angular.kd;
+    d.angular_integral_limit = c.angular.integral_limit; d.angular_output_limit = c.angular.output_limit;
+    d.angular_derivative_filter = c.angular.derivative_filter;
+    d.xy_tolerance = c.xy_tolerance; d.yaw_tolerance = c.yaw_tolerance; d.settle_time = c.settle_time;
+    d.feedforward_lead = c.feedforward_lead;
+    reconfigure_->updateConfig(d);
+  }
+  reconfigure_->setCallback([this](omni_control::FollowerParamsConfig& c, uint32_t l) { onReconfigure(c, l); });
+
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_);
+  updater_->setHardwareID("trajectory_follower");
+  updater_->add("follower", this, &FollowerRos::diagnose);
+  publishWorkspace();
+
+  if (lockstep_) {
+    lockstep_thread_ = std::thread([this] { runLockstep(); });
+    ROS_INFO("follower: lockstep with the simulator at %.0f Hz", rate_);
+  } else {
+    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent& e) { tick(e.current_real); });
+  }
+}
+
+void FollowerRos::stop() {
+  if (!running_.exchange(false)) return;
+  timer_.stop();
+  if (lockstep_thread_.joinable()) lockstep_thread_.join();
+}
+
+// ---- inputs ----
+
+void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
+  const auto& p = msg->pose.pose;
+  const bool finite = std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.orientation.x) &&
+                      std::isfinite(p.orientation.y) && std::isfinite(p.orientation.z) && std::isfinite(p.orientation.w);
+  if (msg->header.frame_id != world_frame_ || !finite) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++bad_poses_;
+    ROS_WARN_THROTTLE(1.0, "follower: pose refused (frame '%s', want '%s'%s)", msg->header.frame_id.c_str(),
+                      world_frame_.c_str(), finite ? "" : ", non-finite values");
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double stamp = msg->header.stamp.toSec();
+  if (stamp < pose_stamp_ - kTimeEps) {
+    // Time went back (a simulator restart): start afresh rather than mix two histories.
+    pose_period_ = 0.0;
+  } else if (pose_stamp_ > 0.0 && stamp > pose_stamp_) {
+    const double gap = stamp - pose_stamp_;
+    pose_period_ = pose_period_ > 0.0 ? 0.9 * pose_period_ + 0.1 * gap : gap;
+  }
+  pose_ = Pose2D{p.position.x, p.position.y, yawOf(p.orientation)};
+  pose_stamp_ = stamp;
+}
+
+void FollowerRos::onTeleop(const geometry_msgs::Twist::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Twist2D twist{msg->linear.x, msg->linear.y, msg->angular.z};
+  if (!mux_.command(teleop_input_, twist, ros::Time::now().toSec())) {
+    ++bad_teleop_;
+    ROS_WARN_THROTTLE(1.0, "follower: teleop command (%g, %g, %g) refused: not finite", twist.vx, twist.vy, twist.wz);
+  }
+}
+
+std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& goal, std::string& reason) {
+  const std::string frame = goal.header.frame_id.empty() ? std::string() : goal.header.frame_id;
+  if (frame.empty()) {
+    reason = "the goal has no frame_id";
+    return std::nullopt;
+  }
+  // A goal is a place, not a moment: use the newest transform (world -> map is static).
+  geometry_msgs::PoseStamped in_world;
+  try {
+    const geometry_msgs::TransformStamped t =
+        tf_buffer_.lookupTransform(world_frame_, frame, ros::Time(0), ros::Duration(0.2));
+    tf2::doTransform(goal, in_world, t);
+  } catch (const tf2::TransformException& e) {
+    reason = "the goal's frame '" + frame + "' is not known in '" + world_frame_ + "': " + e.what();
+    return std::nullopt;
+  }
+  const auto& p = in_world.pose.position;
+  const auto& q = in_world.pose.orientation;
+  std::optional<Pose2D> pose = poseFromQuaternion(p.x, p.y, p.z, q.x, q.y, q.z, q.w, reason);
+  // Non-finite values survive the transform; check the original too for a clear message.
+  if (!pose) return std::nullopt;
+  std::lock_guard<std::mutex> lock(mutex_);
+  reason = omni_control::checkGoal(*pose, workspace_);
+  if (!reason.empty()) return std::nullopt;
+  const double now = ros::Time::now().toSec();
+  if (!pose_ || now - pose_stamp_ > follower_.config().pose_timeout) {
+    reason = "no fresh pose of the robot (camera lost or not seeing it)";
+    return std::nullopt;
+  }
+  return pose;
+}
+
+FollowerRos::Finished FollowerRos::queueGoal(const Pose2D& goal, std::optional<GoalHandle> handle,
+                                             const std::string& source) {
+  // A goal still queued is replaced at once; a running one when the new one starts.
+  Finished replaced;
+  if (pending_handle_) replaced = {pending_handle_, false, true, "preempted by a newer goal (" + source + ")"};
+  pending_goal_ = goal;
+  pending_handle_ = handle;
+  goal_source_ = source;
+  ++goals_accepted_;
+  return replaced;
+}
+
+void FollowerRos::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  std::string reason;
+  const std::optional<Pose2D> goal = checkGoal(*msg, reason);
+  if (!goal) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++goals_refused_;
+    last_refusal_ = reason;
+    force_diagnostics_ = true;
+    ROS_WARN("follower: goal from %s refused: %s", simple_goal_sub_.getTopic().c_str(), reason.c_str());
+    return;
+  }
+  Finished replaced;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    replaced = queueGoal(*goal, std::nullopt, "move_base_simple/goal");
+  }
+  ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from move_base_simple/goal", goal->x, goal->y,
+           goal->yaw * 180.0 / M_PI);
+  finish(replaced);
+}
+
+void FollowerRos::onActionGoal(GoalHandle handle) {
+  const move_base_msgs::MoveBaseGoalConstPtr g = handle.getGoal();
+  std::string reason;
+  const std::optional<Pose2D> goal = checkGoal(g->target_pose, reason);
+  if (!goal) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++goals_refused_;
+      last_refusal_ = reason;
+      force_diagnostics_ = true;
+    }
+    ROS_WARN("follower: move_base goal refused: %s", reason.c_str());
+    handle.setRejected(move_base_msgs::MoveBaseResult(), reason);
+    return;
+  }
+  Finished replaced;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    replaced = queueGoal(*goal, handle, "move_base action");
+  }
+  handle.setAccepted("goal accepted");
+  ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from the move_base action", goal->x, goal->y, goal->yaw * 180.0 / M_PI);
+  finish(replaced);
+}
+
+void FollowerRos::onActionCancel(GoalHandle handle) {
+  bool ours = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_handle_ && *pending_handle_ == handle) {
+      pending_handle_.reset();
+      pending_goal_.reset();
+      ours = true;
+    } else if (active_handle_ && *active_handle_ == handle) {
+      follower_.cancel();
+      mux_.release(follower_input_);
+      active_handle_.reset();
+      last_outcome_ = "canceled";
+      ours = true;
+    }
+  }
+  if (ours) handle.setCanceled(move_base_msgs::MoveBaseResult(), "canceled by the client");
+}
+
+bool FollowerRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  const std::string text = "stopped by the omni_control/stop service";
+  Finished pending, running;
+  bool was_busy = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    was_busy = follower_.busy() || pending_goal_.has_value();
+    pending = {pending_handle_, false, false, text};
+    running = {active_handle_, false, false, text};
+    pending_goal_.reset();
+    pending_handle_.reset();
+    active_handle_.reset();
+    follower_.cancel();
+    mux_.release(follower_input_);
+    last_outcome_ = "stopped by service";
+    force_diagnostics_ = true;
+  }
+  finish(pending);
+  finish(running);
+  res.success = true;
+  res.message = was_busy ? "goal stopped" : "no goal was running";
+  ROS_INFO("follower: %s (stop service)", res.message.c_str());
+  return true;
+}
+
+void FollowerRos::onReconfigure(omni_control::FollowerParamsConfig& d, uint32_t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  FollowerConfig c = follower_.config();
+  c.linear = {d.linear_kp, d.linear_ki, d.linear_kd, d.linear_integral_limit, d.linear_output_limit,
+              d.linear_derivative_filter};
+  c.angular = {d.angular_kp, d.angular_ki, d.angular_kd, d.angular_integral_limit, d.angular_output_limit,
+               d.angular_derivative_filter};
+  c.xy_tolerance = d.xy_tolerance;
+  c.yaw_tolerance = d.yaw_tolerance;
+  c.settle_time = d.settle_time;
+  c.feedforward_lead = d.feedforward_lead;
+  const std::string error = follower_.setConfig(c);
+  if (!error.empty()) ROS_WARN("follower: reconfigure refused: %s", error.c_str());
+}
+
+// Ends an action goal outside our lock (actionlib takes its own).
+void FollowerRos::finish(const Finished& f) {
+  if (!f.handle) return;
+  GoalHandle gh = *f.handle;
+  const auto status = gh.getGoalStatus().status;
+  const bool live = status == actionlib_msgs::GoalStatus::ACTIVE || status == actionlib_msgs::GoalStatus::PENDING ||
+                    status == actionlib_msgs::GoalStatus::PREEMPTING || status == actionlib_msgs::GoalStatus::RECALLING;
+  if (!live) return;
+  if (f.succeeded) gh.setSucceeded(move_base_msgs::MoveBaseResult(), f.text);
+  else if (f.preempted) gh.setCanceled(move_base_msgs::MoveBaseResult(), f.text);
+  else gh.setAborted(move_base_msgs::MoveBaseResult(), f.text);
+}
+
+// ---- the control step ----
+
+void FollowerRos::tick(const ros::Time& stamp) {
+  const double now = stamp.toSec();
+  std::vector<Finished> ended;
+  std::optional<Twist2D> command;
+  std::optional<move_base_msgs::MoveBaseFeedback> feedback;
+  std::optional<GoalHandle> feedback_handle;
+  bool new_plan = false, publish_actual = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++ticks_;
+    if (pending_goal_) {
+      if (pose_ && now - pose_stamp_ <= follower_.config().pose_timeout) {
+        if (active_handle_ && follower_.busy())
+          ended.push_back({active_handle_, false, true, "preempted by a newer goal (" + goal_source_ + ")"});
+        follower_.start(*pose_, *pending_goal_, now);
+        active_handle_ = pending_handle_;
+        actual_path_.poses.clear();
+        new_plan = true;
+      } else {
+        ended.push_back({pending_handle_, false, false, "no fresh pose of the robot when the goal was due to start"});
+        last_outcome_ = "aborted: " + ended.back().text;
+      }
+      pending_goal_.reset();
+      pending_handle_.reset();
+    }
+    const unsigned plans_before = follower_.planCount();
+    const FollowerState before = follower_.state();
+    last_output_ = follower_.update(now, pose_, pose_stamp_);
+    if (follower_.planCount() != plans_before) new_plan = true;  // resumed after a hold
+    const FollowerState after = follower_.state();
+
+    // Teleop in control while a goal runs: the driver takes over, the goal ends.
+    const std::optional<std::size_t> in_control = mux_.active(now);
+    if (follower_.busy() && in_control && *in_control == teleop_input_) {
+      follower_.cancel();
+      ended.push_back({active_handle_, false, false, "overridden by teleop"});
+      active_handle_.reset();
+      last_outcome_ = "aborted: overridden by teleop";
+      force_diagnostics_ = true;
+    } else if (before != after) {
+      force_diagnostics_ = true;
+      if (after == FollowerState::Succeeded) {
+        char text[128];
+        std::snprintf(text, sizeof text, "reached: %.1f mm, %.2f deg off, %.1f mm max off the line",
+                      last_output_.goal_distance * 1e3, std::abs(wrapAngle(follower_.goal().yaw - pose_->yaw)) * 180.0 / M_PI,
+                      follower_.maxLineDeviation() * 1e3);
+        ended.push_back({active_handle_, true, false, text});
+        last_outcome_ = std::string("succeeded: ") + text;
+        active_handle_.reset();
+        ROS_INFO("follower: goal %s", text);
+      } else if (after == FollowerState::Aborted) {
+        ended.push_back({active_handle_, false, false, follower_.abortReason()});
+        last_outcome_ = "aborted: " + follower_.abortReason();
+        active_handle_.reset();
+        ROS_WARN("follower: goal aborted: %s", follower_.abortReason().c_str());
+      } else if (after == FollowerState::Holding) {
+        ROS_WARN("follower: pose stale (%.2f s old); stopped, holding the goal", now - pose_stamp_);
+      }
+    }
+
+    if (last_output_.active) mux_.command(follower_input_, last_output_.body, now);
+    else mux_.release(follower_input_);
+    command = mux_.update(now);
+
+    if (follower_.busy() && pose_) {
+      if (ticks_ % 5 == 0) {
+        actual_path_.header.stamp = stamp;
+        actual_path_.poses.push_back(toPoseStamped(*pose_, world_frame_, ros::Time(pose_stamp_)));
+        publish_actual = true;
+      }
+      if (active_handle_ && ticks_ % 5 == 0) {
+        move_base_msgs::MoveBaseFeedback fb;
+        fb.base_position = toPoseStamped(*pose_, world_frame_, ros::Time(pose_stamp_));
+        feedback = fb;
+        feedback_handle = active_handle_;
+      }
+    } else if (before != after && pose_) {
+      actual_path_.poses.push_back(toPoseStamped(*pose_, world_frame_, ros::Time(pose_stamp_)));
+      publish_actual = true;
+    }
+    if (command) ++published_;
+  }
+  if (command) {
+    geometry_msgs::Twist msg;
+    msg.linear.x = command->vx;
+    msg.linear.y = command->vy;
+    msg.angular.z = command->wz;
+    cmd_pub_.publish(msg);
+  }
+  if (new_plan) publishPlannedPath();
+  if (publish_actual) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    actual_pub_.publish(actual_path_);
+  }
+  for (const Finished& f : ended) finish(f);
+  if (feedback && feedback_handle) feedback_handle->publishFeedback(*feedback);
+  bool force = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(force, force_diagnostics_);
+  }
+  if (force) updater_->force_update();
+  else updater_->update();
+}
+
+void FollowerRos::sendSync(double until) {
+  omni_hw::SimSync msg;
+  msg.client = ros::this_node::getName();  // the caller id the simulator sees on /cmd_vel
+  msg.until = ros::Time(std::max(0.0, until));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    msg.published = published_;
+  }
+  sync_pub_.publish(msg);
+}
+
+// In simulation: step k runs at exactly t_k = k / rate of simulated time, with the pose
+// of t_k, and the simulator is not let past t_k before the step's command is in. So the
+// same run results at any sim_speed.
+void FollowerRos::runLockstep() {
+  const double period = 1.0 / rate_;
+  while (running_ && ros::ok() && ros::Time::now().isZero())
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::int64_t k = static_cast<std::int64_t>(std::floor(ros::Time::now().toSec() * rate_ + kTimeEps)) + 1;
+  double last_sync_wall = wallNow();
+  double last_clock = ros::Time::now().toSec();
+  sendSync(k * period);
+  while (running_ && ros::ok()) {
+    const double t = k * period;
+    const double clock = ros::Time::now().toSec();
+    if (clock < last_clock - kTimeEps) {
+      // The clock went back (simulator restarted): join it again.
+      ROS_WARN("follower: simulated time went back from %.3f to %.3f s; joining again", last_clock, clock);
+      k = static_cast<std::int64_t>(std::floor(clock * rate_ + kTimeEps)) + 1;
+      last_clock = clock;
+      sendSync(k * period);
+      continue;
+    }
+    last_clock = clock;
+    bool ready = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool have_pose_of_t = pose_ && pose_stamp_ >= t - kTimeEps;
+      // No pose to wait for if the source is dead, or its next one is not due by t.
+      const bool source_dead = !pose_ || t - pose_stamp_ > follower_.config().pose_timeout;
+      const bool none_due = pose_ && pose_period_ > 0.0 && pose_stamp_ + 0.5 * pose_period_ > t + kTimeEps;
+      ready = have_pose_of_t || (clock >= t - kTimeEps && (source_dead || none_due));
+    }
+    if (!ready && clock >= t - kTimeEps && wallNow() - last_sync_wall > 0.2) ready = true;  // late pose: go on
+    if (ready) {
+      tick(ros::Time(t));
+      ++k;
+      sendSync(k * period);
+      last_sync_wall = wallNow();
+      continue;
+    }
+    if (wallNow() - last_sync_wall > 0.1) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ROS_WARN_THROTTLE(1.0, "follower: waiting at t=%.4f: clock %.4f, pose stamp %.4f, period %.4f", t, clock, pose_stamp_, pose_period_);
+    }
+    if (wallNow() - last_sync_wall > 0.1 && clock < t - kTimeEps) {
+      sendSync(k * period);  // a sync lost while connections were being made
+      last_sync_wall = wallNow();
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
+// ---- outputs ----
+
+void FollowerRos::publishPlannedPath() {
+  nav_msgs::Path path;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const LineTrajectory& traj = follower_.trajectory();
+    const double t0 = follower_.trajectoryStart();
+    path.header.frame_id = world_frame_;
+    path.header.stamp = ros::Time(t0);
+    const int n = std::max(2, static_cast<int>(std::ceil(traj.duration() / 0.05)) + 1);
+    for (int i = 0; i < n; ++i) {
+      const double t = traj.duration() * i / (n - 1);
+      path.poses.push_back(toPoseStamped(traj.at(t).pose, world_frame_, ros::Time(t0 + t)));
+    }
+  }
+  planned_pub_.publish(path);
+}
+
+void FollowerRos::publishWorkspace() {
+  visualization_msgs::Marker m;
+  m.header.frame_id = world_frame_;
+  m.ns = "workspace";
+  m.type = visualization_msgs::Marker::LINE_STRIP;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = 0.01;
+  m.color.r = 1.0f;
+  m.color.g = 0.6f;
+  m.color.a = 1.0f;
+  for (std::size_t i = 0; i <= workspace_.vertices().size(); ++i) {
+    const Eigen::Vector2d& v = workspace_.vertices()[i % workspace_.vertices().size()];
+    geometry_msgs::Point p;
+    p.x = v.x();
+    p.y = v.y();
+    m.points.push_back(p);
+  }
+  workspace_pub_.publish(m);
+}
+
+void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = ros::Time::now().toSec();
+  const FollowerState state = follower_.state();
+  using diagnostic_msgs::DiagnosticStatus;
+  if (state == FollowerState::Holding)
+    stat.summary(DiagnosticStatus::WARN, "pose stale: stopped, holding the goal");
+  else if (state == FollowerState::Aborted)
+    stat.summary(DiagnosticStatus::WARN, "goal aborted: " + follower_.abortReason());
+  else
+    stat.summary(DiagnosticStatus::OK, toString(state));
+  stat.add("state", toString(state));
+  stat.add("last outcome", last_outcome_);
+  stat.add("pose age (s)", pose_ ? now - pose_stamp_ : -1.0);
+  stat.add("goals accepted", goals_accepted_);
+  stat.add("goals refused", goals_refused_);
+  stat.add("last refusal", last_refusal_);
+  stat.add("poses refused", bad_poses_);
+  stat.add("teleop commands refused", bad_teleop_);
+  const auto in_control = mux_.active(now);
+  stat.add("in control", in_control ? mux_.inputs()[*in_control].name : std::string("none"));
+  if (follower_.busy()) {
+    stat.add("goal", std::to_string(follower_.goal().x) + ", " + std::to_string(follower_.goal().y));
+    stat.add("tracking error (m)", last_output_.position_error);
+    stat.add("distance to goal (m)", last_output_.goal_distance);
+  }
+  stat.add("max off the line (m)", follower_.maxLineDeviation());
+  stat.add("lockstep", lockstep_);
+}
+
+}  // namespace omni_control

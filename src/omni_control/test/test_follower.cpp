@@ -1,0 +1,242 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "omni_control/follower.hpp"
+
+using namespace omni_control;
+
+// ---- PID axis ----
+
+TEST(PidAxis, ProportionalIntegralAndDerivativeParts) {
+  PidAxis pid({2.0, 0.5, 0.0, 0.0, 0.0, 0.0});
+  // Constant error 0.1 for 1 s at 100 Hz: u = Kp·e + Ki·e·t.
+  double u = 0.0;
+  for (int i = 0; i < 100; ++i) u = pid.update(0.1, 0.01);
+  EXPECT_NEAR(u, 2.0 * 0.1 + 0.5 * 0.1 * 1.0, 1e-12);
+  EXPECT_NEAR(pid.integralTerm(), 0.05, 1e-12);
+
+  // Unfiltered derivative of a ramp e = 0.3·t is 0.3.
+  PidAxis d({0.0, 0.0, 1.0, 0.0, 0.0, 0.0});
+  for (int i = 0; i <= 10; ++i) u = d.update(0.3 * i * 0.01, 0.01);
+  EXPECT_NEAR(u, 0.3, 1e-12);
+}
+
+TEST(PidAxis, FilteredDerivativeTamesAStep) {
+  // A 1 mm step in the error (pixel noise) is 0.1 m/s of raw derivative at 100 Hz.
+  PidAxis raw({0.0, 0.0, 1.0, 0.0, 0.0, 0.0});
+  PidAxis filtered({0.0, 0.0, 1.0, 0.0, 0.0, 0.04});
+  raw.update(0.0, 0.01);
+  filtered.update(0.0, 0.01);
+  const double u_raw = raw.update(0.001, 0.01);
+  const double u_filt = filtered.update(0.001, 0.01);
+  EXPECT_NEAR(u_raw, 0.1, 1e-12);
+  EXPECT_NEAR(u_filt, 0.1 * 0.01 / 0.05, 1e-12);  // first-order: α = dt / (τ + dt)
+  // Then it decays with time constant τ.
+  double u = 0.0;
+  for (int i = 0; i < 20; ++i) u = filtered.update(0.001, 0.01);
+  EXPECT_LT(u, 0.02 * std::pow(0.8, 19) + 1e-9);
+}
+
+TEST(PidAxis, AntiWindupClampsAndStopsIntegrating) {
+  // Integral limit: |Ki·∫e| never exceeds it.
+  PidAxis clamped({0.0, 10.0, 0.0, 0.05, 0.0, 0.0});
+  for (int i = 0; i < 1000; ++i) clamped.update(1.0, 0.01);
+  EXPECT_NEAR(clamped.integralTerm(), 0.05, 1e-12);
+
+  // Saturated output: no integration while the error pushes into the limit, so the
+  // output comes off the limit as soon as the error changes sign.
+  PidAxis pid({1.0, 1.0, 0.0, 0.0, 0.1, 0.0});
+  for (int i = 0; i < 500; ++i) EXPECT_LE(pid.update(0.5, 0.01), 0.1 + 1e-12);
+  EXPECT_TRUE(pid.saturated());
+  EXPECT_LT(pid.integralTerm(), 0.01);  // would be 2.5 without anti-windup
+  EXPECT_LT(pid.update(-0.05, 0.01), 0.0);
+}
+
+TEST(PidAxis, NonFiniteInputLeavesStateAlone) {
+  PidAxis pid({1.0, 1.0, 0.1, 0.0, 0.0, 0.0});
+  pid.update(0.1, 0.01);
+  const double integral = pid.integralTerm();
+  EXPECT_EQ(pid.update(NAN, 0.01), 0.0);
+  EXPECT_EQ(pid.update(0.1, 0.0), 0.0);
+  EXPECT_EQ(pid.update(0.1, INFINITY), 0.0);
+  EXPECT_EQ(pid.integralTerm(), integral);
+  EXPECT_NE(validate(PidGains{-1.0, 0, 0, 0, 0, 0}, "linear/").find("linear/kp is -1"), std::string::npos);
+  EXPECT_NE(validate(PidGains{1.0, NAN, 0, 0, 0, 0}, "angular/").find("angular/ki"), std::string::npos);
+}
+
+// ---- the follower in a loop with a simple plant ----
+
+namespace {
+// The base as the follower sees it: the base controller's per-axis acceleration limits on
+// the body twist at 500 Hz, perfect wheels, the pose measured exactly.
+struct Plant {
+  Pose2D pose;
+  Twist2D body, target;
+  BaseControllerConfig limits;
+  bool blocked = false;
+  void step(double dt) {
+    body.vx = limitAxis(body.vx, target.vx, limits.linear, dt);
+    body.vy = limitAxis(body.vy, target.vy, limits.linear, dt);
+    body.wz = limitAxis(body.wz, target.wz, limits.angular, dt);
+    if (blocked) return;
+    const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+    pose.x += (c * body.vx - s * body.vy) * dt;
+    pose.y += (s * body.vx + c * body.vy) * dt;
+    pose.yaw = wrapAngle(pose.yaw + body.wz * dt);
+  }
+};
+
+struct RunResult {
+  FollowerState end = FollowerState::Idle;
+  double time = 0.0;
+  Pose2D pose;
+  double max_line_deviation = 0.0;
+  double max_turn_from_start = 0.0;
+};
+
+// Follower at 50 Hz, plant at 500 Hz, until the goal ends or `limit` seconds pass.
+RunResult drive(PoseFollower& f, Plant& plant, const Pose2D& goal, double limit = 20.0, double stale_from = 1e9,
+          double stale_until = 1e9) {
+  f.start(plant.pose, goal, 0.0);
+  RunResult r;
+  const double start_yaw = plant.pose.yaw;
+  double stamp = 0.0;
+  for (int k = 0; k <= static_cast<int>(limit * 500); ++k) {
+    const double t = k * 0.002;
+    if (k % 10 == 0) {
+      if (t < stale_from || t >= stale_until) stamp = t;  // else the pose stops coming
+      const FollowerOutput out = f.update(t, plant.pose, stamp);
+      plant.target = out.active ? out.body : Twist2D{};
+      if (!f.busy()) {
+        r.end = f.state();
+        r.time = t;
+        break;
+      }
+    }
+    plant.step(0.002);
+    r.max_turn_from_start = std::max(r.max_turn_from_start, std::abs(wrapAngle(plant.pose.yaw - start_yaw)));
+  }
+  r.pose = plant.pose;
+  r.max_line_deviation = f.maxLineDeviation();
+  return r;
+}
+}  // namespace
+
+TEST(PoseFollower, SeedRunReachesTheGoal) {
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {0.0, 1.2, 0.0};
+  const RunResult r = drive(f, plant, {0.4, 2.0, 0.0});
+  ASSERT_EQ(r.end, FollowerState::Succeeded);
+  EXPECT_LT(std::hypot(r.pose.x - 0.4, r.pose.y - 2.0), f.config().xy_tolerance);
+  EXPECT_LT(std::abs(r.pose.yaw), f.config().yaw_tolerance);
+  // The plant lags the profile by its ramps only: well under a millimetre off the line.
+  EXPECT_LT(r.max_line_deviation, 1e-3);
+  // The trajectory's own 2.8 s, plus settling.
+  EXPECT_GT(r.time, f.trajectory().duration());
+  EXPECT_LT(r.time, f.trajectory().duration() + 1.5);
+}
+
+TEST(PoseFollower, ClosedLoopStepResponseRemovesAnOffset) {
+  // The robot starts 20 mm right of where the plan starts: feedback pulls it onto the line
+  // at about Kp (3/s), with no overshoot beyond the integral's.
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {0.02, 1.5, 0.0};
+  f.start({0.0, 1.5, 0.0}, {0.0, 1.5, 0.0}, 0.0);
+  double overshoot = 0.0, at_1s = 0.0;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 0.002;
+    if (k % 10 == 0) {
+      const auto out = f.update(t, plant.pose, t);
+      plant.target = out.active ? out.body : Twist2D{};
+    }
+    plant.step(0.002);
+    overshoot = std::max(overshoot, -plant.pose.x);
+    if (k == 500) at_1s = plant.pose.x;
+  }
+  EXPECT_LT(at_1s, 0.02 * std::exp(-1.0));  // faster than e^{-t} (Kp alone gives e^{-3t})
+  EXPECT_LT(overshoot, 0.004);
+  EXPECT_EQ(f.state(), FollowerState::Succeeded);
+}
+
+TEST(PoseFollower, WrapsTheHeadingTheShortWay) {
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {0.0, 1.5, 3.0};
+  const RunResult r = drive(f, plant, {0.2, 1.7, -3.0});
+  ASSERT_EQ(r.end, FollowerState::Succeeded);
+  EXPECT_LT(std::abs(wrapAngle(r.pose.yaw + 3.0)), f.config().yaw_tolerance);
+  EXPECT_LT(r.max_turn_from_start, 2 * M_PI - 6.0 + 0.01);  // 0.28 rad, never the long way
+}
+
+TEST(PoseFollower, StalePoseHoldsThenResumes) {
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {0.0, 1.2, 0.0};
+  // The pose stops for 1 s in mid-run (less than lost_timeout): stop, hold, go on.
+  const RunResult r = drive(f, plant, {0.4, 2.0, 0.0}, 20.0, 1.0, 2.0);
+  EXPECT_EQ(r.end, FollowerState::Succeeded);
+  EXPECT_EQ(f.planCount(), 2u);
+  EXPECT_LT(std::hypot(r.pose.x - 0.4, r.pose.y - 2.0), f.config().xy_tolerance);
+  // Replanned from where it stopped: still on the original line.
+  EXPECT_LT(r.max_line_deviation, 2e-3);
+}
+
+TEST(PoseFollower, StaleCommandsAZeroAndAbortsWhenThePoseStaysAway) {
+  PoseFollower f;
+  f.start({0.0, 1.2, 0.0}, {0.4, 2.0, 0.0}, 0.0);
+  const Pose2D p{0.0, 1.2, 0.0};
+  auto out = f.update(0.0, p, 0.0);
+  EXPECT_TRUE(out.active);
+  out = f.update(0.5, p, 0.0);  // 0.5 s old > pose_timeout 0.2 s
+  EXPECT_EQ(f.state(), FollowerState::Holding);
+  EXPECT_TRUE(out.active);
+  EXPECT_EQ(out.body.vx, 0.0);
+  EXPECT_EQ(out.body.vy, 0.0);
+  EXPECT_EQ(out.body.wz, 0.0);
+  out = f.update(1.0, std::nullopt, 0.0);
+  EXPECT_EQ(f.state(), FollowerState::Holding);
+  out = f.update(2.6, p, 0.0);  // held 2.1 s > lost_timeout 2 s
+  EXPECT_EQ(f.state(), FollowerState::Aborted);
+  EXPECT_FALSE(out.active);
+  EXPECT_NE(f.abortReason().find("pose lost"), std::string::npos);
+  // A NaN pose counts as no pose.
+  f.start(p, {0.4, 2.0, 0.0}, 10.0);
+  f.update(10.0, Pose2D{NAN, 1.2, 0.0}, 10.0);
+  EXPECT_EQ(f.state(), FollowerState::Holding);
+}
+
+TEST(PoseFollower, BlockedRobotAborts) {
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {0.0, 1.2, 0.0};
+  plant.blocked = true;
+  const RunResult r = drive(f, plant, {0.4, 2.0, 0.0});
+  EXPECT_EQ(r.end, FollowerState::Aborted);
+  EXPECT_NE(f.abortReason().find("behind the reference"), std::string::npos);
+  // Within the time the reference needs to get max_tracking_error ahead.
+  EXPECT_LT(r.time, 1.0);
+}
+
+TEST(PoseFollower, CancelStopsCommands) {
+  PoseFollower f;
+  f.start({0.0, 1.2, 0.0}, {0.4, 2.0, 0.0}, 0.0);
+  EXPECT_TRUE(f.update(0.0, Pose2D{0.0, 1.2, 0.0}, 0.0).active);
+  f.cancel();
+  EXPECT_EQ(f.state(), FollowerState::Idle);
+  EXPECT_FALSE(f.update(0.02, Pose2D{0.0, 1.2, 0.0}, 0.02).active);
+}
+
+TEST(PoseFollower, ConfigIsValidated) {
+  FollowerConfig c;
+  c.xy_tolerance = 0.0;
+  EXPECT_NE(validate(c).find("xy_tolerance is 0"), std::string::npos);
+  EXPECT_THROW(PoseFollower{c}, std::invalid_argument);
+  PoseFollower f;
+  c = FollowerConfig{};
+  c.linear.kp = NAN;
+  EXPECT_FALSE(f.setConfig(c).empty());
+  EXPECT_EQ(f.config().linear.kp, FollowerConfig{}.linear.kp);
+}

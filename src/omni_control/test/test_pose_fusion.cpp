@@ -1,0 +1,280 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "omni_control/pose_fusion.hpp"
+
+using namespace omni_control;
+
+namespace {
+
+constexpr double kOdomPeriod = 0.02;  // 50 Hz, as the control loop publishes
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void expectPose(const PlanarPose& expected, const PlanarPose& actual, double tol_m, double tol_rad) {
+  EXPECT_NEAR(expected.x, actual.x, tol_m);
+  EXPECT_NEAR(expected.y, actual.y, tol_m);
+  EXPECT_NEAR(0.0, wrapAngle(expected.yaw - actual.yaw), tol_rad) << expected.yaw << " vs " << actual.yaw;
+}
+
+// A robot whose true pose in world is truth(t), with odometry that started at `odom_origin`
+// in world (the true world -> odom), feeding the fusion at 50 Hz.
+struct Scenario {
+  std::function<PlanarPose(double)> truth;
+  PlanarPose odom_origin;
+  PlanarPose odomAt(double t) const { return compose(inverse(odom_origin), truth(t)); }
+  void feed(PoseFusion& f, double from, double to) const {
+    for (double t = from; t <= to + 1e-9; t += kOdomPeriod) ASSERT_TRUE(f.addOdometry(t, odomAt(t)));
+  }
+};
+
+// Constant body twist (v forward, w turning) from `start`: an arc, or a line for w = 0.
+PlanarPose arc(const PlanarPose& start, double v, double w, double t) {
+  if (std::abs(w) < 1e-12) return compose(start, {v * t, 0.0, 0.0});
+  const double th = w * t, r = v / w;
+  return compose(start, {r * std::sin(th), r * (1.0 - std::cos(th)), th});
+}
+
+}  // namespace
+
+TEST(PlanarPose, ComposeInverseAndWrap) {
+  const PlanarPose p{0.4, -1.3, 2.9};
+  expectPose({0, 0, 0}, compose(inverse(p), p), 1e-12, 1e-12);
+  expectPose({0, 0, 0}, compose(p, inverse(p)), 1e-12, 1e-12);
+  // A point 1 m ahead of a robot at (1, 2) facing +y is at (1, 3).
+  expectPose({1.0, 3.0, M_PI / 2}, compose({1.0, 2.0, M_PI / 2}, {1.0, 0.0, 0.0}), 1e-12, 1e-12);
+  EXPECT_NEAR(wrapAngle(3 * M_PI / 2), -M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(wrapAngle(-M_PI), M_PI);  // half-open (−π, π]
+  EXPECT_DOUBLE_EQ(wrapAngle(M_PI), M_PI);
+}
+
+TEST(PoseHistory, InterpolatesBetweenSamples) {
+  PoseHistory h(2.0);
+  ASSERT_TRUE(h.add(1.00, {0.0, 0.0, 0.0}));
+  ASSERT_TRUE(h.add(1.02, {0.02, -0.01, 0.1}));
+  expectPose({0.005, -0.0025, 0.025}, *h.at(1.005), 1e-12, 1e-12);
+  expectPose({0.02, -0.01, 0.1}, *h.at(1.02), 1e-12, 1e-12);
+  expectPose({0.0, 0.0, 0.0}, *h.at(1.00), 1e-12, 1e-12);
+  EXPECT_FALSE(h.at(0.999));        // before the oldest sample
+  EXPECT_FALSE(h.at(1.021));        // after the newest, no extrapolation allowed
+  // Extrapolated along the last two samples, within the allowance only.
+  expectPose({0.03, -0.015, 0.15}, *h.at(1.03, 0.05), 1e-12, 1e-12);
+  EXPECT_FALSE(h.at(1.08, 0.05));
+}
+
+TEST(PoseHistory, YawTakesTheShortWayAcrossPi) {
+  PoseHistory h(2.0);
+  ASSERT_TRUE(h.add(0.0, {0.0, 0.0, M_PI - 0.1}));
+  ASSERT_TRUE(h.add(0.02, {0.0, 0.0, -M_PI + 0.1}));  // 0.2 rad on, across ±π
+  EXPECT_NEAR(std::abs(h.at(0.01)->yaw), M_PI, 1e-12);  // not 0, the long way round
+  EXPECT_NEAR(h.at(0.005)->yaw, M_PI - 0.05, 1e-12);
+  EXPECT_NEAR(h.at(0.015)->yaw, -M_PI + 0.05, 1e-12);
+}
+
+TEST(PoseHistory, RefusesBadSamplesAndStaysBounded) {
+  PoseHistory h(2.0);
+  EXPECT_FALSE(h.add(kNaN, {}));
+  EXPECT_FALSE(h.add(0.0, {kNaN, 0.0, 0.0}));
+  EXPECT_FALSE(h.add(0.0, {0.0, 0.0, std::numeric_limits<double>::infinity()}));
+  ASSERT_TRUE(h.add(0.0, {}));
+  EXPECT_FALSE(h.add(0.0, {}));    // not newer
+  EXPECT_FALSE(h.add(-0.1, {}));   // older
+  for (int i = 1; i <= 1000; ++i) ASSERT_TRUE(h.add(i * kOdomPeriod, {i * 0.001, 0.0, 0.0}));
+  // 20 s fed, 2 s kept (+ one sample to bracket the span's start).
+  EXPECT_LE(h.size(), 102u);
+  EXPECT_LE(h.oldest(), 20.0 - 2.0);
+  EXPECT_GT(h.oldest(), 20.0 - 2.0 - 2 * kOdomPeriod);
+  EXPECT_TRUE(h.at(18.0));
+}
+
+TEST(PoseFusion, IdentityOrInitialBeforeTheFirstFix) {
+  PoseFusion f{PoseFusionConfig{}};
+  expectPose({0, 0, 0}, f.correction(), 0.0, 0.0);
+  ASSERT_TRUE(f.addOdometry(0.02, {0.3, 0.1, 0.2}));
+  expectPose({0.3, 0.1, 0.2}, f.fuse({0.3, 0.1, 0.2}), 1e-15, 1e-15);
+  EXPECT_FALSE(f.hasFix());
+  EXPECT_FALSE(f.fresh(0.02));
+  EXPECT_TRUE(std::isinf(f.fixAge(0.02)));
+  EXPECT_EQ(f.fixRate(0.02), 0.0);
+
+  PoseFusionConfig c;
+  c.initial = {0.0, 1.2, 0.5};
+  PoseFusion g(c);
+  expectPose(c.initial, g.correction(), 0.0, 0.0);
+  // 0.1 m along odom's x, which is turned 0.5 rad in world.
+  expectPose({0.1 * std::cos(0.5), 1.2 + 0.1 * std::sin(0.5), 0.5}, g.fuse({0.1, 0.0, 0.0}), 1e-12, 1e-12);
+}
+
+TEST(PoseFusion, LatencyCompensatedCorrectionOnALine) {
+  // 0.3 m/s diagonally, heading 0.7 rad; fix 50 ms late, stamped between odometry samples.
+  Scenario s;
+  s.odom_origin = {0.0, 1.2, 0.3};
+  s.truth = [](double t) { return arc({-0.2, 1.3, 0.7}, 0.3, 0.0, t); };
+  PoseFusion f{PoseFusionConfig{}};
+  s.feed(f, 0.0, 1.0);
+  const double now = 1.0, stamp = now - 0.0537;
+  ASSERT_EQ(f.addFix(stamp, s.truth(stamp), now), FixResult::Accepted);
+  // On a line, interpolation is exact: the correction is the true world -> odom.
+  expectPose(s.odom_origin, f.correction(), 1e-9, 1e-9);
+  expectPose(s.truth(now), f.fuse(s.odomAt(now)), 1e-9, 1e-9);
+  // Odometry at arrival instead would be off by v × latency.
+  const PlanarPose naive = compose(compose(s.truth(stamp), inverse(s.odomAt(now))), s.odomAt(now));
+  EXPECT_NEAR(std::hypot(naive.x - s.truth(now).x, naive.y - s.truth(now).y), 0.3 * 0.0537, 1e-9);
+  EXPECT_TRUE(f.fresh(now));
+  EXPECT_NEAR(f.fixAge(now), 0.0537, 1e-12);
+}
+
+TEST(PoseFusion, LatencyCompensatedCorrectionOnAnArc) {
+  // 0.3 m/s while turning at 0.8 rad/s, crossing yaw ±π; fixes at 30 Hz, 50 ms late.
+  Scenario s;
+  s.odom_origin = {0.4, 2.0, -2.5};
+  s.truth = [](double t) { return arc({0.0, 1.5, 2.9}, 0.3, 0.8, t); };
+  PoseFusion f{PoseFusionConfig{}};
+  // Linear interpolation of a 0.375 m-radius arc over a 6 mm chord is off by the
+  // sagitta c²/8r = 12 µm; yaw is linear in time and exact.
+  const double tol = 2e-5;
+  double next_fix = 0.1;
+  for (int i = 0; i <= 150; ++i) {
+    const double t = i * kOdomPeriod;
+    ASSERT_TRUE(f.addOdometry(t, s.odomAt(t)));
+    for (; next_fix + 0.05 <= t + 1e-9; next_fix += 1.0 / 30.0) {
+      ASSERT_EQ(f.addFix(next_fix, s.truth(next_fix), t), FixResult::Accepted);
+      expectPose(s.truth(t), f.fuse(s.odomAt(t)), tol, 1e-9);
+      expectPose(s.odom_origin, f.correction(), tol, 1e-9);
+    }
+  }
+  EXPECT_GT(f.accepted(), 80u);
+  EXPECT_EQ(f.rejected(), 0u);
+  EXPECT_NEAR(f.fixRate(3.0), 30.0, 1.0);
+}
+
+TEST(PoseFusion, RejectsBadFixesAndCountsThem) {
+  Scenario s;
+  s.odom_origin = {0.1, 1.0, 0.2};
+  s.truth = [](double t) { return arc({0.0, 1.2, 0.0}, 0.2, 0.3, t); };
+  PoseFusionConfig c;  // max_future 0.05, max_age 1.0
+  PoseFusion f(c);
+  EXPECT_EQ(f.addFix(0.5, s.truth(0.5), 0.55), FixResult::NoOdometry);  // nothing yet
+  s.feed(f, 0.0, 3.0);
+  const double now = 3.0;
+  ASSERT_EQ(f.addFix(2.9, s.truth(2.9), now), FixResult::Accepted);
+  const PlanarPose good = f.correction();
+  const PlanarPose wrong{5.0, 5.0, 1.0};
+
+  // The camera clock ahead: beyond max_future refused, with the delay measured.
+  EXPECT_EQ(f.addFix(now + 0.051, wrong, now), FixResult::Future);
+  EXPECT_NEAR(f.lastDelay(), -0.051, 1e-12);
+  EXPECT_EQ(f.addFix(now + 1.0, wrong, now), FixResult::Future);
+  // Too old: beyond max_age, or before the odometry history.
+  EXPECT_EQ(f.addFix(now - 1.001, wrong, now), FixResult::TooOld);
+  PoseFusionConfig long_age = c;
+  long_age.max_age = 5.0;
+  long_age.history_length = 5.0;
+  PoseFusion g(long_age);
+  s.feed(g, 2.0, 3.0);
+  EXPECT_EQ(g.addFix(1.5, wrong, now), FixResult::TooOld);
+  // Out of order: the same stamp again, or an older one.
+  EXPECT_EQ(f.addFix(2.9, wrong, now), FixResult::OutOfOrder);
+  EXPECT_EQ(f.addFix(2.85, wrong, now), FixResult::OutOfOrder);
+  // Non-finite anywhere.
+  EXPECT_EQ(f.addFix(2.95, {kNaN, 1.0, 0.0}, now), FixResult::NonFinite);
+  EXPECT_EQ(f.addFix(2.95, {0.0, 1.0, std::numeric_limits<double>::infinity()}, now), FixResult::NonFinite);
+  EXPECT_EQ(f.addFix(kNaN, {0.0, 1.0, 0.0}, now), FixResult::NonFinite);
+  EXPECT_EQ(f.addFix(2.95, {0.0, 1.0, 0.0}, kNaN), FixResult::NonFinite);
+  // Odometry that stopped: the stamp is beyond what may be extrapolated.
+  EXPECT_EQ(f.addFix(3.06, wrong, 3.07), FixResult::NoOdometry);  // newest sample 3.00, allowance 0.05
+
+  // None of them moved the correction.
+  expectPose(good, f.correction(), 0.0, 0.0);
+  EXPECT_EQ(f.accepted(), 1u);
+  EXPECT_EQ(f.count(FixResult::Future), 2u);
+  EXPECT_EQ(f.count(FixResult::TooOld), 1u);
+  EXPECT_EQ(f.count(FixResult::OutOfOrder), 2u);
+  EXPECT_EQ(f.count(FixResult::NonFinite), 4u);
+  EXPECT_EQ(f.count(FixResult::NoOdometry), 2u);
+  EXPECT_EQ(f.rejected(), 11u);
+
+  // Within the tolerances it is taken: slightly ahead of now (extrapolated odometry).
+  EXPECT_EQ(f.addFix(now + 0.02, s.truth(now + 0.02), now), FixResult::Accepted);
+  // Linear extrapolation 20 ms past the last 20 ms chord of an arc with v·w = 0.06 m/s²
+  // of centripetal acceleration: off by a·d·(d + h)/2 = 24 µm.
+  expectPose(s.odom_origin, f.correction(), 4e-5, 1e-6);
+}
+
+TEST(PoseFusion, StaleAfterCameraTimeout) {
+  PoseFusionConfig c;
+  c.camera_timeout = 0.2;
+  PoseFusion f(c);
+  for (int i = 0; i <= 100; ++i) ASSERT_TRUE(f.addOdometry(i * kOdomPeriod, {}));
+  ASSERT_EQ(f.addFix(1.0, {0.0, 1.2, 0.0}, 1.05), FixResult::Accepted);
+  EXPECT_TRUE(f.fresh(1.05));
+  EXPECT_TRUE(f.fresh(1.2));
+  EXPECT_FALSE(f.fresh(1.2001));
+  EXPECT_NEAR(f.fixAge(1.5), 0.5, 1e-12);
+  // The rate counts arrivals within the window and decays to zero without fixes.
+  EXPECT_NEAR(f.fixRate(1.5), 1.0, 1e-12);
+  EXPECT_EQ(f.fixRate(2.06), 0.0);
+  // The correction is kept while stale: tf stays whole.
+  expectPose({0.0, 1.2, 0.0}, f.correction(), 1e-12, 1e-12);
+}
+
+TEST(PoseFusion, GainBlendsTheRobotPoseNotTheCorrection) {
+  PoseFusionConfig c;
+  c.correction_gain = 0.5;
+  PoseFusion f(c);
+  // Odometry holds the robot at (2, 0) in odom, heading 0.
+  const PlanarPose odom{2.0, 0.0, 0.0};
+  for (int i = 0; i <= 100; ++i) ASSERT_TRUE(f.addOdometry(i * kOdomPeriod, odom));
+  // The first fix is taken whole: there is nothing to blend with.
+  ASSERT_EQ(f.addFix(1.0, {2.0, 0.0, 0.0}, 1.05), FixResult::Accepted);
+  expectPose({2.0, 0.0, 0.0}, f.fuse(odom), 1e-12, 1e-12);
+  // A heading-only innovation of 0.4 rad: the robot turns half of it in place; its
+  // position does not swing (blending the correction's yaw would move it by 2 m × 0.2).
+  ASSERT_EQ(f.addFix(1.1, {2.0, 0.0, 0.4}, 1.15), FixResult::Accepted);
+  expectPose({2.0, 0.0, 0.2}, f.fuse(odom), 1e-12, 1e-12);
+  // Position innovation: 10 mm, halved per fix: 5, 2.5, 1.25 mm left.
+  double t = 1.2;
+  for (double left : {0.005, 0.0025, 0.00125}) {
+    ASSERT_EQ(f.addFix(t, {2.01, 0.0, 0.2}, t + 0.05), FixResult::Accepted);
+    expectPose({2.01 - left, 0.0, 0.2}, f.fuse(odom), 1e-12, 1e-12);
+    t += 0.1;
+  }
+  // Across ±π the heading blends the short way.
+  PoseFusion g(c);
+  for (int i = 0; i <= 100; ++i) ASSERT_TRUE(g.addOdometry(i * kOdomPeriod, odom));
+  ASSERT_EQ(g.addFix(1.0, {2.0, 0.0, M_PI - 0.1}, 1.05), FixResult::Accepted);
+  ASSERT_EQ(g.addFix(1.1, {2.0, 0.0, -M_PI + 0.1}, 1.15), FixResult::Accepted);
+  EXPECT_NEAR(std::abs(g.fuse(odom).yaw), M_PI, 1e-12);
+}
+
+TEST(PoseFusion, ConfigValidationAndReset) {
+  PoseFusionConfig c;
+  EXPECT_EQ(validate(c), "");
+  c.correction_gain = 0.0;
+  EXPECT_NE(validate(c).find("correction_gain is 0; allowed: a number in (0, 1]"), std::string::npos)
+      << validate(c);
+  EXPECT_THROW(PoseFusion{c}, std::invalid_argument);
+  c = PoseFusionConfig{};
+  c.max_future = -0.1;
+  EXPECT_NE(validate(c).find("max_future"), std::string::npos);
+  c = PoseFusionConfig{};
+  c.max_age = 3.0;  // beyond the 2 s history
+  EXPECT_NE(validate(c).find("history_length"), std::string::npos);
+  c = PoseFusionConfig{};
+  c.initial.yaw = kNaN;
+  EXPECT_NE(validate(c).find("initial"), std::string::npos);
+
+  c = PoseFusionConfig{};
+  c.initial = {0.0, 1.2, 0.0};
+  PoseFusion f(c);
+  for (int i = 0; i <= 10; ++i) ASSERT_TRUE(f.addOdometry(i * kOdomPeriod, {}));
+  ASSERT_EQ(f.addFix(0.1, {1.0, 1.0, 1.0}, 0.15), FixResult::Accepted);
+  f.reset();  // a simulation started again
+  EXPECT_FALSE(f.hasFix());
+  EXPECT_TRUE(f.history().empty());
+  expectPose(c.initial, f.correction(), 0.0, 0.0);
+  EXPECT_TRUE(f.addOdometry(0.02, {}));
+  EXPECT_EQ(f.accepted(), 1u);  // counters survive
+}

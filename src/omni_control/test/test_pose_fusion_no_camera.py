@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""rostest: pose fusion fed hand-made fixes, with no camera (standalone node).
+
+- No fix yet: tf world -> odom is identity (no initial pose given), /omni_control/pose is
+  silent and /diagnostics warns.
+- Fixes made from the ground truth 100 ms in the past, at 16.7 Hz, while driving at 0.3 m/s:
+  the fused pose matches the truth now. Naively fused it would be 30 mm behind; what is
+  left is odometry over at most 160 ms (under 50 mm of travel on carpet: slip of a few
+  hundredths of a millimetre), asserted under 0.5 mm.
+- Fixes stop: /omni_control/pose falls silent camera_timeout after the last fix's stamp,
+  tf world -> odom goes on.
+- Fixes stamped 1 s in the future, in the wrong frame, or NaN are refused: the correction
+  does not move and /diagnostics reports each at once.
+- A bad parameter stops the node with a message naming it.
+"""
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+import unittest
+
+import roslib.packages
+import rosgraph
+import rospy
+import rostest
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from nav_msgs.msg import Odometry
+from tf2_msgs.msg import TFMessage
+
+sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
+from sim_client import SimClient, pose_of  # noqa: E402
+from test_pose_fusion import Series, errors, rms, tf_pose  # noqa: E402
+
+CAMERA_TIMEOUT = 0.2
+ODOM_PERIOD = 0.02
+NODE = roslib.packages.find_node('omni_control', 'pose_fusion_node')[0]
+
+
+def fix_msg(stamp, pose, frame='world'):
+    msg = PoseWithCovarianceStamped()
+    msg.header.stamp = rospy.Time.from_sec(stamp)
+    msg.header.frame_id = frame
+    msg.pose.pose.position.x, msg.pose.pose.position.y = pose[0], pose[1]
+    msg.pose.pose.orientation.z = math.sin(0.5 * pose[2])
+    msg.pose.pose.orientation.w = math.cos(0.5 * pose[2])
+    for i in (0, 7):
+        msg.pose.covariance[i] = 1e-6
+    msg.pose.covariance[35] = 1e-4
+    return msg
+
+
+class PoseFusionNoCamera(unittest.TestCase):
+    def test_hand_made_fixes(self):
+        lock = threading.Lock()
+        truth = Series()
+        fused, world_odom, diags = [], [], []
+
+        def on_truth(msg):
+            with lock:
+                truth.add(msg.header.stamp.to_sec(), pose_of(msg))
+
+        def on_fused(msg):
+            with lock:
+                fused.append((msg.header.stamp.to_sec(), pose_of(msg)))
+
+        def on_tf(msg):
+            with lock:
+                for tf in msg.transforms:
+                    if tf.header.frame_id == 'world' and tf.child_frame_id == 'odom':
+                        world_odom.append((tf.header.stamp.to_sec(), tf_pose(tf)))
+
+        def on_diag(msg):
+            with lock:
+                for s in msg.status:
+                    if s.name.endswith('pose_fusion'):
+                        diags.append((msg.header.stamp.to_sec(), s.level, s.message,
+                                      {kv.key: kv.value for kv in s.values}))
+
+        buffer = tf2_ros.Buffer(cache_time=rospy.Duration(60))
+        tf2_ros.TransformListener(buffer)
+        rospy.Subscriber('/sim/ground_truth', Odometry, on_truth, tcp_nodelay=True)
+        rospy.Subscriber('/omni_control/pose', Odometry, on_fused, tcp_nodelay=True)
+        tf_sub = rospy.Subscriber('/tf', TFMessage, on_tf, tcp_nodelay=True)
+        rospy.Subscriber('/diagnostics', DiagnosticArray, on_diag, tcp_nodelay=True)
+        fix_pub = rospy.Publisher('/omni_vision/pose', PoseWithCovarianceStamped, queue_size=10, tcp_nodelay=True)
+        client = SimClient()
+
+        wall_end = time.monotonic() + 30
+        master = rosgraph.Master(rospy.get_name())
+        while time.monotonic() < wall_end:
+            pubs = {t: n for t, n in master.getSystemState()[0]}
+            if fix_pub.get_num_connections() > 0 and \
+                    tf_sub.get_num_connections() >= len(pubs.get('/tf', [])) > 0:
+                break
+            time.sleep(0.05)
+        self.assertGreater(fix_pub.get_num_connections(), 0, 'the fusion node does not listen')
+
+        def correction():
+            return tf_pose(buffer.lookup_transform('world', 'odom', rospy.Time(0)))
+
+        def diag_since(t0):
+            with lock:
+                return [d for d in diags if d[0] >= t0 - 1e-6]
+
+        # 1. No fix yet.
+        t = client.register(until=0.1)
+        t = client.idle(t, 1.4, step=0.02)
+        self.assertEqual(correction(), (0.0, 0.0, 0.0))
+        with lock:
+            print(f'first world -> odom at {world_odom[0][0]:.3f} s' if world_odom else 'no world -> odom', flush=True)
+            self.assertEqual(fused, [])
+            # Counted loosely: the node's /odom connection may come up after time started.
+            self.assertGreater(len(world_odom), 5)
+            self.assertGreater(world_odom[-1][0], t - 0.05)
+            self.assertTrue(all(p == (0.0, 0.0, 0.0) for _, p in world_odom))
+        waiting = [d for d in diag_since(0.0) if d[1] == DiagnosticStatus.WARN and 'no camera fix yet' in d[2]]
+        self.assertTrue(waiting, 'no "no camera fix yet" warning')
+
+        # 2. Fixes 100 ms old every 60 ms (so at most 160 ms old) while driving +y at 0.3 m/s.
+        published = []
+
+        def send_fix(now):
+            if round(now / ODOM_PERIOD) % 3 == 0:
+                with lock:
+                    p = truth.at(now - 0.1)
+                fix_pub.publish(fix_msg(now - 0.1, p))
+                published.append(now - 0.1)
+
+        t_drive = t
+        t = client.drive(t, 0.0, 0.3, 0.0, 2.0, on_step=send_fix)
+        t_last_fix = published[-1]
+        t = client.idle(t, 0.6, step=0.02)  # fixes stop; the base stops within 0.25 s
+        with lock:
+            moving = errors([s for s in fused if t_drive + 0.5 <= s[0] <= t_drive + 2.0], truth)
+            after = [s for s in fused if s[0] > t_last_fix]
+            last_fused = max(s[0] for s in fused)
+            wo_after = [w for w in world_odom if w[0] > t_last_fix + CAMERA_TIMEOUT]
+        pos = [e[0] for e in moving]
+        print(f'fixes 100 ms old, driving at 0.3 m/s: {len(pos)} fused poses, RMS {rms(pos):.3f} mm, '
+              f'max {max(pos):.3f} mm (naive: 30 mm)', flush=True)
+        self.assertGreater(len(pos), 50)
+        self.assertLess(max(pos), 0.5)
+        print(f'last fix stamped {t_last_fix:.3f} s; fused pose until {last_fused:.3f} s '
+              f'(+{1000 * (last_fused - t_last_fix):.0f} ms, {len(after)} messages), then silent', flush=True)
+        self.assertLessEqual(last_fused - t_last_fix, CAMERA_TIMEOUT + 1e-6)
+        self.assertGreaterEqual(last_fused - t_last_fix, CAMERA_TIMEOUT - ODOM_PERIOD - 1e-6)
+        self.assertGreater(len(wo_after), 15)
+        stale = [d for d in diag_since(t_last_fix) if d[1] == DiagnosticStatus.WARN and 'stale' in d[2]]
+        self.assertTrue(stale, f'no stale warning in {diag_since(t_last_fix)}')
+        self.assertLess(stale[0][0], t_last_fix + CAMERA_TIMEOUT + 0.1)  # pushed at once
+        good = correction()
+        # The correction is the truth at the fix against odometry, ~ the start pose.
+        self.assertAlmostEqual(good[1], 1.2, delta=0.005)
+
+        # 3. Refused fixes: future, wrong frame, NaN. None moves the correction or revives the pose.
+        cases = [
+            ('future', fix_msg(t + 1.0, (5.0, 5.0, 1.0)), 'refused: stamp in the future', 'ahead of ROS time'),
+            ('wrong frame', fix_msg(t - 0.05, (5.0, 5.0, 1.0), frame='map'), 'refused: wrong frame', "frame 'map'"),
+            ('nan', fix_msg(t - 0.05, (float('nan'), 5.0, 1.0)), 'refused: non-finite', 'non-finite'),
+        ]
+        for name, msg, counter, text in cases:
+            sent = t
+            fix_pub.publish(msg)
+            t = client.idle(t, 0.3, step=0.02)
+            self.assertEqual(correction(), good, name)
+            reports = [d for d in diag_since(sent) if d[3].get(counter) == '1']
+            self.assertTrue(reports, f'{name}: no report with "{counter}" = 1')
+            first = reports[0]
+            print(f'{name}: reported at {first[0]:.3f} s (sent {sent:.3f} s): "{first[2]}"', flush=True)
+            self.assertEqual(first[1], DiagnosticStatus.WARN)
+            self.assertIn(text, first[2])
+            self.assertLess(first[0], sent + 0.1)  # pushed at once, not at the 1 Hz tick
+        with lock:
+            self.assertEqual([s for s in fused if s[0] > last_fused], [])
+        client.release()
+
+    def test_bad_parameter_stops_the_node(self):
+        proc = subprocess.run([NODE, '__name:=bad_gain', '_correction_gain:=1.5'],
+                              capture_output=True, text=True, timeout=30)
+        out = proc.stdout + proc.stderr
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn('correction_gain', out)
+        self.assertIn('1.5', out)
+        self.assertIn('(0, 1]', out)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_pose_fusion_no_camera')
+    rostest.rosrun('omni_control', 'test_pose_fusion_no_camera', PoseFusionNoCamera)
