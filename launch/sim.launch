@@ -1,7 +1,7 @@
 <launch>
   <!-- The whole system in simulation (shared/INTERFACES.md). Parts arrive issue by issue:
        the base on the Bullet fake hardware, which owns /clock, and the simulated camera and
-       the tracker in one nodelet manager; the follower and teleop follow. -->
+       the tracker in one nodelet manager, the pose fusion, the follower and teleop. -->
   <arg name="rviz" default="true"/>
   <arg name="start_x" default="0.0"/>
   <arg name="start_y" default="1.2"/>
@@ -60,6 +60,18 @@
     <arg name="load_description" value="false"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
     <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+  </include>
+
+  <!-- The follower (goals from rviz, the action or goal_x/goal_y; PID on the fused pose) with
+       the command mux, and joystick teleop through it. -->
+  <include file="$(find omni_control)/launch/follower.launch">
+    <arg name="goal_x" value="$(arg goal_x)"/>
+    <arg name="goal_y" value="$(arg goal_y)"/>
+    <arg name="goal_yaw" value="$(arg goal_yaw)"/>
+  </include>
+  <include file="$(find omni_control)/launch/teleop.launch">
+    <arg name="joy" value="$(arg joy)"/>
+    <arg name="joy_dev" value="$(arg joy_dev)"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -4,8 +4,14 @@
        to /cmd_vel. Its pose comes from the pose fusion (/omni_control/pose). -->
   <arg name="config" default="$(find omni_control)/config/follower.yaml"/>
   <arg name="pose_topic" default="/omni_control/pose"/>
+  <arg name="goal_x" default="" doc="a goal in world to run at start; empty: wait for goals"/>
+  <arg name="goal_y" default=""/>
+  <arg name="goal_yaw" default="0.0"/>
   <node pkg="omni_control" type="follower_node" name="follower" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="pose_topic" value="$(arg pose_topic)"/>
+    <param if="$(eval goal_x != '' and goal_y != '')" name="goal_x" value="$(arg goal_x)" type="double"/>
+    <param if="$(eval goal_x != '' and goal_y != '')" name="goal_y" value="$(arg goal_y)" type="double"/>
+    <param if="$(eval goal_x != '' and goal_y != '')" name="goal_yaw" value="$(arg goal_yaw)" type="double"/>
   </node>
 </launch>

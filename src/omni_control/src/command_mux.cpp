@@ -20,7 +20,7 @@ bool CommandMux::command(std::size_t index, const Twist2D& twist, double now) {
   if (index >= slots_.size()) return false;
   if (!std::isfinite(twist.vx) || !std::isfinite(twist.vy) || !std::isfinite(twist.wz) || !std::isfinite(now))
     return false;
-  slots_[index] = {twist, now, true};
+  slots_[index] = {twist, now, true, false};
   return true;
 }
 
@@ -43,7 +43,10 @@ std::optional<Twist2D> CommandMux::update(double now) {
   const std::optional<std::size_t> winner = active(now);
   if (winner) {
     was_active_ = true;
-    return slots_[*winner].twist;
+    Slot& slot = slots_[*winner];
+    if (slot.sent) return std::nullopt;
+    slot.sent = true;
+    return slot.twist;
   }
   if (was_active_) {
     was_active_ = false;

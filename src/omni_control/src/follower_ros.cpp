@@ -102,6 +102,16 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
   workspace_ = readWorkspace(pnh_);
   actual_path_.header.frame_id = world_frame_;
+  // A goal given at start (sim.launch's goal_x, goal_y, goal_yaw), in world.
+  if (pnh_.hasParam("goal_x") || pnh_.hasParam("goal_y")) {
+    Pose2D goal;
+    goal.x = readRange(pnh_, "goal_x", 0.0, -1e3, 1e3, false);
+    goal.y = readRange(pnh_, "goal_y", 0.0, -1e3, 1e3, false);
+    goal.yaw = readRange(pnh_, "goal_yaw", 0.0, -10.0, 10.0, false);
+    const std::string why = omni_control::checkGoal(goal, workspace_);
+    if (!why.empty()) throw ParameterError("parameters '" + pnh_.resolveName("goal_x") + "', 'goal_y': " + why);
+    start_goal_ = goal;
+  }
 }
 
 FollowerRos::~FollowerRos() { stop(); }
@@ -372,6 +382,15 @@ void FollowerRos::tick(const ros::Time& stamp) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++ticks_;
+    if (start_goal_ && pose_ && now - pose_stamp_ <= follower_.config().pose_timeout && !pending_goal_ &&
+        !follower_.busy()) {
+      pending_goal_ = start_goal_;
+      start_goal_.reset();
+      goal_source_ = "parameters";
+      ++goals_accepted_;
+      ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from parameters", pending_goal_->x, pending_goal_->y,
+               pending_goal_->yaw * 180.0 / M_PI);
+    }
     if (pending_goal_) {
       if (pose_ && now - pose_stamp_ <= follower_.config().pose_timeout) {
         if (active_handle_ && follower_.busy())

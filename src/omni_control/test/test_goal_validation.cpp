@@ -64,6 +64,7 @@ TEST(CommandMux, TeleopOutranksTheFollowerAndEachTimesOut) {
   mux.command(teleop, {0.0, 0.3, 0.0}, 0.01);
   mux.command(follower, {0.1, 0.0, 0.0}, 0.02);
   EXPECT_NEAR(mux.update(0.02)->vy, 0.3, 0.0);  // teleop wins though older
+  EXPECT_FALSE(mux.update(0.04));               // and is passed on once, not repeated
   EXPECT_EQ(*mux.active(0.02), teleop);
   // Teleop silent for longer than its 0.5 s: the follower (still fresh) takes over.
   mux.command(follower, {0.1, 0.0, 0.0}, 0.5);

@@ -63,15 +63,16 @@ class JoystickFifoTest(unittest.TestCase):
         os.mkfifo(cls.fifo)
         cls.writer = None
         cls.lock = threading.Lock()
-        cls.joys, cls.cmds, cls.odoms, cls.diags = [], [], [], []
+        cls.joys, cls.cmds, cls.mux_cmds, cls.odoms, cls.diags = [], [], [], [], []
         rospy.Subscriber('/joy', Joy, cls.on(cls.joys))
-        rospy.Subscriber('/cmd_vel', Twist, cls.on(cls.cmds))
+        # Teleop's own output, and what the command mux (in the follower) makes of it.
+        rospy.Subscriber('/teleop/cmd_vel', Twist, cls.on(cls.cmds))
+        rospy.Subscriber('/cmd_vel', Twist, cls.on(cls.mux_cmds))
         rospy.Subscriber('/odom', Odometry, cls.on(cls.odoms))
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on(cls.diags))
         cls.wait_for(lambda: cls.odoms, 30.0, 'no /odom from the base')
-        # The mux is not there yet: teleop is the only /cmd_vel publisher.
         cls.wait_for(lambda: cls.cmd_publishers() > 0, 30.0,
-                     'teleop never advertised /cmd_vel')
+                     'teleop never advertised /teleop/cmd_vel')
 
     @classmethod
     def tearDownClass(cls):
@@ -83,7 +84,7 @@ class JoystickFifoTest(unittest.TestCase):
     def cmd_publishers(cls):
         master = rosgraph.Master('/test_joystick_fifo')
         pubs, _, _ = master.getSystemState()
-        return sum(len(nodes) for topic, nodes in pubs if topic == '/cmd_vel')
+        return sum(len(nodes) for topic, nodes in pubs if topic == '/teleop/cmd_vel')
 
     @classmethod
     def on(cls, store):
@@ -237,6 +238,13 @@ class JoystickFifoTest(unittest.TestCase):
         teleop = self.status('teleop', t_release)
         self.assertTrue(teleop)
         self.assertEqual(teleop[-1][1].message, 'released')
+        # Through the mux: teleop's zero passes at once; after teleop's 0.5 s of precedence
+        # the mux adds its own single zero; nothing else.
+        muxed = [m for _, m in self.since(self.mux_cmds, t_release)]
+        self.assertTrue(muxed)
+        self.assertLessEqual(len(muxed), 3)
+        first_zero = next(i for i, m in enumerate(muxed) if m.linear.x == 0.0 and m.linear.y == 0.0)
+        self.assertTrue(all(m.linear.x == 0.0 and m.linear.y == 0.0 for m in muxed[first_zero:]))
 
     def test_4_device_loss_stops_the_robot_and_silences_joy(self):
         t_press = self.write(record(1, EV_BUTTON, 0))  # the stick is still deflected

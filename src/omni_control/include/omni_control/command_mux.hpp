@@ -1,7 +1,8 @@
 // Velocity command multiplexer (ROS-free), in the manner of twist_mux: each input has a
-// priority and a timeout; the freshest command of the highest-priority active input wins.
-// Output is produced only while some input is active, plus one zero when the last one
-// goes quiet, so that an idle mux leaves /cmd_vel silent.
+// priority and a timeout; the highest-priority active input wins, and its commands are
+// passed on once each, as they come (never repeated, so the base's own command timeout still
+// catches a silent source). A winner that falls silent keeps its precedence until its
+// timeout. When the last input goes quiet, one zero follows; an idle mux stays silent.
 #pragma once
 
 #include <optional>
@@ -28,8 +29,8 @@ class CommandMux {
   bool command(std::size_t index, const Twist2D& twist, double now);
   // Silences an input at once (e.g. a goal that ended).
   void release(std::size_t index);
-  // What to send at `now`: the winning command, one zero after the last input went
-  // quiet, or nothing.
+  // What to send at `now`: the winner's command if not sent yet, one zero after the last
+  // input went quiet, or nothing.
   std::optional<Twist2D> update(double now);
 
   // Index of the input in control at `now`, if any.
@@ -42,6 +43,7 @@ class CommandMux {
     Twist2D twist;
     double stamp = 0.0;
     bool have = false;
+    bool sent = false;
   };
   std::vector<MuxInput> inputs_;
   std::vector<Slot> slots_;

@@ -89,6 +89,7 @@ class FollowerRos {
   std::optional<GoalHandle> active_handle_;  // the action goal being run, if any
   std::optional<Pose2D> pending_goal_;       // accepted, starts at the next step
   std::optional<GoalHandle> pending_handle_;
+  std::optional<Pose2D> start_goal_;  // from parameters: run once the pose is fresh
   std::string goal_source_;
   FollowerState last_state_ = FollowerState::Idle;
   std::string last_outcome_ = "none yet";

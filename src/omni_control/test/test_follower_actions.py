@@ -1,0 +1,230 @@
+#!/usr/bin/env python3
+"""rostest: what move_base clients get from the follower, and what bad input does.
+
+Timing bars come from the defaults (config/follower.yaml, base_controller.yaml): a stale
+pose stops the robot after pose_timeout 0.2 s plus the base's braking from 0.4 m/s at
+1.2 m/s² (0.33 s); the goal is aborted after lost_timeout 2 s more. "No motion" means the
+ground truth moved less than 0.5 mm: the simulated base at rest drifts < 1 µm.
+"""
+import math
+import threading
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped, Twist
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import Odometry
+from std_srvs.srv import Trigger
+
+NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def make_goal(x, y, yaw=0.0, frame='world'):
+    g = MoveBaseGoal()
+    g.target_pose.header.frame_id = frame
+    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
+    g.target_pose.pose.orientation.z, g.target_pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return g
+
+
+class FollowerActions(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.lock = threading.Lock()
+        cls.truth = None
+        cls.relay = True
+        cls.pose_pub = rospy.Publisher('/test/pose', Odometry, queue_size=50, tcp_nodelay=True)
+        cls.teleop_pub = rospy.Publisher('/teleop/cmd_vel', Twist, queue_size=10)
+        cls.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=10)
+        cls.simple_pub = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1)
+        rospy.Subscriber('/sim/ground_truth', Odometry, cls.on_truth, queue_size=50, tcp_nodelay=True)
+        cls.client = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
+        assert cls.client.wait_for_server(rospy.Duration(30))
+        rospy.wait_for_service('/omni_control/stop', 30)
+        cls.stop = rospy.ServiceProxy('/omni_control/stop', Trigger)
+        while cls.truth is None:
+            time.sleep(0.05)
+
+    @classmethod
+    def on_truth(cls, msg):
+        with cls.lock:
+            cls.truth = msg
+            relay = cls.relay
+        # Relayed at the follower's 50 Hz (the truth comes at 500 Hz: too much for a python relay).
+        if relay and round(msg.header.stamp.to_sec() * 500) % 10 == 0:
+            cls.pose_pub.publish(msg)
+
+    def pose(self):
+        with self.lock:
+            p = self.truth.pose.pose
+            return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def speed(self):
+        with self.lock:
+            v = self.truth.twist.twist
+            return math.hypot(v.linear.x, v.linear.y)
+
+    def wait_state(self, client, states, timeout):
+        end = rospy.Time.now() + rospy.Duration(timeout)
+        while client.get_state() not in states and rospy.Time.now() < end and not rospy.is_shutdown():
+            rospy.sleep(0.01)
+        return client.get_state()
+
+    def wait_stopped(self, timeout):
+        start = rospy.Time.now()
+        while rospy.Time.now() - start < rospy.Duration(timeout):
+            if self.speed() < 1e-3:
+                return (rospy.Time.now() - start).to_sec()
+            rospy.sleep(0.005)
+        return None
+
+    def test_1_rejected_goals_cause_no_motion(self):
+        before = self.pose()
+        nan_goal = make_goal(float('nan'), 2.0)
+        tilted = make_goal(0.2, 2.0)
+        tilted.target_pose.pose.orientation.x, tilted.target_pose.pose.orientation.w = math.sin(0.3), math.cos(0.3)
+        cases = [(make_goal(1.5, 2.0), 'outside the workspace'),
+                 (make_goal(0.0, 0.2, frame='map'), 'outside the workspace'),
+                 (nan_goal, 'non-finite'),
+                 (make_goal(0.2, 2.0, frame='nowhere'), "frame 'nowhere' is not known"),
+                 (make_goal(0.2, 2.0, frame=''), 'no frame_id'),
+                 (tilted, 'tilted')]
+        for goal, reason in cases:
+            self.client.send_goal(goal)
+            state = self.wait_state(self.client, [GoalStatus.REJECTED, GoalStatus.ACTIVE, GoalStatus.SUCCEEDED], 5.0)
+            self.assertEqual(state, GoalStatus.REJECTED, f'{reason}: got {NAMES.get(state)}')
+            self.assertIn(reason, self.client.get_goal_status_text())
+            print(f'REJECTED: {self.client.get_goal_status_text()}', flush=True)
+        # Bad rviz goals too: refused with a warning, nothing moves.
+        bad = PoseStamped()
+        bad.header.frame_id = 'world'
+        bad.pose.position.x, bad.pose.position.y = 0.2, 5.0
+        bad.pose.orientation.w = 1.0
+        self.simple_pub.publish(bad)
+        rospy.sleep(0.5)
+        after = self.pose()
+        self.assertLess(math.hypot(after[0] - before[0], after[1] - before[1]), 5e-4)
+
+    def test_2_bad_commands_cause_no_motion(self):
+        before = self.pose()
+        nan = Twist()
+        nan.linear.x = float('nan')
+        huge = Twist()
+        huge.linear.y = 1e6
+        inf = Twist()
+        inf.angular.z = float('inf')
+        for _ in range(20):
+            for msg in (nan, huge, inf):
+                self.teleop_pub.publish(msg)
+                self.cmd_pub.publish(msg)
+            rospy.sleep(0.02)
+        rospy.sleep(0.5)
+        after = self.pose()
+        self.assertLess(math.hypot(after[0] - before[0], after[1] - before[1]), 5e-4)
+        self.assertLess(abs(math.remainder(after[2] - before[2], 2 * math.pi)), 1e-3)
+        # Both nodes are still there and still take goals.
+        self.assertTrue(self.client.wait_for_server(rospy.Duration(1)))
+
+    def test_3_succeeded(self):
+        self.client.send_goal(make_goal(0.1, 1.35, 0.3))
+        state = self.wait_state(self.client, [GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.REJECTED], 15.0)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        rospy.sleep(0.5)
+        x, y, yaw = self.pose()
+        self.assertLess(math.hypot(x - 0.1, y - 1.35), 0.002)
+        self.assertLess(abs(math.remainder(yaw - 0.3, 2 * math.pi)), 0.006)
+
+    def test_4_preempted_by_cancel_and_by_a_newer_goal(self):
+        self.client.send_goal(make_goal(0.3, 1.9))
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ACTIVE], 5.0), GoalStatus.ACTIVE,
+                         self.client.get_goal_status_text())
+        rospy.sleep(0.6)
+        self.assertGreater(self.speed(), 0.1)
+        self.client.cancel_goal()
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.PREEMPTED], 5.0), GoalStatus.PREEMPTED)
+        stop = self.wait_stopped(1.0)
+        self.assertIsNotNone(stop, 'still moving 1 s after the cancel')
+        print(f'cancel -> stopped in {stop:.2f} s', flush=True)
+        # A newer goal (from rviz) preempts a running action goal.
+        self.client.send_goal(make_goal(0.0, 1.5))
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ACTIVE], 5.0), GoalStatus.ACTIVE,
+                         self.client.get_goal_status_text())
+        rospy.sleep(0.3)
+        newer = PoseStamped()
+        newer.header.frame_id = 'map'
+        newer.pose.position.x, newer.pose.position.y = 0.1, 1.6
+        newer.pose.orientation.w = 1.0
+        self.simple_pub.publish(newer)
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.PREEMPTED], 5.0), GoalStatus.PREEMPTED)
+        self.assertIn('newer goal', self.client.get_goal_status_text())
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        while rospy.Time.now() < deadline:
+            x, y, _ = self.pose()
+            if math.hypot(x - 0.1, y - 1.6) < 0.002 and self.speed() < 1e-3:
+                break
+            rospy.sleep(0.05)
+        x, y, _ = self.pose()
+        self.assertLess(math.hypot(x - 0.1, y - 1.6), 0.002, 'the rviz goal was not reached')
+
+    def test_5_aborted_when_the_pose_is_lost(self):
+        self.client.send_goal(make_goal(-0.2, 2.0))
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ACTIVE], 5.0), GoalStatus.ACTIVE,
+                         self.client.get_goal_status_text())
+        rospy.sleep(0.8)
+        self.assertGreater(self.speed(), 0.1)
+        with self.lock:
+            type(self).relay = False
+        lost = rospy.Time.now()
+        stop = self.wait_stopped(1.5)
+        self.assertIsNotNone(stop)
+        print(f'pose lost -> stopped in {stop:.2f} s', flush=True)
+        self.assertLess(stop, 0.2 + 0.34 + 0.15)  # + motor lag, the 20 ms pose spacing
+        state = self.wait_state(self.client, [GoalStatus.ABORTED, GoalStatus.SUCCEEDED], 5.0)
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertIn('pose lost', self.client.get_goal_status_text())
+        waited = (rospy.Time.now() - lost).to_sec()
+        self.assertGreater(waited, 2.0)
+        self.assertLess(waited, 2.0 + 0.2 + 0.2)
+        # Without a pose new goals are refused.
+        self.client.send_goal(make_goal(0.0, 1.5))
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.REJECTED, GoalStatus.ACTIVE], 5.0), GoalStatus.REJECTED)
+        self.assertIn('no fresh pose', self.client.get_goal_status_text())
+        with self.lock:
+            type(self).relay = True
+        rospy.sleep(0.3)
+
+    def test_6_stop_service_and_teleop_override(self):
+        self.client.send_goal(make_goal(0.2, 1.5))
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ACTIVE], 5.0), GoalStatus.ACTIVE,
+                         self.client.get_goal_status_text())
+        rospy.sleep(0.5)
+        res = self.stop()
+        self.assertTrue(res.success)
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ABORTED], 5.0), GoalStatus.ABORTED)
+        self.assertIn('stop service', self.client.get_goal_status_text())
+        self.assertIsNotNone(self.wait_stopped(1.0))
+        # Teleop takes over a running goal: the goal ends, the robot goes where teleop says.
+        self.client.send_goal(make_goal(0.0, 2.2))
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ACTIVE], 5.0), GoalStatus.ACTIVE,
+                         self.client.get_goal_status_text())
+        rospy.sleep(0.3)
+        zero = Twist()
+        for _ in range(10):
+            self.teleop_pub.publish(zero)
+            rospy.sleep(0.05)
+        self.assertEqual(self.wait_state(self.client, [GoalStatus.ABORTED], 5.0), GoalStatus.ABORTED)
+        self.assertIn('teleop', self.client.get_goal_status_text())
+        self.assertIsNotNone(self.wait_stopped(1.0))
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_follower_actions')
+    rostest.rosrun('omni_control', 'test_follower_actions', FollowerActions)
