@@ -1,7 +1,7 @@
 <launch>
   <!-- The real robot (shared/INTERFACES.md): CUnet hardware interface, camera capture, and
-       the same vision and control as sim.launch. The CUnet interface and the vision
-       pipeline arrive with their issues; the arguments are fixed now. -->
+       the same vision and control as sim.launch. The CUnet interface and the camera
+       pipeline arrive with their issue; the arguments are fixed now. -->
   <arg name="vision" default="true" doc="false runs the base alone, for driving by /cmd_vel"/>
   <arg name="video_device" default="/dev/video0" doc="a V4L2 device or a video file"/>
   <arg name="camera_info_url" default=""/>
@@ -16,6 +16,25 @@
   </include>
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
         args="0 0 0 0 0 0 world map"/>
-  <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
-        args="0 0 0 0 0 0 world odom"/>
+
+  <!-- With vision: the fusion (world -> odom), the follower with the command mux, and teleop
+       through it. The camera capture and the tracker join with the CUnet issue. -->
+  <group if="$(arg vision)">
+    <include file="$(find omni_control)/launch/pose_fusion.launch"/>
+    <include file="$(find omni_control)/launch/follower.launch"/>
+    <include file="$(find omni_control)/launch/teleop.launch">
+      <arg name="joy" value="$(arg joy)"/>
+      <arg name="joy_dev" value="$(arg joy_dev)"/>
+    </include>
+  </group>
+  <!-- The base alone: world -> odom stays identity, and teleop drives /cmd_vel directly. -->
+  <group unless="$(arg vision)">
+    <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
+          args="0 0 0 0 0 0 world odom"/>
+    <include file="$(find omni_control)/launch/teleop.launch">
+      <arg name="joy" value="$(arg joy)"/>
+      <arg name="joy_dev" value="$(arg joy_dev)"/>
+      <arg name="cmd_vel" value="cmd_vel"/>
+    </include>
+  </group>
 </launch>

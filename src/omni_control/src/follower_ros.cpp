@@ -537,9 +537,10 @@ void FollowerRos::runLockstep() {
       last_sync_wall = wallNow();
       continue;
     }
-    if (wallNow() - last_sync_wall > 0.1) {
+    if (wallNow() - last_sync_wall > 1.0) {
       std::lock_guard<std::mutex> lock(mutex_);
-      ROS_WARN_THROTTLE(1.0, "follower: waiting at t=%.4f: clock %.4f, pose stamp %.4f, period %.4f", t, clock, pose_stamp_, pose_period_);
+      ROS_WARN_THROTTLE(5.0, "follower: step at %.3f s waits for the simulator (clock %.3f s, pose of %.3f s)", t,
+                        clock, pose_stamp_);
     }
     if (wallNow() - last_sync_wall > 0.1 && clock < t - kTimeEps) {
       sendSync(k * period);  // a sync lost while connections were being made

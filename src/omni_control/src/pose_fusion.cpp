@@ -11,27 +11,27 @@ namespace omni_control {
 
 namespace {
 
-bool finite(const PlanarPose& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+bool finite(const Pose2D& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
 
 }  // namespace
 
-PlanarPose compose(const PlanarPose& a, const PlanarPose& b) {
+Pose2D compose(const Pose2D& a, const Pose2D& b) {
   const double c = std::cos(a.yaw), s = std::sin(a.yaw);
   return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrapAngle(a.yaw + b.yaw)};
 }
 
-PlanarPose inverse(const PlanarPose& p) {
+Pose2D inverse(const Pose2D& p) {
   const double c = std::cos(p.yaw), s = std::sin(p.yaw);
   return {-c * p.x - s * p.y, s * p.x - c * p.y, wrapAngle(-p.yaw)};
 }
 
-PlanarPose interpolate(const PlanarPose& a, const PlanarPose& b, double w) {
+Pose2D interpolate(const Pose2D& a, const Pose2D& b, double w) {
   return {a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), wrapAngle(a.yaw + w * wrapAngle(b.yaw - a.yaw))};
 }
 
 // ---- PoseHistory ----
 
-bool PoseHistory::add(double t, const PlanarPose& pose) {
+bool PoseHistory::add(double t, const Pose2D& pose) {
   if (!std::isfinite(t) || !finite(pose)) return false;
   if (!samples_.empty() && t <= samples_.back().t) return false;
   samples_.push_back({t, pose});
@@ -40,7 +40,7 @@ bool PoseHistory::add(double t, const PlanarPose& pose) {
   return true;
 }
 
-std::optional<PlanarPose> PoseHistory::at(double t, double max_extrapolation) const {
+std::optional<Pose2D> PoseHistory::at(double t, double max_extrapolation) const {
   if (samples_.empty() || !std::isfinite(t) || t < samples_.front().t) return std::nullopt;
   const Sample& last = samples_.back();
   if (t >= last.t) {
@@ -112,9 +112,9 @@ PoseFusion::PoseFusion(PoseFusionConfig config)
   correction_.yaw = wrapAngle(correction_.yaw);
 }
 
-bool PoseFusion::addOdometry(double t, const PlanarPose& odom) { return history_.add(t, odom); }
+bool PoseFusion::addOdometry(double t, const Pose2D& odom) { return history_.add(t, odom); }
 
-FixResult PoseFusion::addFix(double stamp, const PlanarPose& world_pose, double now) {
+FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now) {
   auto done = [this](FixResult r) {
     ++counts_[static_cast<std::size_t>(r)];
     return r;
@@ -125,17 +125,17 @@ FixResult PoseFusion::addFix(double stamp, const PlanarPose& world_pose, double 
   if (stamp < now - config_.max_age) return done(FixResult::TooOld);
   if (has_fix_ && stamp <= last_fix_stamp_) return done(FixResult::OutOfOrder);
   if (!history_.empty() && stamp < history_.oldest()) return done(FixResult::TooOld);
-  const std::optional<PlanarPose> odom = history_.at(stamp, config_.max_extrapolation);
+  const std::optional<Pose2D> odom = history_.at(stamp, config_.max_extrapolation);
   if (!odom) return done(FixResult::NoOdometry);
 
-  PlanarPose target = world_pose;
+  Pose2D target = world_pose;
   target.yaw = wrapAngle(target.yaw);
   if (has_fix_ && config_.correction_gain < 1.0) {
     // Blend the robot's pose in world at the stamp, not the correction's (x, y, yaw): a
     // yaw change of the correction pivots about the odom origin, which would swing the
     // robot by the yaw step × its distance from there. Position and heading errors of
     // the robot each shrink by (1 − gain) per fix.
-    const PlanarPose predicted = compose(correction_, *odom);
+    const Pose2D predicted = compose(correction_, *odom);
     target = interpolate(predicted, target, config_.correction_gain);
   }
   // T_wo = T_wb · T_ob(stamp)⁻¹.

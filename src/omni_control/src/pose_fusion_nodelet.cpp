@@ -75,7 +75,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
         diagnostics_->update();
     });
 
-    const PlanarPose& c = fusion_->correction();
+    const Pose2D& c = fusion_->correction();
     NODELET_INFO("pose fusion: %s -> %s from '%s' fixes and '%s'; %s -> %s starts at (%.3f, %.3f, %.3f); "
                  "camera_timeout %.3f s, max_future %.3f s, max_age %.3f s, gain %.2f",
                  world_frame_.c_str(), base_frame_.c_str(), fix_sub_.getTopic().c_str(), odom_sub_.getTopic().c_str(),
@@ -122,7 +122,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
       return;
     }
     const auto& p = msg->pose.pose;
-    const PlanarPose odom{p.position.x, p.position.y, yawOf(p.orientation)};
+    const Pose2D odom{p.position.x, p.position.y, yawOf(p.orientation)};
     const PoseHistory& history = fusion_->history();
     if (!history.empty() && stamp.toSec() < history.newest()) {
       // Time went back: a simulation started again, or the clock was set. Start over.
@@ -140,7 +140,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     }
 
     // world -> odom at the odometry's stamp: the tree is whole at every odom -> base_link.
-    const PlanarPose& c = fusion_->correction();
+    const Pose2D& c = fusion_->correction();
     geometry_msgs::TransformStamped tf;
     tf.header.stamp = stamp;
     tf.header.frame_id = world_frame_;
@@ -152,7 +152,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
 
     // The fused pose only while the camera is fresh: silence means "camera lost".
     if (fusion_->fresh(stamp.toSec())) {
-      const PlanarPose w = fusion_->fuse(odom);
+      const Pose2D w = fusion_->fuse(odom);
       nav_msgs::Odometry out;
       out.header.stamp = stamp;
       out.header.frame_id = world_frame_;
@@ -187,7 +187,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     if (result == FixResult::Accepted) {
       fix_covariance_ = msg->pose.covariance;
       if (fusion_->accepted() == 1) {
-        const PlanarPose& c = fusion_->correction();
+        const Pose2D& c = fusion_->correction();
         NODELET_INFO("first camera fix at %.3f s (%.3f s old): %s -> %s = (%.4f, %.4f, %.4f)", stamp,
                      now.toSec() - stamp, world_frame_.c_str(), odom_frame_.c_str(), c.x, c.y, c.yaw);
       }
@@ -290,7 +290,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
       stat.add(std::string("refused: ") + toString(r), fusion_->count(r));
     stat.add("refused: wrong frame", wrong_frame_);
     stat.add("last refusal", last_rejection_);
-    const PlanarPose& c = fusion_->correction();
+    const Pose2D& c = fusion_->correction();
     stat.add("correction x (m)", c.x);
     stat.add("correction y (m)", c.y);
     stat.add("correction yaw (rad)", c.yaw);

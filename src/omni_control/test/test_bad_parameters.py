@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""rostest: a bad parameter stops the control-loop node with a message that names the
-parameter, its value and what is allowed."""
+"""rostest: a bad parameter stops the control-loop and follower nodes with a message that
+names the parameter, its value and what is allowed."""
 import subprocess
 import unittest
 
@@ -9,11 +9,12 @@ import rospy
 import rostest
 
 NODE = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
+FOLLOWER = roslib.packages.find_node('omni_control', 'follower_node')[0]
 
 
-def run_with(name, *args):
+def run_with(name, *args, node=NODE):
     # A fresh node name per case: private parameters stay on the server after a run.
-    proc = subprocess.run([NODE, '__name:=' + name] + list(args),
+    proc = subprocess.run([node, '__name:=' + name] + list(args),
                           capture_output=True, text=True, timeout=30)
     return proc.returncode, proc.stdout + proc.stderr
 
@@ -49,6 +50,26 @@ class BadParameters(unittest.TestCase):
         code, out = run_with('bad_joint')
         self.assertNotEqual(code, 0)
         self.assertIn('wheel_9_joint', out)
+
+    def test_follower_negative_gain(self):
+        code, out = run_with('f_gain', '_linear/kp:=-1.0', node=FOLLOWER)
+        self.assertNotEqual(code, 0)
+        self.assertIn('linear/kp', out)
+        self.assertIn('-1', out)
+        self.assertIn('[0, 50]', out)
+
+    def test_follower_bad_workspace(self):
+        rospy.set_param('/f_ws/workspace', [0.0, 0.0, 1.0, 1.0, 2.0])
+        code, out = run_with('f_ws', node=FOLLOWER)
+        self.assertNotEqual(code, 0)
+        self.assertIn('workspace', out)
+        self.assertIn('5 numbers', out)
+
+    def test_follower_goal_outside_the_workspace(self):
+        code, out = run_with('f_goal', '_goal_x:=3.0', '_goal_y:=2.0', node=FOLLOWER)
+        self.assertNotEqual(code, 0)
+        self.assertIn('goal_x', out)
+        self.assertIn('outside the workspace', out)
 
 
 if __name__ == '__main__':

@@ -86,6 +86,16 @@ class FollowerActions(unittest.TestCase):
             rospy.sleep(0.005)
         return None
 
+    def test_0_gains_are_live_tunable(self):
+        from dynamic_reconfigure.client import Client
+        client = Client('/follower', timeout=10)
+        before = client.get_configuration(timeout=5)
+        self.assertAlmostEqual(before['linear_kp'], rospy.get_param('/follower/linear/kp'))
+        after = client.update_configuration({'linear_kp': 2.5, 'xy_tolerance': 0.003})
+        self.assertAlmostEqual(after['linear_kp'], 2.5)
+        self.assertAlmostEqual(after['xy_tolerance'], 0.003)
+        client.update_configuration({'linear_kp': before['linear_kp'], 'xy_tolerance': before['xy_tolerance']})
+
     def test_1_rejected_goals_cause_no_motion(self):
         before = self.pose()
         nan_goal = make_goal(float('nan'), 2.0)

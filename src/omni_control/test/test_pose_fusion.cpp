@@ -13,7 +13,7 @@ namespace {
 constexpr double kOdomPeriod = 0.02;  // 50 Hz, as the control loop publishes
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-void expectPose(const PlanarPose& expected, const PlanarPose& actual, double tol_m, double tol_rad) {
+void expectPose(const Pose2D& expected, const Pose2D& actual, double tol_m, double tol_rad) {
   EXPECT_NEAR(expected.x, actual.x, tol_m);
   EXPECT_NEAR(expected.y, actual.y, tol_m);
   EXPECT_NEAR(0.0, wrapAngle(expected.yaw - actual.yaw), tol_rad) << expected.yaw << " vs " << actual.yaw;
@@ -22,16 +22,16 @@ void expectPose(const PlanarPose& expected, const PlanarPose& actual, double tol
 // A robot whose true pose in world is truth(t), with odometry that started at `odom_origin`
 // in world (the true world -> odom), feeding the fusion at 50 Hz.
 struct Scenario {
-  std::function<PlanarPose(double)> truth;
-  PlanarPose odom_origin;
-  PlanarPose odomAt(double t) const { return compose(inverse(odom_origin), truth(t)); }
+  std::function<Pose2D(double)> truth;
+  Pose2D odom_origin;
+  Pose2D odomAt(double t) const { return compose(inverse(odom_origin), truth(t)); }
   void feed(PoseFusion& f, double from, double to) const {
     for (double t = from; t <= to + 1e-9; t += kOdomPeriod) ASSERT_TRUE(f.addOdometry(t, odomAt(t)));
   }
 };
 
 // Constant body twist (v forward, w turning) from `start`: an arc, or a line for w = 0.
-PlanarPose arc(const PlanarPose& start, double v, double w, double t) {
+Pose2D arc(const Pose2D& start, double v, double w, double t) {
   if (std::abs(w) < 1e-12) return compose(start, {v * t, 0.0, 0.0});
   const double th = w * t, r = v / w;
   return compose(start, {r * std::sin(th), r * (1.0 - std::cos(th)), th});
@@ -39,8 +39,8 @@ PlanarPose arc(const PlanarPose& start, double v, double w, double t) {
 
 }  // namespace
 
-TEST(PlanarPose, ComposeInverseAndWrap) {
-  const PlanarPose p{0.4, -1.3, 2.9};
+TEST(Pose2D, ComposeInverseAndWrap) {
+  const Pose2D p{0.4, -1.3, 2.9};
   expectPose({0, 0, 0}, compose(inverse(p), p), 1e-12, 1e-12);
   expectPose({0, 0, 0}, compose(p, inverse(p)), 1e-12, 1e-12);
   // A point 1 m ahead of a robot at (1, 2) facing +y is at (1, 3).
@@ -120,7 +120,7 @@ TEST(PoseFusion, LatencyCompensatedCorrectionOnALine) {
   expectPose(s.odom_origin, f.correction(), 1e-9, 1e-9);
   expectPose(s.truth(now), f.fuse(s.odomAt(now)), 1e-9, 1e-9);
   // Odometry at arrival instead would be off by v × latency.
-  const PlanarPose naive = compose(compose(s.truth(stamp), inverse(s.odomAt(now))), s.odomAt(now));
+  const Pose2D naive = compose(compose(s.truth(stamp), inverse(s.odomAt(now))), s.odomAt(now));
   EXPECT_NEAR(std::hypot(naive.x - s.truth(now).x, naive.y - s.truth(now).y), 0.3 * 0.0537, 1e-9);
   EXPECT_TRUE(f.fresh(now));
   EXPECT_NEAR(f.fixAge(now), 0.0537, 1e-12);
@@ -160,8 +160,8 @@ TEST(PoseFusion, RejectsBadFixesAndCountsThem) {
   s.feed(f, 0.0, 3.0);
   const double now = 3.0;
   ASSERT_EQ(f.addFix(2.9, s.truth(2.9), now), FixResult::Accepted);
-  const PlanarPose good = f.correction();
-  const PlanarPose wrong{5.0, 5.0, 1.0};
+  const Pose2D good = f.correction();
+  const Pose2D wrong{5.0, 5.0, 1.0};
 
   // The camera clock ahead: beyond max_future refused, with the delay measured.
   EXPECT_EQ(f.addFix(now + 0.051, wrong, now), FixResult::Future);
@@ -225,7 +225,7 @@ TEST(PoseFusion, GainBlendsTheRobotPoseNotTheCorrection) {
   c.correction_gain = 0.5;
   PoseFusion f(c);
   // Odometry holds the robot at (2, 0) in odom, heading 0.
-  const PlanarPose odom{2.0, 0.0, 0.0};
+  const Pose2D odom{2.0, 0.0, 0.0};
   for (int i = 0; i <= 100; ++i) ASSERT_TRUE(f.addOdometry(i * kOdomPeriod, odom));
   // The first fix is taken whole: there is nothing to blend with.
   ASSERT_EQ(f.addFix(1.0, {2.0, 0.0, 0.0}, 1.05), FixResult::Accepted);

@@ -25,6 +25,13 @@ struct Twist2D {
   static Twist2D fromVector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 };
 
+// Planar pose: position (x, y) in m and heading yaw in rad.
+struct Pose2D {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+};
+
 struct WheelGeometry {
   std::string joint_name;
   Eigen::Vector2d position{0.0, 0.0};         // wheel centre in the base frame (m)

@@ -23,23 +23,15 @@
 #include <optional>
 #include <string>
 
-#include "omni_control/kinematics.hpp"  // wrapAngle
+#include "omni_control/kinematics.hpp"  // Pose2D, wrapAngle
 
 namespace omni_control {
 
-// A planar pose: position (m) and heading (rad). (Named apart from trajectory.hpp's
-// Pose2D so that both headers can be included together.)
-struct PlanarPose {
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
-};
-
 // a ∘ b: b expressed in a's frame, mapped to a's parent.
-PlanarPose compose(const PlanarPose& a, const PlanarPose& b);
-PlanarPose inverse(const PlanarPose& p);
+Pose2D compose(const Pose2D& a, const Pose2D& b);
+Pose2D inverse(const Pose2D& p);
 // From a to b by w ∈ [0, 1] (beyond it, extrapolated): position linearly, yaw the short way.
-PlanarPose interpolate(const PlanarPose& a, const PlanarPose& b, double w);
+Pose2D interpolate(const Pose2D& a, const Pose2D& b, double w);
 
 // Odometry poses at their stamps, newest last, bounded to `length` seconds.
 class PoseHistory {
@@ -47,24 +39,24 @@ class PoseHistory {
   explicit PoseHistory(double length = 2.0) : length_(length) {}
 
   // False (and nothing stored) for a non-finite sample or one not newer than the newest.
-  bool add(double t, const PlanarPose& pose);
+  bool add(double t, const Pose2D& pose);
   // The pose at t: interpolated between the samples around it; past the newest sample,
   // extrapolated from the last two by at most max_extrapolation seconds. Empty before
   // the oldest sample, or further ahead.
-  std::optional<PlanarPose> at(double t, double max_extrapolation = 0.0) const;
+  std::optional<Pose2D> at(double t, double max_extrapolation = 0.0) const;
 
   bool empty() const { return samples_.empty(); }
   std::size_t size() const { return samples_.size(); }
   double oldest() const;  // NaN when empty
   double newest() const;  // NaN when empty
-  const PlanarPose& newestPose() const { return samples_.back().pose; }  // not empty
+  const Pose2D& newestPose() const { return samples_.back().pose; }  // not empty
   double length() const { return length_; }
   void clear() { samples_.clear(); }
 
  private:
   struct Sample {
     double t;
-    PlanarPose pose;
+    Pose2D pose;
   };
   double length_;
   std::deque<Sample> samples_;
@@ -89,7 +81,7 @@ struct PoseFusionConfig {
   double history_length = 2.0;      // s of odometry kept; >= max_age
   double max_extrapolation = 0.05;  // s odometry may be extrapolated past its newest sample
   double rate_window = 1.0;         // s over which the fix rate is counted
-  PlanarPose initial;                   // world -> odom until the first fix
+  Pose2D initial;                   // world -> odom until the first fix
 };
 
 // Empty when valid; otherwise a message naming the field, its value and what is allowed.
@@ -102,15 +94,15 @@ class PoseFusion {
 
   // Odometry base_link in odom at t. False when refused: non-finite, or not newer than the
   // previous sample (a clock that went back needs reset()).
-  bool addOdometry(double t, const PlanarPose& odom);
+  bool addOdometry(double t, const Pose2D& odom);
 
   // A camera fix: base_link in world at `stamp`, received at time `now`.
-  FixResult addFix(double stamp, const PlanarPose& world_pose, double now);
+  FixResult addFix(double stamp, const Pose2D& world_pose, double now);
 
   // world -> odom: the initial value until the first fix.
-  const PlanarPose& correction() const { return correction_; }
+  const Pose2D& correction() const { return correction_; }
   // base_link in world for an odometry pose: correction ∘ odom.
-  PlanarPose fuse(const PlanarPose& odom) const { return compose(correction_, odom); }
+  Pose2D fuse(const Pose2D& odom) const { return compose(correction_, odom); }
 
   bool hasFix() const { return has_fix_; }
   double lastFixStamp() const { return last_fix_stamp_; }
@@ -136,7 +128,7 @@ class PoseFusion {
  private:
   PoseFusionConfig config_;
   PoseHistory history_;
-  PlanarPose correction_;
+  Pose2D correction_;
   bool has_fix_ = false;
   double last_fix_stamp_ = 0.0;
   double last_delay_;

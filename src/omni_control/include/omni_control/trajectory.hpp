@@ -17,12 +17,6 @@
 
 namespace omni_control {
 
-struct Pose2D {
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
-};
-
 // Rest-to-rest motion over `distance` >= 0 within speed, acceleration and deceleration
 // limits: accelerate, cruise, decelerate (a triangle when the distance is short).
 class TrapezoidProfile {
