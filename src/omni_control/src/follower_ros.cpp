@@ -197,6 +197,7 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
   }
   pose_ = Pose2D{p.position.x, p.position.y, yawOf(p.orientation)};
   pose_stamp_ = stamp;
+  pose_cv_.notify_all();
 }
 
 void FollowerRos::onTeleop(const geometry_msgs::Twist::ConstPtr& msg) {
@@ -546,7 +547,9 @@ void FollowerRos::runLockstep() {
       sendSync(k * period);  // a sync lost while connections were being made
       last_sync_wall = wallNow();
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    // Woken by the pose; the clock alone (a dead pose source) is polled each millisecond.
+    std::unique_lock<std::mutex> lock(mutex_);
+    pose_cv_.wait_for(lock, std::chrono::milliseconds(1));
   }
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -79,6 +80,7 @@ class FollowerRos {
   double teleop_timeout_ = 0.5, follower_timeout_ = 0.1;
 
   std::mutex mutex_;  // everything below; never held while calling actionlib
+  std::condition_variable pose_cv_;  // a new pose (wakes the lockstep thread)
   PoseFollower follower_;
   Workspace workspace_;
   CommandMux mux_;
