@@ -210,7 +210,7 @@ void FollowerRos::onTeleop(const geometry_msgs::Twist::ConstPtr& msg) {
 }
 
 std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& goal, std::string& reason) {
-  const std::string frame = goal.header.frame_id.empty() ? std::string() : goal.header.frame_id;
+  const std::string& frame = goal.header.frame_id;
   if (frame.empty()) {
     reason = "the goal has no frame_id";
     return std::nullopt;
@@ -228,7 +228,7 @@ std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& g
   const auto& p = in_world.pose.position;
   const auto& q = in_world.pose.orientation;
   std::optional<Pose2D> pose = poseFromQuaternion(p.x, p.y, p.z, q.x, q.y, q.z, q.w, reason);
-  // Non-finite values survive the transform; check the original too for a clear message.
+  // Non-finite values survive the transform, so this check also catches a NaN goal.
   if (!pose) return std::nullopt;
   std::lock_guard<std::mutex> lock(mutex_);
   reason = omni_control::checkGoal(*pose, workspace_);

@@ -102,7 +102,10 @@ class SimCameraNodelet : public nodelet::Nodelet {
     }
     ros::NodeHandle& nh = getNodeHandle();
     image_transport::ImageTransport it(nh);
-    camera_pub_ = it.advertiseCamera("camera/image_raw", 30);
+    // At sim_speed 0 frames come as fast as the CPU renders them; a slow subscriber in another
+    // process (a python test under load) fell 30 frames behind once and lost frames. 120 frames
+    // of 320x240 are 28 MB at most, per such subscriber.
+    camera_pub_ = it.advertiseCamera("camera/image_raw", 120);
     sync_pub_ = nh.advertise<omni_hw::SimSync>("/sim/sync", 100);
     clock_sub_ = nh.subscribe("/clock", 100, &SimCameraNodelet::onClock, this, ros::TransportHints().tcpNoDelay());
     truth_sub_ = nh.subscribe("/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this,
