@@ -2,28 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include "omni_hw/validation.hpp"
 
 namespace omni_control {
 namespace {
-
-std::string checkPositive(const std::string& name, double value) {
-  if (std::isfinite(value) && value > 0.0) return {};
-  std::ostringstream s;
-  s << "parameter '" << name << "' is " << value << "; it must be a finite number > 0";
-  return s.str();
-}
-
-std::string checkAxis(const std::string& prefix, const AxisLimits& a) {
-  for (const auto& [name, value] :
-       {std::pair<std::string, double>{"max_velocity", a.max_velocity},
-        {"max_acceleration", a.max_acceleration},
-        {"max_deceleration", a.max_deceleration}}) {
-    std::string e = checkPositive(prefix + "/" + name, value);
-    if (!e.empty()) return e;
-  }
-  return {};
-}
 
 // Clamps to ±limit, and tells whether it had to.
 double clampTo(double value, double limit, bool& clamped) {
@@ -34,18 +17,17 @@ double clampTo(double value, double limit, bool& clamped) {
 
 }  // namespace
 
+std::string validate(const AxisLimits& a, const std::string& prefix) {
+  return omni_hw::firstError({omni_hw::checkPositive(prefix + "/max_velocity", a.max_velocity),
+                              omni_hw::checkPositive(prefix + "/max_acceleration", a.max_acceleration),
+                              omni_hw::checkPositive(prefix + "/max_deceleration", a.max_deceleration)});
+}
+
 std::string validate(const BaseControllerConfig& c) {
-  for (std::string e : {checkAxis("linear", c.linear), checkAxis("angular", c.angular),
-                        checkPositive("max_wheel_speed", c.max_wheel_speed),
-                        checkPositive("cmd_vel_timeout", c.cmd_timeout)}) {
-    if (!e.empty()) return e;
-  }
-  if (!(std::isfinite(c.sanity_factor) && c.sanity_factor >= 1.0)) {
-    std::ostringstream s;
-    s << "parameter 'sanity_factor' is " << c.sanity_factor << "; it must be a finite number >= 1";
-    return s.str();
-  }
-  return {};
+  return omni_hw::firstError({validate(c.linear, "linear"), validate(c.angular, "angular"),
+                              omni_hw::checkPositive("max_wheel_speed", c.max_wheel_speed),
+                              omni_hw::checkPositive("cmd_vel_timeout", c.cmd_timeout),
+                              omni_hw::checkAtLeast("sanity_factor", c.sanity_factor, 1.0)});
 }
 
 const char* toString(CommandResult result) {

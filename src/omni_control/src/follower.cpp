@@ -3,36 +3,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <stdexcept>
+
+#include "omni_hw/validation.hpp"
 
 namespace omni_control {
 
-namespace {
-std::string positive(const char* name, double value) {
-  if (std::isfinite(value) && value > 0.0) return "";
-  std::ostringstream s;
-  s << name << " is " << value << "; allowed: a number > 0";
-  return s.str();
-}
-}  // namespace
-
 std::string validate(const FollowerConfig& c) {
-  std::string e = validate(c.limits);
-  if (e.empty()) e = validate(c.linear, "linear/");
-  if (e.empty()) e = validate(c.angular, "angular/");
-  const std::pair<const char*, double> fields[] = {
-      {"xy_tolerance", c.xy_tolerance}, {"yaw_tolerance", c.yaw_tolerance}, {"settle_time", c.settle_time},
-      {"pose_timeout", c.pose_timeout}, {"lost_timeout", c.lost_timeout},
-      {"max_tracking_error", c.max_tracking_error}, {"settle_timeout", c.settle_timeout}};
-  if (e.empty() && !(c.feedforward_lead >= 0.0 && c.feedforward_lead <= 1.0)) {
-    std::ostringstream s;
-    s << "feedforward_lead is " << c.feedforward_lead << "; allowed: a number in [0, 1]";
-    e = s.str();
-  }
-  for (const auto& [name, value] : fields)
-    if (e.empty()) e = positive(name, value);
-  return e;
+  using omni_hw::checkPositive;
+  return omni_hw::firstError(
+      {validate(c.limits), validate(c.linear, "linear/"), validate(c.angular, "angular/"),
+       checkPositive("xy_tolerance", c.xy_tolerance), checkPositive("yaw_tolerance", c.yaw_tolerance),
+       checkPositive("settle_time", c.settle_time), checkPositive("pose_timeout", c.pose_timeout),
+       checkPositive("lost_timeout", c.lost_timeout), checkPositive("max_tracking_error", c.max_tracking_error),
+       checkPositive("settle_timeout", c.settle_timeout),
+       omni_hw::checkRange("feedforward_lead", c.feedforward_lead, 0.0, 1.0, false)});
 }
 
 const char* toString(FollowerState state) {
@@ -162,12 +147,9 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
     uw += pid_yaw_.update(eyaw, dt);
   } else {
     // First step of a plan: proportional only, the integral and derivative need a dt.
-    const auto p_only = [](const PidGains& g, double e) {
-      return g.output_limit > 0.0 ? std::clamp(g.kp * e, -g.output_limit, g.output_limit) : g.kp * e;
-    };
-    ux += p_only(config_.linear, ex);
-    uy += p_only(config_.linear, ey);
-    uw += p_only(config_.angular, eyaw);
+    ux += pid_x_.proportional(ex);
+    uy += pid_y_.proportional(ey);
+    uw += pid_yaw_.proportional(eyaw);
   }
   out.active = true;
   out.world = {ux, uy, uw};

@@ -5,10 +5,10 @@
 
 #include <geometry_msgs/TransformStamped.h>
 #include <omni_hw/SimSync.h>
-#include <tf2/LinearMath/Quaternion.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/Marker.h>
 
+#include "omni_control/msg_conversions.hpp"
 #include "omni_hw/ros_params.hpp"
 
 namespace omni_control {
@@ -41,6 +41,12 @@ PidGains readGains(const ros::NodeHandle& pnh, const std::string& ns, const PidG
   return g;
 }
 
+// Teleop outranks the follower; each keeps precedence for its timeout after its last command.
+CommandMux readMux(const ros::NodeHandle& pnh) {
+  return CommandMux({{"follower", 10, readRange(pnh, "follower_timeout", 0.1, 0.0, 10.0)},
+                     {"teleop", 100, readRange(pnh, "teleop_timeout", 0.5, 0.0, 10.0)}});
+}
+
 Workspace readWorkspace(const ros::NodeHandle& pnh) {
   const std::vector<double> flat =
       readParam(pnh, "workspace", std::vector<double>{-0.7, 1.0, 0.7, 1.0, 0.7, 3.0, -0.7, 3.0});
@@ -58,32 +64,23 @@ Workspace readWorkspace(const ros::NodeHandle& pnh) {
   }
 }
 
-double yawOf(const geometry_msgs::Quaternion& q) {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
-
 geometry_msgs::PoseStamped toPoseStamped(const Pose2D& p, const std::string& frame, const ros::Time& stamp) {
   geometry_msgs::PoseStamped out;
   out.header.frame_id = frame;
   out.header.stamp = stamp;
   out.pose.position.x = p.x;
   out.pose.position.y = p.y;
-  tf2::Quaternion q;
-  q.setRPY(0.0, 0.0, p.yaw);
-  out.pose.orientation = tf2::toMsg(q);
+  out.pose.orientation = quaternionOf(p.yaw);
   return out;
 }
 }  // namespace
 
 FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), mux_({{"follower", 10, 0.1}, {"teleop", 100, 0.5}}) {
+    : nh_(nh), pnh_(pnh), mux_(readMux(pnh)) {
   rate_ = readRange(pnh_, "rate", 50.0, 0.0, 1000.0);
   world_frame_ = readParam<std::string>(pnh_, "world_frame", "world");
   if (world_frame_.empty()) throw ParameterError("parameter '" + pnh_.resolveName("world_frame") + "' is empty; allowed: a frame name");
   lockstep_ = readParam(pnh_, "lockstep", true) && ros::Time::isSimTime();
-  teleop_timeout_ = readRange(pnh_, "teleop_timeout", 0.5, 0.0, 10.0);
-  follower_timeout_ = readRange(pnh_, "follower_timeout", 0.1, 0.0, 10.0);
-  mux_ = CommandMux({{"follower", 10, follower_timeout_}, {"teleop", 100, teleop_timeout_}});
 
   FollowerConfig c;
   c.limits.linear = readLimits(pnh_, "trajectory/linear", c.limits.linear);
@@ -177,13 +174,13 @@ void FollowerRos::stop() {
 
 void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
   const auto& p = msg->pose.pose;
-  const bool finite = std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.orientation.x) &&
-                      std::isfinite(p.orientation.y) && std::isfinite(p.orientation.z) && std::isfinite(p.orientation.w);
+  const double yaw = yawOf(p.orientation);  // NaN for a quaternion that is no rotation
+  const bool finite = std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(yaw);
   if (msg->header.frame_id != world_frame_ || !finite) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++bad_poses_;
     ROS_WARN_THROTTLE(1.0, "follower: pose refused (frame '%s', want '%s'%s)", msg->header.frame_id.c_str(),
-                      world_frame_.c_str(), finite ? "" : ", non-finite values");
+                      world_frame_.c_str(), finite ? "" : ", non-finite values or no rotation");
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
@@ -195,7 +192,7 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
     const double gap = stamp - pose_stamp_;
     pose_period_ = pose_period_ > 0.0 ? 0.9 * pose_period_ + 0.1 * gap : gap;
   }
-  pose_ = Pose2D{p.position.x, p.position.y, yawOf(p.orientation)};
+  pose_ = Pose2D{p.position.x, p.position.y, yaw};
   pose_stamp_ = stamp;
   pose_cv_.notify_all();
 }
@@ -234,7 +231,7 @@ std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& g
   reason = omni_control::checkGoal(*pose, workspace_);
   if (!reason.empty()) return std::nullopt;
   const double now = ros::Time::now().toSec();
-  if (!pose_ || now - pose_stamp_ > follower_.config().pose_timeout) {
+  if (!poseFresh(now)) {
     reason = "no fresh pose of the robot (camera lost or not seeing it)";
     return std::nullopt;
   }
@@ -383,8 +380,7 @@ void FollowerRos::tick(const ros::Time& stamp) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++ticks_;
-    if (start_goal_ && pose_ && now - pose_stamp_ <= follower_.config().pose_timeout && !pending_goal_ &&
-        !follower_.busy()) {
+    if (start_goal_ && poseFresh(now) && !pending_goal_ && !follower_.busy()) {
       pending_goal_ = start_goal_;
       start_goal_.reset();
       goal_source_ = "parameters";
@@ -393,7 +389,7 @@ void FollowerRos::tick(const ros::Time& stamp) {
                pending_goal_->yaw * 180.0 / M_PI);
     }
     if (pending_goal_) {
-      if (pose_ && now - pose_stamp_ <= follower_.config().pose_timeout) {
+      if (poseFresh(now)) {
         if (active_handle_ && follower_.busy())
           ended.push_back({active_handle_, false, true, "preempted by a newer goal (" + goal_source_ + ")"});
         follower_.start(*pose_, *pending_goal_, now);
@@ -526,7 +522,7 @@ void FollowerRos::runLockstep() {
       std::lock_guard<std::mutex> lock(mutex_);
       const bool have_pose_of_t = pose_ && pose_stamp_ >= t - kTimeEps;
       // No pose to wait for if the source is dead, or its next one is not due by t.
-      const bool source_dead = !pose_ || t - pose_stamp_ > follower_.config().pose_timeout;
+      const bool source_dead = !poseFresh(t);
       const bool none_due = pose_ && pose_period_ > 0.0 && pose_stamp_ + 0.5 * pose_period_ > t + kTimeEps;
       ready = have_pose_of_t || (clock >= t - kTimeEps && (source_dead || none_due));
     }

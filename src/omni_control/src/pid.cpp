@@ -2,22 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+
+#include "omni_hw/validation.hpp"
 
 namespace omni_control {
 
 std::string validate(const PidGains& g, const std::string& prefix) {
-  const std::pair<const char*, double> fields[] = {
-      {"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"integral_limit", g.integral_limit},
-      {"output_limit", g.output_limit}, {"derivative_filter", g.derivative_filter}};
-  for (const auto& [name, value] : fields) {
-    if (!std::isfinite(value) || value < 0.0) {
-      std::ostringstream s;
-      s << prefix << name << " is " << value << "; allowed: a number >= 0";
-      return s.str();
-    }
-  }
-  return "";
+  using omni_hw::checkAtLeast;
+  return omni_hw::firstError({checkAtLeast(prefix + "kp", g.kp, 0.0), checkAtLeast(prefix + "ki", g.ki, 0.0),
+                              checkAtLeast(prefix + "kd", g.kd, 0.0),
+                              checkAtLeast(prefix + "integral_limit", g.integral_limit, 0.0),
+                              checkAtLeast(prefix + "output_limit", g.output_limit, 0.0),
+                              checkAtLeast(prefix + "derivative_filter", g.derivative_filter, 0.0)});
 }
 
 PidAxis::PidAxis(PidGains gains) : gains_(gains) {}
@@ -37,6 +33,12 @@ void PidAxis::reset() {
   saturated_ = false;
 }
 
+double PidAxis::limitOutput(double u) const {
+  return gains_.output_limit > 0.0 ? std::clamp(u, -gains_.output_limit, gains_.output_limit) : u;
+}
+
+double PidAxis::proportional(double error) const { return limitOutput(gains_.kp * error); }
+
 double PidAxis::update(double error, double dt) {
   if (!std::isfinite(error) || !std::isfinite(dt) || dt <= 0.0) return 0.0;
   if (have_last_) {
@@ -47,21 +49,17 @@ double PidAxis::update(double error, double dt) {
   last_error_ = error;
   have_last_ = true;
 
-  const auto clampOutput = [this](double u) {
-    return gains_.output_limit > 0.0 ? std::clamp(u, -gains_.output_limit, gains_.output_limit) : u;
-  };
-  // Integrate only if that does not push further into saturation (conditional integration).
-  const double trial_integral = integral_ + error * dt;
-  double integral_term = gains_.ki * trial_integral;
+  const double p_and_d = gains_.kp * error + gains_.kd * derivative_;
+  // The integral term if this step is integrated, within its clamp; it is kept only if that
+  // does not push the output further into saturation (conditional integration).
+  double integral_term = gains_.ki * (integral_ + error * dt);
   if (gains_.integral_limit > 0.0) integral_term = std::clamp(integral_term, -gains_.integral_limit, gains_.integral_limit);
-  const double unclamped = gains_.kp * error + integral_term + gains_.kd * derivative_;
-  const bool pushing_out = gains_.output_limit > 0.0 && std::abs(unclamped) > gains_.output_limit &&
-                           unclamped * error > 0.0;
+  const double trial = p_and_d + integral_term;
+  const bool pushing_out = gains_.output_limit > 0.0 && std::abs(trial) > gains_.output_limit && trial * error > 0.0;
   if (!pushing_out && gains_.ki > 0.0) integral_ = integral_term / gains_.ki;
-  integral_term = gains_.ki * integral_;
-  const double u = gains_.kp * error + integral_term + gains_.kd * derivative_;
+  const double u = p_and_d + gains_.ki * integral_;
   saturated_ = gains_.output_limit > 0.0 && std::abs(u) > gains_.output_limit;
-  return clampOutput(u);
+  return limitOutput(u);
 }
 
 }  // namespace omni_control

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "omni_hw/validation.hpp"
+
 namespace omni_control {
 
 namespace {
@@ -81,25 +83,21 @@ const char* toString(FixResult result) {
 }
 
 std::string validate(const PoseFusionConfig& c) {
+  using omni_hw::checkRange;
+  std::string e = omni_hw::firstError(
+      {checkRange("max_future", c.max_future, 0.0, 10.0, false), checkRange("max_age", c.max_age, 0.0, 60.0),
+       checkRange("camera_timeout", c.camera_timeout, 0.0, 60.0),
+       checkRange("correction_gain", c.correction_gain, 0.0, 1.0),
+       checkRange("history_length", c.history_length, 0.0, 600.0),
+       checkRange("max_extrapolation", c.max_extrapolation, 0.0, 10.0, false),
+       checkRange("rate_window", c.rate_window, 0.0, 60.0)});
   std::ostringstream s;
-  auto range = [&](const char* name, double v, double lo, double hi, bool lo_open) {
-    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
-    if (!ok && s.tellp() == 0)
-      s << name << " is " << v << "; allowed: a number in " << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-  };
-  range("max_future", c.max_future, 0.0, 10.0, false);
-  range("max_age", c.max_age, 0.0, 60.0, true);
-  range("camera_timeout", c.camera_timeout, 0.0, 60.0, true);
-  range("correction_gain", c.correction_gain, 0.0, 1.0, true);
-  range("history_length", c.history_length, 0.0, 600.0, true);
-  range("max_extrapolation", c.max_extrapolation, 0.0, 10.0, false);
-  range("rate_window", c.rate_window, 0.0, 60.0, true);
-  if (s.tellp() == 0 && c.history_length < c.max_age)
+  if (e.empty() && c.history_length < c.max_age)
     s << "history_length is " << c.history_length << "; allowed: at least max_age (" << c.max_age << ")";
-  if (s.tellp() == 0 && !finite(c.initial))
+  if (e.empty() && !finite(c.initial))
     s << "initial pose is (" << c.initial.x << ", " << c.initial.y << ", " << c.initial.yaw
       << "); allowed: finite numbers";
-  return s.str();
+  return e.empty() ? s.str() : e;
 }
 
 PoseFusion::PoseFusion(PoseFusionConfig config)

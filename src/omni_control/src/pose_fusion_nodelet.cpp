@@ -17,27 +17,13 @@
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "omni_control/msg_conversions.hpp"
 #include "omni_control/pose_fusion.hpp"
 #include "omni_hw/ros_params.hpp"
 
 namespace omni_control {
 
 namespace {
-
-// Yaw of a quaternion; NaN for one that is not a rotation.
-double yawOf(const geometry_msgs::Quaternion& q) {
-  const double n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
-  if (!(std::isfinite(n) && n > 1e-12)) return std::nan("");
-  // Scale-free form: a quaternion that is not quite unit still gives its heading.
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z);
-}
-
-geometry_msgs::Quaternion quaternionOf(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(0.5 * yaw);
-  q.w = std::cos(0.5 * yaw);
-  return q;
-}
 
 // tf2 frame ids carry no leading slash; accept one from older publishers.
 std::string bare(const std::string& frame) { return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame; }

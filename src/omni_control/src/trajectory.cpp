@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "omni_hw/validation.hpp"
 
 namespace omni_control {
 
@@ -55,21 +56,7 @@ TrapezoidProfile::Sample TrapezoidProfile::at(double t) const {
 }
 
 std::string validate(const TrajectoryLimits& limits) {
-  const auto check = [](const char* axis, const AxisLimits& l) -> std::string {
-    const std::pair<const char*, double> fields[] = {
-        {"max_velocity", l.max_velocity}, {"max_acceleration", l.max_acceleration},
-        {"max_deceleration", l.max_deceleration}};
-    for (const auto& [name, value] : fields) {
-      if (!std::isfinite(value) || value <= 0.0) {
-        std::ostringstream s;
-        s << "trajectory/" << axis << "/" << name << " is " << value << "; allowed: a number > 0";
-        return s.str();
-      }
-    }
-    return "";
-  };
-  std::string error = check("linear", limits.linear);
-  return error.empty() ? check("angular", limits.angular) : error;
+  return omni_hw::firstError({validate(limits.linear, "trajectory/linear"), validate(limits.angular, "trajectory/angular")});
 }
 
 namespace {

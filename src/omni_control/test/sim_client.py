@@ -10,6 +10,7 @@ import time
 
 import rospy
 from geometry_msgs.msg import Twist
+from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import Odometry
 from omni_hw.msg import SimSync
 from rosgraph_msgs.msg import Clock
@@ -27,6 +28,15 @@ def yaw_of(q):
 def pose_of(odom):
     p = odom.pose.pose
     return p.position.x, p.position.y, yaw_of(p.orientation)
+
+
+def make_goal(x, y, yaw=0.0, frame='world'):
+    """A move_base goal at (x, y, yaw) in `frame`."""
+    g = MoveBaseGoal()
+    g.target_pose.header.frame_id = frame
+    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
+    g.target_pose.pose.orientation.z, g.target_pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return g
 
 
 def relative(start, end):

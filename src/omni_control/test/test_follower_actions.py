@@ -7,6 +7,8 @@ pose stops the robot after pose_timeout 0.2 s plus the base's braking from 0.4 m
 ground truth moved less than 0.5 mm: the simulated base at rest drifts < 1 µm.
 """
 import math
+import os
+import sys
 import threading
 import time
 import unittest
@@ -16,23 +18,14 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, Twist
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
 
+sys.path.insert(0, os.path.dirname(__file__))
+from sim_client import make_goal, yaw_of  # noqa: E402
+
 NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
-
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def make_goal(x, y, yaw=0.0, frame='world'):
-    g = MoveBaseGoal()
-    g.target_pose.header.frame_id = frame
-    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    g.target_pose.pose.orientation.z, g.target_pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-    return g
 
 
 class FollowerActions(unittest.TestCase):

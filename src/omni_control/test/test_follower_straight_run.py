@@ -20,11 +20,11 @@ import roslib.packages
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry, Path
 
 sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import SimClient, pose_of  # noqa: E402
+from sim_client import SimClient, make_goal, pose_of  # noqa: E402
 
 CONTROL_LOOP = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 FOLLOWER = roslib.packages.find_node('omni_control', 'follower_node')[0]
@@ -36,14 +36,6 @@ def off_line(x, y):
     length = math.hypot(dx, dy)
     s = max(0.0, min(length, ((x - START[0]) * dx + (y - START[1]) * dy) / length))
     return math.hypot(x - START[0] - s * dx / length, y - START[1] - s * dy / length)
-
-
-def make_goal(x, y, yaw=0.0, frame='map'):
-    g = MoveBaseGoal()
-    g.target_pose.header.frame_id = frame
-    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    g.target_pose.pose.orientation.z, g.target_pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-    return g
 
 
 class StraightRun(unittest.TestCase):
@@ -65,7 +57,7 @@ class StraightRun(unittest.TestCase):
             t = client.register(until=0.5)
             action = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
             self.assertTrue(action.wait_for_server(rospy.Duration(30)))
-            action.send_goal(make_goal(*GOAL))
+            action.send_goal(make_goal(*GOAL, frame='map'))
             while action.get_state() == GoalStatus.PENDING and not rospy.is_shutdown():
                 time.sleep(0.01)  # simulated time is held: poll by wall time
             self.assertEqual(action.get_state(), GoalStatus.ACTIVE)

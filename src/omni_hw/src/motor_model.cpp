@@ -1,33 +1,18 @@
 #include "omni_hw/motor_model.hpp"
+#include "omni_hw/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace omni_hw {
 namespace {
-
 std::string positive(const std::string& name, double value) {
-  if (std::isfinite(value) && value > 0.0) return {};
-  std::ostringstream s;
-  s << "parameter '" << name << "' is " << value << "; allowed: a finite number > 0";
-  return s.str();
+  return checkPositive("parameter '" + name + "'", value);
 }
-
 std::string nonNegative(const std::string& name, double value) {
-  if (std::isfinite(value) && value >= 0.0) return {};
-  std::ostringstream s;
-  s << "parameter '" << name << "' is " << value << "; allowed: a finite number >= 0";
-  return s.str();
+  return checkAtLeast("parameter '" + name + "'", value, 0.0);
 }
-
-std::string firstError(std::initializer_list<std::string> errors) {
-  for (const auto& e : errors)
-    if (!e.empty()) return e;
-  return {};
-}
-
 }  // namespace
 
 std::string validate(const MotorParams& p) {

@@ -16,6 +16,9 @@ struct AxisLimits {
   double max_deceleration;  // slowing down (also on timeout), m/s² or rad/s²
 };
 
+// Empty when every limit is a finite number > 0; otherwise names `prefix`/field.
+std::string validate(const AxisLimits& limits, const std::string& prefix);
+
 struct BaseControllerConfig {
   AxisLimits linear{0.4, 0.8, 1.2};  // INTERFACES defaults, per linear axis
   // INTERFACES gives no angular deceleration; 1.5× the acceleration, as for linear.

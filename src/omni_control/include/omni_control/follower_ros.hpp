@@ -67,6 +67,8 @@ class FollowerRos {
   void finish(const Finished& f);
 
   void tick(const ros::Time& now);
+  // A pose younger than pose_timeout at `now` (lock held).
+  bool poseFresh(double now) const { return pose_ && now - pose_stamp_ <= follower_.config().pose_timeout; }
   void runLockstep();
   void sendSync(double until);
   void publishPlannedPath();
@@ -77,7 +79,6 @@ class FollowerRos {
   double rate_ = 50.0;
   std::string world_frame_;
   bool lockstep_ = false;
-  double teleop_timeout_ = 0.5, follower_timeout_ = 0.1;
 
   std::mutex mutex_;  // everything below; never held while calling actionlib
   std::condition_variable pose_cv_;  // a new pose (wakes the lockstep thread)
@@ -93,7 +94,6 @@ class FollowerRos {
   std::optional<GoalHandle> pending_handle_;
   std::optional<Pose2D> start_goal_;  // from parameters: run once the pose is fresh
   std::string goal_source_;
-  FollowerState last_state_ = FollowerState::Idle;
   std::string last_outcome_ = "none yet";
   std::string last_refusal_;
   std::uint64_t goals_accepted_ = 0, goals_refused_ = 0, bad_poses_ = 0, bad_teleop_ = 0;

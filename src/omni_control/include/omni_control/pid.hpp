@@ -30,12 +30,16 @@ class PidAxis {
   // One step of `dt` > 0 seconds for error `error`; returns u. Non-finite input returns 0
   // and leaves the state as it was.
   double update(double error, double dt);
+  // Kp·e within the output limit, touching no state: a first step, before any dt is known.
+  double proportional(double error) const;
 
   double integralTerm() const { return gains_.ki * integral_; }
   double derivative() const { return derivative_; }
   bool saturated() const { return saturated_; }
 
  private:
+  double limitOutput(double u) const;
+
   PidGains gains_;
   double integral_ = 0.0;  // ∫e dt
   double derivative_ = 0.0;

@@ -10,6 +10,8 @@
 
 #include <ros/node_handle.h>
 
+#include "omni_hw/validation.hpp"
+
 namespace omni_hw {
 
 // Thrown for a bad parameter; the message names the parameter, its value and what is allowed.
@@ -71,13 +73,8 @@ inline double readParam(const ros::NodeHandle& nh, const std::string& name, cons
 inline double readRange(const ros::NodeHandle& nh, const std::string& name, double fallback,
                         double lo, double hi, bool lo_open = true) {
   const double value = readParam(nh, name, fallback);
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (!ok) {
-    std::ostringstream s;
-    s << "parameter '" << nh.resolveName(name) << "' is " << value << "; allowed: a number in "
-      << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-    throw ParameterError(s.str());
-  }
+  const std::string error = checkRange("parameter '" + nh.resolveName(name) + "'", value, lo, hi, lo_open);
+  if (!error.empty()) throw ParameterError(error);
   return value;
 }
 
