@@ -26,8 +26,14 @@ catkin_package(
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
 
-# ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model.
-add_library(${PROJECT_NAME}_core src/loop_timing.cpp src/motor_model.cpp src/robot_hw.cpp)
+# ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model,
+# and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
+# interface and the simulated driver stations.
+add_library(${PROJECT_NAME}_core
+  src/loop_timing.cpp src/motor_model.cpp src/robot_hw.cpp
+  src/cunet_memory.cpp src/cunet_frame.cpp src/cunet_link.cpp src/cunet_endpoint.cpp
+  src/motor_protocol.cpp src/cunet_bus.cpp src/cunet_robot_hw.cpp src/driver_station.cpp)
+target_link_libraries(${PROJECT_NAME}_core rt)
 
 # ROS-free Bullet simulation of the base, and the RobotHW over it.
 add_library(${PROJECT_NAME}_sim src/omni_physics.cpp src/sim_robot_hw.cpp)
@@ -48,7 +54,8 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core
-    test/test_loop_timing.cpp test/test_motor_model.cpp test/test_robot_hw.cpp)
+    test/test_loop_timing.cpp test/test_motor_model.cpp test/test_robot_hw.cpp
+    test/test_cunet.cpp test/test_cunet_robot_hw.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
 
   catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace omni_hw {
@@ -42,6 +43,8 @@ struct HardwareHealth {
   std::string message = "ok";
 };
 
+using DiagnosticValues = std::vector<std::pair<std::string, std::string>>;
+
 class RobotHW {
  public:
   // The joints, in the order of the paper's eq. 1 (wheel_0_joint ... wheel_3_joint).
@@ -55,6 +58,8 @@ class RobotHW {
   // Sends the current commands to the hardware.
   virtual void write(double time, double period) = 0;
   virtual HardwareHealth health() const { return {}; }
+  // Key/value detail for /diagnostics (counters, per-device state); called at its 1 Hz.
+  virtual DiagnosticValues diagnosticValues() const { return {}; }
   // True for a simulation that owns time: the control loop then steps it on simulated time
   // (and publishes /clock) instead of pacing itself on the monotonic clock.
   virtual bool simulated() const { return false; }

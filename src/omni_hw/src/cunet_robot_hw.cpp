@@ -1,0 +1,183 @@
+#include "omni_hw/cunet_robot_hw.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace omni_hw {
+namespace {
+
+std::vector<std::string> jointsOf(const CunetBusConfig& bus) {
+  if (const std::string e = validate(bus); !e.empty()) throw std::invalid_argument(e);
+  std::vector<std::string> names;
+  for (const auto& d : bus.drivers) names.push_back(d.joint);
+  return names;
+}
+
+// Any wheel faster than this between two reads is an encoder glitch, not motion: twice
+// the wire's speed limit, plus a few counts of quantisation.
+constexpr double kGlitchSpeedFactor = 2.0;
+constexpr double kGlitchWarnFor = 1.0;  // s the warning stays up after a glitch
+// s a stall stays an error after the driver reports it: the driver re-arms as soon as it is
+// told zero, and the stop must stay visible on /diagnostics and on the floor for a while.
+constexpr double kStallHold = 1.0;
+
+}  // namespace
+
+const char* toString(CunetRobotHW::DriverLink link) {
+  switch (link) {
+    case CunetRobotHW::DriverLink::NeverHeard: return "never heard";
+    case CunetRobotHW::DriverLink::Ok: return "ok";
+    case CunetRobotHW::DriverLink::Lost: return "lost";
+  }
+  return "?";
+}
+
+CunetRobotHW::CunetRobotHW(const CunetBusConfig& bus, MotorParams motor, std::unique_ptr<cunet::Link> link)
+    : RobotHW(jointsOf(bus)), bus_(bus), motor_(motor), endpoint_(bus.pcEndpoint(), std::move(link)) {
+  for (std::size_t i = 0; i < bus.drivers.size(); ++i)
+    drivers_.push_back(Driver{DriverLink::NeverHeard, motor_protocol::HeartbeatWatchdog(bus.heartbeat_timeout),
+                              {}, false, 0, 0, -1e9, -1e9, -1, {}});
+  heartbeat_sent_at_.assign(256, -1.0);
+  updateHealth(0.0);
+}
+
+void CunetRobotHW::read(double time, double period) {
+  if (period > 0.0) last_period_ = period;
+  endpoint_.receive();
+  const auto& participation = endpoint_.participation();
+  for (std::size_t i = 0; i < drivers_.size(); ++i) {
+    Driver& d = drivers_[i];
+    const CunetDriverConfig& c = bus_.drivers[i];
+    motor_protocol::Status s;
+    const bool participating = participation.participating(c.address);
+    const bool valid = participating && motor_protocol::decodeStatus(endpoint_.memory().bytes(c.first_block), s);
+    if (valid) d.heartbeat.observe(s.heartbeat, time);
+    const bool alive = valid && !d.heartbeat.stale(time);
+
+    if (!alive) {
+      if (d.link == DriverLink::Ok) d.link = DriverLink::Lost;
+      d.tracking = false;  // a driver that comes back may have restarted its count
+      velocity_[i] = 0.0;
+      effort_[i] = 0.0;
+      std::ostringstream why;
+      if (participation.status(c.address) == cunet::ParticipationMonitor::Status::NeverHeard)
+        why << "never heard on the bus";
+      else if (!participating)
+        why << "not participating (" << participation.missedCycles(c.address) << " cycles silent)";
+      else if (!valid)
+        why << "status block fails its check";
+      else
+        why << "heartbeat stale for " << d.heartbeat.age(time) << " s";
+      d.problem = why.str();
+      continue;
+    }
+    d.link = DriverLink::Ok;
+    d.status = s;
+    if (s.faults & motor_protocol::kFaultStall) d.stall_time = time;
+    d.problem.clear();
+
+    const double counts_per_rad = c.encoder_cpr * c.pulley_ratio / (2.0 * M_PI);
+    if (d.tracking) {
+      // Differences of the 32-bit count are exact across its wrap.
+      const auto delta = static_cast<std::int32_t>(static_cast<std::uint32_t>(s.encoder_count) -
+                                                   static_cast<std::uint32_t>(d.last_count));
+      const double plausible = kGlitchSpeedFactor * motor_protocol::kMaxSpeed * last_period_ * counts_per_rad + 4.0;
+      if (std::fabs(static_cast<double>(delta)) > plausible) {
+        ++d.glitches;
+        d.glitch_time = time;
+      } else {
+        position_[i] += c.direction * delta / counts_per_rad;
+      }
+    }
+    d.tracking = true;
+    d.last_count = s.encoder_count;
+    velocity_[i] = c.direction * s.measured_speed;
+    effort_[i] = c.direction * motorWheelTorque(motor_, s.voltage, s.measured_speed);
+    const double sent = heartbeat_sent_at_[s.heartbeat_echo];
+    if (sent >= 0.0) d.echo_cycles = static_cast<int>(static_cast<double>(cycles_) - sent);
+  }
+  updateHealth(time);
+}
+
+void CunetRobotHW::updateHealth(double time) {
+  HardwareHealth h;
+  std::ostringstream errors, warnings;
+  stop_all_ = false;
+  for (std::size_t i = 0; i < drivers_.size(); ++i) {
+    const Driver& d = drivers_[i];
+    const std::string who = bus_.describe(i);
+    if (d.link != DriverLink::Ok) {
+      stop_all_ = true;
+      errors << (errors.tellp() > 0 ? "; " : "") << who << " " << toString(d.link) << ": " << d.problem;
+      continue;
+    }
+    if (time - d.stall_time < kStallHold) {
+      stop_all_ = true;
+      errors << (errors.tellp() > 0 ? "; " : "") << who << " motor stalled (driver output off "
+             << time - d.stall_time << " s ago)";
+    }
+    if (d.status.faults & motor_protocol::kFaultWatchdog)
+      warnings << (warnings.tellp() > 0 ? "; " : "") << who << " reports the PC heartbeat stale";
+    if (d.status.faults & motor_protocol::kFaultBadCommand)
+      warnings << (warnings.tellp() > 0 ? "; " : "") << who << " refused a command block (check)";
+    if (time - d.glitch_time < kGlitchWarnFor)
+      warnings << (warnings.tellp() > 0 ? "; " : "") << who << " encoder glitch ignored";
+  }
+  if (errors.tellp() > 0) {
+    h.level = HardwareHealth::Level::Error;
+    h.message = errors.str();
+  } else if (warnings.tellp() > 0) {
+    h.level = HardwareHealth::Level::Warn;
+    h.message = warnings.str();
+  } else {
+    h.message = "all " + std::to_string(drivers_.size()) + " drivers on CUnet ok";
+  }
+  if (stop_all_) hold_zero_ = true;
+  health_ = std::move(h);
+}
+
+DiagnosticValues CunetRobotHW::diagnosticValues() const {
+  DiagnosticValues v;
+  for (std::size_t i = 0; i < drivers_.size(); ++i) {
+    const Driver& d = drivers_[i];
+    const std::string p = bus_.describe(i);
+    v.emplace_back(p + " link", toString(d.link));
+    v.emplace_back(p + " faults", std::to_string(d.status.faults));
+    v.emplace_back(p + " encoder glitches", std::to_string(d.glitches));
+    v.emplace_back(p + " echo latency (cycles)", std::to_string(d.echo_cycles));
+    v.emplace_back(p + " times lost", std::to_string(endpoint_.participation().losses(bus_.drivers[i].address)));
+  }
+  v.emplace_back("frames accepted", std::to_string(endpoint_.count(cunet::Verdict::Accepted)));
+  for (std::size_t k = 1; k < static_cast<std::size_t>(cunet::Verdict::kCount); ++k) {
+    const auto verdict = static_cast<cunet::Verdict>(k);
+    v.emplace_back(std::string("frames rejected: ") + cunet::toString(verdict), std::to_string(endpoint_.count(verdict)));
+  }
+  v.emplace_back("datagrams refused by the link", std::to_string(endpoint_.link().refused()));
+  v.emplace_back("transport", endpoint_.link().describe());
+  return v;
+}
+
+void CunetRobotHW::write(double, double) {
+  bool all_zero = true;
+  for (std::size_t i = 0; i < drivers_.size(); ++i)
+    if (!std::isfinite(command_[i]) || command_[i] != 0.0) all_zero = false;
+  if (!stop_all_ && all_zero) hold_zero_ = false;  // the stop has been acknowledged
+  const bool zero = stop_all_ || hold_zero_;
+
+  for (std::size_t i = 0; i < drivers_.size(); ++i) {
+    motor_protocol::Command c;
+    const double joint = std::isfinite(command_[i]) ? command_[i] : 0.0;
+    c.wheel_speed = zero ? 0.0 : bus_.drivers[i].direction * joint;
+    c.enable = true;  // enabled at zero: the drivers hold the wheels actively
+    c.heartbeat = heartbeat_;
+    const cunet::Block b = motor_protocol::encodeCommand(c);
+    endpoint_.write(bus_.pc_address, bus_.commandBlock(i), b.data(), 1);
+  }
+  heartbeat_sent_at_[heartbeat_] = static_cast<double>(cycles_);
+  endpoint_.sendAll();
+  ++heartbeat_;
+  ++cycles_;
+}
+
+}  // namespace omni_hw

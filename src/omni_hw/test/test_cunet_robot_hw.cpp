@@ -1,0 +1,255 @@
+// The CUnet hardware interface against the simulated driver stations, in one process over
+// the in-process bus: tracking, loss and recovery, the driver watchdog, stalls, encoder
+// glitches, wrap-around and lossy links. The PC cycles at 500 Hz, the drivers at 1 kHz.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "omni_hw/cunet_robot_hw.hpp"
+#include "omni_hw/driver_station.hpp"
+
+using namespace omni_hw;
+
+namespace {
+
+CunetBusConfig bus() {
+  CunetBusConfig b;
+  for (int i = 0; i < 4; ++i) {
+    CunetDriverConfig d;
+    d.joint = "wheel_" + std::to_string(i) + "_joint";
+    d.address = static_cast<std::uint8_t>(2 + i);
+    d.first_block = static_cast<std::uint8_t>(8 + 2 * i);
+    d.direction = i == 3 ? -1 : 1;  // one motor mounted reversed
+    b.drivers.push_back(d);
+  }
+  return b;
+}
+
+struct Rig {
+  explicit Rig(CunetBusConfig config = bus()) : config(config) {
+    auto shared = std::make_shared<cunet::InProcessBus>();
+    pc = std::make_unique<CunetRobotHW>(config, MotorParams{}, shared->attach());
+    sim = std::make_unique<DriverSimulator>(config, MotorParams{}, DriverParams{}, DriverStationParams{},
+                                            shared->attach());
+    for (const auto& d : config.drivers) handles.push_back(pc->velocityHandle(d.joint));
+  }
+  // Runs for `seconds` with the joint commands `cmd`; `drivers_on` false silences the whole simulator.
+  void run(double seconds, const std::vector<double>& cmd, bool drivers_on = true) {
+    const int steps = static_cast<int>(std::lround(seconds / 0.001));
+    for (int k = 0; k < steps; ++k) {
+      t += 0.001;
+      if (drivers_on) sim->cycle(t, 0.001);
+      if (++tick % 2 == 0) {
+        pc->read(t, 0.002);
+        for (std::size_t i = 0; i < handles.size(); ++i) handles[i].setCommand(cmd[i]);
+        pc->write(t, 0.002);
+        if (pc->health().level == HardwareHealth::Level::Error && first_error < 0) first_error = t;
+      }
+    }
+  }
+  CunetBusConfig config;
+  std::unique_ptr<CunetRobotHW> pc;
+  std::unique_ptr<DriverSimulator> sim;
+  std::vector<VelocityJointHandle> handles;
+  double t = 0.0;
+  long tick = 0;
+  double first_error = -1.0;
+};
+
+const std::vector<double> kZero{0, 0, 0, 0};
+const std::vector<double> kDrive{5.0, -5.0, 8.0, -3.0};
+
+}  // namespace
+
+TEST(CunetRobotHW, StartsInErrorUntilEveryDriverIsHeard) {
+  Rig r;
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
+  EXPECT_NE(r.pc->health().message.find("station 2 (wheel_0_joint) never heard"), std::string::npos);
+  r.run(0.02, kZero);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+}
+
+TEST(CunetRobotHW, WheelsFollowTheCommandsReadBackFromTheDrivers) {
+  Rig r;
+  r.run(0.05, kZero);
+  r.run(1.0, kDrive);
+  for (std::size_t i = 0; i < 4; ++i) {
+    // The driver's PI settles in ~50 ms; after 1 s the measured speed is the target within
+    // its quantisation (1/4096 of a motor turn per ms is 0.3 rad/s raw, filtered over 5 ms).
+    EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.02 * std::fabs(kDrive[i])) << i;
+    // The reversed motor (joint 3) turns the other way at the driver.
+    const double at_driver = r.sim->station(i).wheelSpeed() * r.config.drivers[i].direction;
+    EXPECT_NEAR(at_driver, kDrive[i], 0.02 * std::fabs(kDrive[i])) << i;
+  }
+  // Positions integrate the encoder counts: over one more second, speed x time.
+  std::vector<double> p0;
+  for (auto& h : r.handles) p0.push_back(h.position());
+  r.run(1.0, kDrive);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].position() - p0[i], kDrive[i], 0.02) << i;
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok);
+  EXPECT_EQ(r.pc->endpoint().rejected(), 0u);
+  EXPECT_GE(r.pc->echoLatencyCycles(0), 1);
+  EXPECT_LE(r.pc->echoLatencyCycles(0), 2);
+}
+
+TEST(CunetRobotHW, ALostDriverStopsEveryWheelAndNothingMovesUntilAFreshCommand) {
+  Rig r;
+  r.run(0.05, kZero);
+  r.run(0.5, kDrive);
+  r.sim->setDropped(1, true);  // station 3 unplugged
+  const double t_drop = r.t;
+  r.run(0.5, kDrive);
+  ASSERT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
+  EXPECT_NE(r.pc->health().message.find("station 3 (wheel_1_joint) lost"), std::string::npos) << r.pc->health().message;
+  // Declared lost after 10 silent PC cycles (20 ms) plus one.
+  EXPECT_LT(r.first_error - t_drop, 0.025);
+  // The other three were commanded to zero and have stopped; the unplugged one stopped on
+  // its own watchdog (it no longer sees... it still sees the PC: it was told zero too).
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(r.sim->station(i).driver().target(), 0.0, 1e-12) << i;
+    EXPECT_NEAR(r.sim->station(i).wheelSpeed(), 0.0, 0.05) << i;
+  }
+  // Back: healthy again, but the wheels stay still while the old command is repeated...
+  r.sim->setDropped(1, false);
+  r.run(0.5, kDrive);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+  EXPECT_TRUE(r.pc->holdingZero());
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.sim->station(i).wheelSpeed(), 0.0, 0.05) << i;
+  // ...until the commands have been zero once; then a fresh command drives.
+  r.run(0.01, kZero);
+  EXPECT_FALSE(r.pc->holdingZero());
+  r.run(0.5, kDrive);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+}
+
+TEST(CunetRobotHW, DriverWatchdogStopsTheMotorWhenThePcGoesQuiet) {
+  Rig r;
+  r.run(0.05, kZero);
+  r.run(0.5, kDrive);
+  ASSERT_NEAR(r.sim->station(2).wheelSpeed(), 8.0, 0.2);
+  // The PC stops cycling (crashed): drivers run on alone.
+  for (int k = 0; k < 300; ++k) {
+    r.t += 0.001;
+    r.sim->cycle(r.t, 0.001);
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(r.sim->station(i).faults() & motor_protocol::kFaultWatchdog) << i;
+    // 50 ms of watchdog, then braking at the current limit: stopped well within 300 ms.
+    EXPECT_NEAR(r.sim->station(i).wheelSpeed(), 0.0, 0.05) << i;
+  }
+}
+
+TEST(CunetRobotHW, AStalledMotorIsAnErrorAndClearsAfterTheStop) {
+  Rig r;
+  r.run(0.05, kZero);
+  r.sim->station(2).driver().setStalled(true);
+  r.run(0.6, kDrive);  // 0.3 s of stall time, then the fault
+  ASSERT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
+  EXPECT_NE(r.pc->health().message.find("station 4 (wheel_2_joint) motor stalled"), std::string::npos);
+  EXPECT_NEAR(r.sim->station(0).wheelSpeed(), 0.0, 0.05);  // everything stopped
+  r.sim->station(2).driver().setStalled(false);
+  r.run(0.5, kZero);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Error);  // held for 1 s after the report
+  r.run(0.6, kZero);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+  r.run(0.5, kDrive);
+  EXPECT_NEAR(r.handles[2].velocity(), kDrive[2], 0.03 * kDrive[2]);
+}
+
+TEST(CunetRobotHW, EncoderGlitchIsIgnoredAndWarned) {
+  Rig r;
+  r.run(0.05, kZero);
+  const double before = r.handles[0].position();
+  r.sim->station(0).driver().injectEncoderGlitch(1 << 24);  // 16 M counts: 800 wheel turns
+  r.run(0.01, kZero);
+  // The driver's own speed estimate sees the jump and its PI kicks the wheel a little
+  // (20 mrad in 10 ms). The PC drops the cycle that carried the jump whole, so it follows
+  // the wheel but for that one cycle's motion (< 5 mrad), not the 800 turns.
+  EXPECT_GT(std::fabs(r.sim->station(0).wheelAngle()), 1e-3);
+  EXPECT_NEAR(r.handles[0].position() - before, r.sim->station(0).wheelAngle(), 5e-3);
+  EXPECT_EQ(r.pc->encoderGlitches(0), 1u);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Warn);
+  EXPECT_NE(r.pc->health().message.find("encoder glitch"), std::string::npos);
+  r.run(1.1, kZero);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok);
+}
+
+TEST(CunetRobotHW, PositionIsContinuousAcrossTheCounterWrap) {
+  Rig r;
+  r.run(0.05, kZero);
+  // Move the driver's count to just below the 32-bit wrap while the PC is not tracking it
+  // (a restart looks the same), then drive across the wrap.
+  r.sim->setDropped(0, true);
+  r.run(0.05, kZero);
+  r.sim->station(0).driver().injectEncoderGlitch(2147483647LL - 20000);
+  r.sim->setDropped(0, false);
+  r.run(0.05, kZero);
+  const double p0 = r.handles[0].position();
+  const auto& driver = r.sim->station(0).driver();
+  const std::int64_t c0 = driver.encoderCount();
+  r.run(0.02, kZero);  // release the hold
+  r.run(1.0, {10.0, 0, 0, 0});  // 10 rad/s is 32600 counts/s: the count wraps after ~0.6 s
+  EXPECT_LT(static_cast<std::int32_t>(static_cast<std::uint32_t>(r.sim->station(0).driver().encoderCount())), 0);
+  // The PC integrates exactly the counts the driver counted (64-bit there, 32 on the wire).
+  const double counted = static_cast<double>(driver.encoderCount() - c0) / driver.countsPerWheelRadian();
+  EXPECT_GT(counted, 7.0);  // ~8 rad: 1 s at 10 rad/s less the spin-up
+  EXPECT_NEAR(r.handles[0].position() - p0, counted, 1e-9);
+  EXPECT_EQ(r.pc->encoderGlitches(0), 0u);
+}
+
+TEST(CunetRobotHW, TenPercentOfFramesDroppedEachWayStillDrives) {
+  Rig r;
+  r.sim->faults().setDropFraction(0.1);
+  r.run(0.05, kZero);
+  r.run(1.0, kDrive);
+  std::vector<double> p0;
+  for (auto& h : r.handles) p0.push_back(h.position());
+  r.first_error = -1.0;
+  r.run(2.0, kDrive);
+  EXPECT_LT(r.first_error, 0.0) << "an error appeared: " << r.pc->health().message;
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+    EXPECT_NEAR((r.handles[i].position() - p0[i]) / 2.0, kDrive[i], 0.02 * std::fabs(kDrive[i])) << i;
+  }
+  EXPECT_GT(r.sim->faults().dropped(), 0u);
+}
+
+TEST(CunetRobotHW, CorruptFramesAreRejectedAndCounted) {
+  Rig r;
+  r.sim->faults().setCorruptFraction(0.2);
+  r.run(0.05, kZero);
+  r.run(1.0, kDrive);
+  EXPECT_GT(r.pc->endpoint().count(cunet::Verdict::BadChecksum), 100u);
+  EXPECT_GT(r.sim->endpoint().count(cunet::Verdict::BadChecksum), 50u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i]));
+}
+
+TEST(CunetRobotHW, NonFiniteCommandsNeverReachTheDrivers) {
+  Rig r;
+  r.run(0.05, kZero);
+  r.run(0.3, {NAN, INFINITY, 2.0, 2.0});
+  EXPECT_NEAR(r.sim->station(0).driver().target(), 0.0, 1e-12);
+  EXPECT_NEAR(r.sim->station(1).driver().target(), 0.0, 1e-12);
+  EXPECT_NEAR(r.sim->station(2).driver().target(), 2.0, 1e-4);
+}
+
+TEST(CunetRobotHW, RejectsABadMap) {
+  auto b = bus();
+  b.drivers[1].first_block = 9;  // overlaps station 2's second block
+  auto shared = std::make_shared<cunet::InProcessBus>();
+  try {
+    CunetRobotHW hw(b, MotorParams{}, shared->attach());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("both own block 9"), std::string::npos) << e.what();
+  }
+  b = bus();
+  b.drivers[0].direction = 0;
+  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach()), std::invalid_argument);
+  b = bus();
+  b.drivers[0].encoder_cpr = -1;
+  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach()), std::invalid_argument);
+  b = bus();
+  b.heartbeat_timeout = 0.0;
+  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach()), std::invalid_argument);
+}
