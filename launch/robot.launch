@@ -1,26 +1,45 @@
 <launch>
-  <!-- The real robot (shared/INTERFACES.md): CUnet hardware interface, camera capture, and
-       the same vision and control as sim.launch. The CUnet interface and the camera
-       pipeline arrive with their issue; the arguments are fixed now. -->
+  <!-- The real robot (shared/INTERFACES.md): the CUnet hardware interface to the four motor
+       drivers, camera capture, and the same vision and control as sim.launch. With no
+       robot, start launch/driver_sim.launch beside it: this file runs against it unchanged. -->
   <arg name="vision" default="true" doc="false runs the base alone, for driving by /cmd_vel"/>
   <arg name="video_device" default="/dev/video0" doc="a V4L2 device or a video file"/>
-  <arg name="camera_info_url" default=""/>
+  <arg name="camera_info_url" default="package://omni_vision/config/seed_camera.yaml"
+       doc="your camera's calibration (camera_calibration); the default is the seed camera's"/>
   <arg name="camera_height" default="1.83"/>
   <arg name="camera_tilt_deg" default="45.47"/>
   <arg name="joy" default="true"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
-  <arg name="hardware" default="loopback" doc="until the CUnet interface lands: loopback"/>
+  <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
+  <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml" doc="transport, ports and memory map"/>
 
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
+    <arg name="cunet_config" value="$(arg cunet_config)"/>
   </include>
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
         args="0 0 0 0 0 0 world map"/>
 
-  <!-- With vision: the fusion (world -> odom), the follower with the command mux, and teleop
-       through it. The camera capture and the tracker join with the CUnet issue. -->
+  <!-- With vision: capture and tracker in one nodelet manager (frames are not copied), the
+       fusion (world -> odom) there too, the follower with the command mux, and teleop
+       through it. -->
   <group if="$(arg vision)">
-    <include file="$(find omni_control)/launch/pose_fusion.launch"/>
+    <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="capture" output="screen"
+          args="load omni_vision/Capture camera_manager">
+      <param name="video_device" value="$(arg video_device)"/>
+      <param name="camera_info_url" value="$(arg camera_info_url)"/>
+    </node>
+    <include file="$(find omni_vision)/launch/tracker.launch">
+      <arg name="manager" value="camera_manager"/>
+      <arg name="start_manager" value="false"/>
+      <arg name="load_description" value="false"/>
+      <arg name="camera_height" value="$(arg camera_height)"/>
+      <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+    </include>
+    <include file="$(find omni_control)/launch/pose_fusion.launch">
+      <arg name="manager" value="camera_manager"/>
+    </include>
     <include file="$(find omni_control)/launch/follower.launch"/>
     <include file="$(find omni_control)/launch/teleop.launch">
       <arg name="joy" value="$(arg joy)"/>

@@ -5,26 +5,27 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs message_generation nav_msgs roscpp std_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs message_generation nav_msgs roscpp std_msgs)
 find_package(Eigen3 REQUIRED)
+find_package(Boost REQUIRED)  # header-only: boost::crc for the CUnet checks
 # Bullet through its own pkg-config file: the float64 build, whose flags carry
 # BT_USE_DOUBLE_PRECISION, so that the headers always match the libraries.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED bullet-float64)
 
 add_message_files(FILES SimSync.msg)
-add_service_files(FILES SetWheelFault.srv)
+add_service_files(FILES SetWheelFault.srv SetDriverFault.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
-  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp std_msgs
-  DEPENDS EIGEN3
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp std_msgs
+  DEPENDS EIGEN3 Boost
 )
 
 include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 
 # ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model,
 # and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
@@ -41,14 +42,21 @@ target_compile_options(${PROJECT_NAME}_sim PUBLIC ${BULLET_CFLAGS_OTHER})
 target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${BULLET_LDFLAGS})
 
 # Thin ROS layer: picks the hardware from parameters.
-add_library(${PROJECT_NAME}_ros src/hardware_factory.cpp)
+add_library(${PROJECT_NAME}_ros src/hardware_factory.cpp src/cunet_params.cpp)
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+# The four simulated motor-driver stations on the CUnet shim (launch/driver_sim.launch).
+add_executable(cunet_driver_sim src/cunet_driver_sim_node.cpp)
+target_link_libraries(cunet_driver_sim ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+add_dependencies(cunet_driver_sim ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS cunet_driver_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

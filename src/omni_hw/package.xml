@@ -4,14 +4,18 @@
   <version>0.1.0</version>
   <description>
     Hardware interfaces of the four-omniwheel base in the shape of ros_control's RobotHW:
-    a ROS-free core (joint handles, loop pacing and timing, a loop-back fake), and the
-    factory that the control-loop node uses to pick the hardware.
+    a ROS-free core (joint handles, loop pacing and timing, a loop-back fake, the Bullet
+    fake hardware, the CUnet shim with the motor-driver protocol and simulated driver
+    stations), the factory that the control-loop node uses to pick the hardware, and the
+    CUnet driver simulator node.
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>boost</depend>
   <depend>std_msgs</depend>
   <build_depend>message_generation</build_depend>
   <build_export_depend>message_runtime</build_export_depend>

@@ -9,6 +9,8 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="sim_speed" default="1.0"/>
+  <!-- Real hardware only (hardware:=cunet). -->
+  <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml"/>
 
   <param name="robot_description" textfile="$(find omni_description)/urdf/omni.urdf"/>
 
@@ -24,6 +26,10 @@
     <param name="start_y" value="$(arg start_y)"/>
     <param name="start_yaw" value="$(arg start_yaw)"/>
     <param name="sim_speed" value="$(arg sim_speed)"/>
+  </group>
+
+  <group if="$(eval hardware == 'cunet')" ns="control_loop">
+    <rosparam command="load" file="$(arg cunet_config)"/>
   </group>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>

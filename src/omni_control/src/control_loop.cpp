@@ -405,6 +405,7 @@ void ControlLoop::diagnoseHardware(diagnostic_updater::DiagnosticStatusWrapper& 
                                                                             : diagnostic_msgs::DiagnosticStatus::ERROR;
   stat.summary(level, health.message);
   stat.add("level", levelName(health.level));
+  for (const auto& [key, value] : hw_->diagnosticValues()) stat.add(key, value);
 }
 
 }  // namespace omni_control

@@ -5,6 +5,8 @@
 #include <nav_msgs/Odometry.h>
 #include <omni_hw/SetWheelFault.h>
 
+#include "omni_hw/cunet_params.hpp"
+#include "omni_hw/cunet_robot_hw.hpp"
 #include "omni_hw/ros_params.hpp"
 #include "omni_hw/sim_robot_hw.hpp"
 
@@ -118,9 +120,27 @@ std::unique_ptr<RobotHW> createBullet(const std::vector<std::string>& joints,
   return std::make_unique<GroundTruthSimRobotHW>(joints, std::move(sim), nh, gt_rate);
 }
 
+// The real robot: the PC's station on CUnet (config/cunet.yaml under the control loop).
+std::unique_ptr<RobotHW> createCunet(const std::vector<std::string>& joints, ros::NodeHandle& pnh) {
+  const CunetBusConfig bus = readCunetBusConfig(pnh);
+  std::vector<std::string> mapped;
+  for (const auto& d : bus.drivers) mapped.push_back(d.joint);
+  if (mapped != joints) {
+    std::string want, got;
+    for (const auto& j : joints) want += (want.empty() ? "" : ", ") + j;
+    for (const auto& j : mapped) got += (got.empty() ? "" : ", ") + j;
+    throw ParameterError("parameter '" + pnh.resolveName("cunet/joints") + "' is [" + got +
+                         "]; allowed: the control loop's joints in the same order, [" + want + "]");
+  }
+  auto hw = std::make_unique<CunetRobotHW>(bus, readMotorParams(pnh), openCunetLink(pnh, bus, CunetRole::Pc));
+  ROS_INFO("CUnet hardware: PC station %d, %zu drivers, %s", bus.pc_address, bus.drivers.size(),
+           hw->endpoint().link().describe().c_str());
+  return hw;
+}
+
 }  // namespace
 
-std::vector<std::string> hardwareTypes() { return {"loopback", "bullet"}; }
+std::vector<std::string> hardwareTypes() { return {"loopback", "bullet", "cunet"}; }
 
 MotorParams readMotorParams(const ros::NodeHandle& nh) {
   MotorParams p;
@@ -151,6 +171,7 @@ std::unique_ptr<RobotHW> createRobotHW(const std::string& type,
                                        ros::NodeHandle& pnh) {
   if (type == "loopback") return std::make_unique<LoopbackRobotHW>(joints);
   if (type == "bullet") return createBullet(joints, model, nh, pnh);
+  if (type == "cunet") return createCunet(joints, pnh);
   std::string allowed;
   for (const auto& t : hardwareTypes()) allowed += (allowed.empty() ? "" : ", ") + t;
   throw ParameterError("parameter '" + pnh.resolveName("hardware") + "' is '" + type +

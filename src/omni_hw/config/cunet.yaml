@@ -1,0 +1,20 @@
+# The motor bus on CUnet (doc/cunet.md has the memory map). Loaded by the hardware
+# interface (control_loop, hardware: cunet) and by the driver simulator alike.
+cunet:
+  transport: udp            # udp (loopback by default) | shm (one host) | board (a CUnet board driver)
+  lost_after_cycles: 10     # a station is lost after this many silent cycles of the reader (20 ms at 500 Hz)
+  heartbeat_timeout: 0.05   # s: the driver stops its motor, the PC declares a driver lost
+  pc: {address: 1, first_block: 0}   # command block of joint i: first_block + i
+  udp:
+    bind_address: 127.0.0.1
+    pc_port: 47100
+    drivers_port: 47101
+    pc_host: 127.0.0.1      # where the drivers send
+    drivers_host: 127.0.0.1 # where the PC sends
+  shm: {name: /omni_cunet}
+  joints: [wheel_0_joint, wheel_1_joint, wheel_2_joint, wheel_3_joint]
+  drivers:                  # two status blocks each; counts are of the motor shaft, behind the 1:5 belt
+    wheel_0_joint: {address: 2, first_block: 8,  encoder_cpr: 4096, pulley_ratio: 5.0, direction: 1}
+    wheel_1_joint: {address: 3, first_block: 10, encoder_cpr: 4096, pulley_ratio: 5.0, direction: 1}
+    wheel_2_joint: {address: 4, first_block: 12, encoder_cpr: 4096, pulley_ratio: 5.0, direction: 1}
+    wheel_3_joint: {address: 5, first_block: 14, encoder_cpr: 4096, pulley_ratio: 5.0, direction: 1}

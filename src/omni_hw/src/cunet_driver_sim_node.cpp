@@ -1,0 +1,198 @@
+// cunet_driver_sim: the four motor-driver stations on the CUnet shim, for running
+// robot.launch with no robot. Each runs the motor and driver model of the Bullet fake
+// hardware (motor.yaml: the same component, the same values) at the driver's own rate on
+// the monotonic clock. Faults are injected through ~set_fault (omni_hw/SetDriverFault).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <omni_hw/SetDriverFault.h>
+#include <ros/ros.h>
+
+#include "omni_hw/cunet_params.hpp"
+#include "omni_hw/driver_station.hpp"
+#include "omni_hw/hardware_factory.hpp"
+#include "omni_hw/loop_timing.hpp"
+#include "omni_hw/ros_params.hpp"
+
+namespace omni_hw {
+namespace {
+
+class DriverSimNode {
+ public:
+  DriverSimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : updater_(nh, pnh) {
+    bus_ = readCunetBusConfig(pnh);
+    DriverStationParams station;
+    station.load_inertia = readRange(pnh, "driver_sim/load_inertia", station.load_inertia, 0.0, 1.0, false);
+    station.stall_time = readRange(pnh, "driver_sim/stall_time", station.stall_time, 0.0, 60.0);
+    station.stall_speed = readRange(pnh, "driver_sim/stall_speed", station.stall_speed, 0.0, 100.0);
+    station.substeps = readParam(pnh, "driver_sim/substeps", station.substeps);
+    if (const std::string e = validate(station); !e.empty()) throw ParameterError(e);
+    const DriverParams driver = readDriverParams(pnh);
+    rate_ = driver.rate;
+    sim_ = std::make_unique<DriverSimulator>(bus_, readMotorParams(pnh), driver, station,
+                                             openCunetLink(pnh, bus_, CunetRole::Drivers),
+                                             static_cast<std::uint32_t>(readParam(pnh, "driver_sim/seed", 1)));
+    try {
+      sim_->faults().setDropFraction(readRange(pnh, "driver_sim/drop_fraction", 0.0, 0.0, 1.0, false));
+      sim_->faults().setCorruptFraction(readRange(pnh, "driver_sim/corrupt_fraction", 0.0, 0.0, 1.0, false));
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(e.what());
+    }
+    updater_.setHardwareID("cunet_driver_sim");
+    for (std::size_t i = 0; i < bus_.drivers.size(); ++i)
+      updater_.add(bus_.describe(i), [this, i](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(i, s); });
+    fault_srv_ = pnh.advertiseService("set_fault", &DriverSimNode::onFault, this);
+    ROS_INFO("CUnet driver simulator: %zu stations at %.0f Hz on %s", bus_.drivers.size(), rate_,
+             sim_->endpoint().link().describe().c_str());
+    thread_ = std::thread(&DriverSimNode::run, this);
+  }
+
+  ~DriverSimNode() {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  struct Snapshot {
+    std::uint8_t faults = 0;
+    bool dropped = false;
+    double speed = 0.0, target = 0.0;
+  };
+
+  void run() {
+    MonotonicRate rate(rate_);
+    const auto start = std::chrono::steady_clock::now();
+    double last = 0.0;
+    std::vector<std::uint8_t> last_faults(bus_.drivers.size(), 0);
+    while (running_ && ros::ok()) {
+      // Driver time is the monotonic clock; a late cycle integrates the real gap (capped so
+      // that the plant's fixed substeps stay stable).
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double dt = std::min(now - last, 5.0 / rate_);
+      last = now;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        applyPending();
+        sim_->cycle(now, dt);
+        bool changed = false;
+        snapshot_.resize(sim_->size());
+        for (std::size_t i = 0; i < sim_->size(); ++i) {
+          auto& st = sim_->station(i);
+          snapshot_[i] = {st.faults(), sim_->dropped(i), st.wheelSpeed(), st.driver().target()};
+          if (st.faults() != last_faults[i]) changed = true;
+          last_faults[i] = st.faults();
+        }
+        frames_accepted_ = sim_->endpoint().count(cunet::Verdict::Accepted);
+        frames_rejected_ = sim_->endpoint().rejected();
+        if (changed) force_ = true;
+      }
+      if (force_.exchange(false))
+        updater_.force_update();
+      else
+        updater_.update();
+      rate.sleep();
+    }
+  }
+
+  // Under mutex_, in the loop thread.
+  void applyPending() {
+    for (const auto& f : pending_) {
+      if (!f.joint.empty()) {
+        const std::size_t i = indexOf(f.joint);
+        sim_->setDropped(i, f.dropped);
+        sim_->station(i).driver().setStalled(f.stalled);
+        if (f.encoder_glitch != 0) sim_->station(i).driver().injectEncoderGlitch(f.encoder_glitch);
+        ROS_WARN("driver_sim: %s%s%s%s", bus_.describe(i).c_str(), f.dropped ? " dropped" : " on the bus",
+                 f.stalled ? ", stalled" : "", f.encoder_glitch ? ", encoder glitch" : "");
+      }
+      if (f.drop_fraction >= 0.0) sim_->faults().setDropFraction(f.drop_fraction);
+      if (f.corrupt_fraction >= 0.0) sim_->faults().setCorruptFraction(f.corrupt_fraction);
+    }
+    pending_.clear();
+  }
+
+  std::size_t indexOf(const std::string& joint) const {
+    for (std::size_t i = 0; i < bus_.drivers.size(); ++i)
+      if (bus_.drivers[i].joint == joint) return i;
+    throw std::out_of_range("no driver for joint '" + joint + "'");
+  }
+
+  bool onFault(omni_hw::SetDriverFault::Request& req, omni_hw::SetDriverFault::Response& res) {
+    res.success = false;
+    if (!req.joint.empty()) {
+      try {
+        indexOf(req.joint);
+      } catch (const std::out_of_range& e) {
+        res.message = e.what();
+        return true;
+      }
+    }
+    if (req.drop_fraction > 1.0 || req.corrupt_fraction > 1.0 || std::isnan(req.drop_fraction) ||
+        std::isnan(req.corrupt_fraction)) {
+      res.message = "fractions are in [0, 1] (negative: unchanged)";
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.push_back(req);
+    res.success = true;
+    res.message = "queued for the next driver cycle";
+    return true;
+  }
+
+  void diagnose(std::size_t i, diagnostic_updater::DiagnosticStatusWrapper& s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Snapshot snap = i < snapshot_.size() ? snapshot_[i] : Snapshot{};
+    using diagnostic_msgs::DiagnosticStatus;
+    if (snap.dropped)
+      s.summary(DiagnosticStatus::ERROR, "dropped from the bus (fault injection)");
+    else if (snap.faults & motor_protocol::kFaultStall)
+      s.summary(DiagnosticStatus::ERROR, "motor stalled: output off until commanded zero");
+    else if (snap.faults & motor_protocol::kFaultWatchdog)
+      s.summary(DiagnosticStatus::WARN, "PC heartbeat stale: motor stopped");
+    else if (snap.faults & motor_protocol::kFaultBadCommand)
+      s.summary(DiagnosticStatus::WARN, "command block failed its check");
+    else
+      s.summary(DiagnosticStatus::OK, "driving");
+    s.add("wheel speed (rad/s)", snap.speed);
+    s.add("target (rad/s)", snap.target);
+    s.add("fault bits", static_cast<int>(snap.faults));
+    s.add("frames accepted", frames_accepted_);
+    s.add("frames rejected", frames_rejected_);
+    s.add("frames dropped by fault injection", sim_->faults().dropped());
+    s.add("frames corrupted by fault injection", sim_->faults().corrupted());
+  }
+
+  CunetBusConfig bus_;
+  double rate_ = 1000.0;
+  std::unique_ptr<DriverSimulator> sim_;
+  diagnostic_updater::Updater updater_;
+  ros::ServiceServer fault_srv_;
+  std::mutex mutex_;
+  std::vector<omni_hw::SetDriverFault::Request> pending_;
+  std::vector<Snapshot> snapshot_;
+  std::uint64_t frames_accepted_ = 0, frames_rejected_ = 0;
+  std::atomic<bool> force_{false};
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+};
+
+}  // namespace
+}  // namespace omni_hw
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "cunet_driver_sim");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    omni_hw::DriverSimNode node(nh, pnh);
+    ros::spin();
+  } catch (const omni_hw::ParameterError& e) {
+    ROS_FATAL("cunet_driver_sim: %s", e.what());
+    return 1;
+  }
+  return 0;
+}
