@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo test bench lint install asan soak clean
+.PHONY: all deps build demo test bench lint install asan soak clean fuzz
 
 all: build
 
@@ -44,7 +44,11 @@ install: build
 	cmake --build $(BUILD_DIR) --target install
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build_fuzz build_fuzz.configure.log
+
+# libFuzzer on the CUnet frame decoder (clang, its own build folder); FUZZ_SECONDS=60.
+fuzz: deps
+	tools/fuzz.sh
 
 # Google Benchmarks, each beside its named baseline; results also in build/benchmarks/.
 bench: build

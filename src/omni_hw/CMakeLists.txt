@@ -60,6 +60,19 @@ install(DIRECTORY doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
+# libFuzzer target for the CUnet frame decoder (`make fuzz` configures a clang build with
+# this option; see tools/fuzz.sh). Off by default: it needs clang and its fuzzer runtime.
+option(OMNI_HW_FUZZ "Build the libFuzzer target fuzz_cunet_frame (clang only)" OFF)
+if(OMNI_HW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OMNI_HW_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_executable(fuzz_cunet_frame test/fuzz_cunet_frame.cpp
+    src/cunet_memory.cpp src/cunet_frame.cpp src/cunet_endpoint.cpp src/cunet_link.cpp src/motor_protocol.cpp)
+  target_compile_options(fuzz_cunet_frame PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+  target_link_libraries(fuzz_cunet_frame -fsanitize=fuzzer,address,undefined rt)
+endif()
+
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core
     test/test_loop_timing.cpp test/test_motor_model.cpp test/test_robot_hw.cpp
@@ -74,4 +87,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_executable_with_gtest(bench_loop_jitter test/bench_loop_jitter.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_loop_jitter ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_loop_jitter)
+  catkin_add_executable_with_gtest(bench_cunet test/bench_cunet.cpp EXCLUDE_FROM_ALL)
+  target_link_libraries(bench_cunet ${PROJECT_NAME}_core benchmark::benchmark)
+  add_dependencies(tests bench_cunet)
 endif()

@@ -27,6 +27,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist
+from omni_hw.srv import SetDriverFault
 from sensor_msgs.msg import JointState
 
 HW_STATUS = 'control_loop: hardware'
@@ -67,6 +68,7 @@ class CunetRobotTest(unittest.TestCase):
         self.lock = threading.Lock()
         self.joint_states = []  # (wall time, msg)
         self.hw = []            # (wall time, level, message)
+        self.hw_values = []
         self.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
         self.command = None
         rospy.Subscriber('/joint_states', JointState, self.on_joints, queue_size=100)
@@ -93,6 +95,7 @@ class CunetRobotTest(unittest.TestCase):
             if s.name == HW_STATUS:
                 with self.lock:
                     self.hw.append((time.monotonic(), s.level, s.message))
+                    self.hw_values = [(kv.key, kv.value) for kv in s.values]
 
     def publish_loop(self):
         # 20 Hz, well inside the base controller's 0.25 s command timeout.
@@ -158,6 +161,34 @@ class CunetRobotTest(unittest.TestCase):
             errors = self.hw_level_since(t_start, DiagnosticStatus.ERROR)
             self.assertEqual(errors, [], 'ERROR with 10 %% of frames dropped: %s' % errors[:3])
             return
+
+        # Fault injection through the driver simulator's service: a fifth of all frames
+        # corrupted each way is refused by the checks (counted) and changes nothing.
+        set_fault = rospy.ServiceProxy('/driver_sim/set_fault', SetDriverFault)
+        set_fault.wait_for_service(5.0)
+        self.assertTrue(set_fault(joint='', drop_fraction=-1.0, corrupt_fraction=0.2).success)
+        t_corrupt = time.monotonic()
+        self.check_ik('20 % corrupt')
+        self.assertEqual(self.hw_level_since(t_corrupt, DiagnosticStatus.ERROR), [])
+        with self.lock:
+            values = dict((k, v) for (k, v) in self.hw_values)
+        self.assertGreater(int(values.get('frames rejected: bad checksum', '0')), 100, values)
+        self.assertTrue(set_fault(joint='', drop_fraction=-1.0, corrupt_fraction=0.0).success)
+        # A stalled motor: ERROR naming it once the driver has held it still for 0.3 s.
+        self.command = COMMAND
+        time.sleep(0.5)
+        t_stall = time.monotonic()
+        self.assertTrue(set_fault(joint='wheel_0_joint', stalled=True, drop_fraction=-1.0,
+                                  corrupt_fraction=-1.0).success)
+        self.wait_for(lambda: any('wheel_0_joint) motor stalled' in h[2]
+                                  for h in self.hw_level_since(t_stall, DiagnosticStatus.ERROR)),
+                      2.0, 'ERROR for the stalled motor')
+        self.assertTrue(set_fault(joint='wheel_0_joint', stalled=False, drop_fraction=-1.0,
+                                  corrupt_fraction=-1.0).success)
+        self.command = None
+        t_free = time.monotonic()
+        self.wait_for(lambda: self.hw_level_since(t_free, DiagnosticStatus.OK), 3.0,
+                      'OK after freeing the motor (the stall is held as ERROR for 1 s)')
 
         # Kill the drivers while driving.
         self.command = COMMAND
