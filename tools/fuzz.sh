@@ -1,6 +1,6 @@
 #!/bin/bash
 # make fuzz: builds the CUnet frame decoder's libFuzzer target with clang (omni_hw alone,
-# -DOMNI_HW_FUZZ=ON) in its own build folder and fuzzes it for FUZZ_SECONDS (default 60),
+# -Domni_hw_FUZZ=ON) in its own build folder and fuzzes it for FUZZ_SECONDS (default 60),
 # starting from a corpus of valid frames. Prints libFuzzer's summary; exits non-zero on a crash.
 set -eu
 cd "$(dirname "$0")/.."
@@ -8,7 +8,7 @@ build=${FUZZ_BUILD_DIR:-build_fuzz}
 seconds=${FUZZ_SECONDS:-60}
 cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES=omni_hw -DCATKIN_ENABLE_TESTING=OFF \
-  -DOMNI_HW_FUZZ=ON > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
+  -Domni_hw_FUZZ=ON > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" --target fuzz_cunet_frame -- -j"$(nproc)"
 fuzzer=$(find "$build" -type f -name fuzz_cunet_frame -perm -u+x | head -1)
 corpus="$build/fuzz_corpus"

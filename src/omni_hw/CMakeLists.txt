@@ -14,14 +14,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED bullet-float64)
 
 add_message_files(FILES SimSync.msg)
-add_service_files(FILES SetWheelFault.srv SetDriverFault.srv)
+add_service_files(FILES SetDriverFault.srv SetWheelFault.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
   CATKIN_DEPENDS diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp std_msgs
-  DEPENDS EIGEN3 Boost
+  DEPENDS Boost EIGEN3
 )
 
 include_directories(include)
@@ -31,9 +31,9 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLE
 # and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
 # interface and the simulated driver stations.
 add_library(${PROJECT_NAME}_core
-  src/loop_timing.cpp src/motor_model.cpp src/robot_hw.cpp
-  src/cunet_memory.cpp src/cunet_frame.cpp src/cunet_link.cpp src/cunet_endpoint.cpp
-  src/motor_protocol.cpp src/cunet_bus.cpp src/cunet_robot_hw.cpp src/driver_station.cpp)
+  src/cunet_bus.cpp src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_link.cpp src/cunet_memory.cpp
+  src/cunet_robot_hw.cpp src/driver_station.cpp src/loop_timing.cpp src/motor_model.cpp
+  src/motor_protocol.cpp src/robot_hw.cpp)
 target_link_libraries(${PROJECT_NAME}_core rt)
 
 # ROS-free Bullet simulation of the base, and the RobotHW over it.
@@ -42,7 +42,7 @@ target_compile_options(${PROJECT_NAME}_sim PUBLIC ${BULLET_CFLAGS_OTHER})
 target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${BULLET_LDFLAGS})
 
 # Thin ROS layer: picks the hardware from parameters.
-add_library(${PROJECT_NAME}_ros src/hardware_factory.cpp src/cunet_params.cpp)
+add_library(${PROJECT_NAME}_ros src/cunet_params.cpp src/hardware_factory.cpp)
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -62,15 +62,17 @@ install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # libFuzzer target for the CUnet frame decoder (`make fuzz` configures a clang build with
 # this option; see tools/fuzz.sh). Off by default: it needs clang and its fuzzer runtime.
-option(OMNI_HW_FUZZ "Build the libFuzzer target fuzz_cunet_frame (clang only)" OFF)
-if(OMNI_HW_FUZZ)
+option(${PROJECT_NAME}_FUZZ "Build the libFuzzer target fuzz_cunet_frame (clang only)" OFF)
+if(${PROJECT_NAME}_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "OMNI_HW_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+    message(FATAL_ERROR "${PROJECT_NAME}_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
-  add_executable(fuzz_cunet_frame test/fuzz_cunet_frame.cpp
-    src/cunet_memory.cpp src/cunet_frame.cpp src/cunet_endpoint.cpp src/cunet_link.cpp src/motor_protocol.cpp)
+  add_executable(fuzz_cunet_frame
+    src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_link.cpp src/cunet_memory.cpp src/motor_protocol.cpp
+    test/fuzz_cunet_frame.cpp)
   target_compile_options(fuzz_cunet_frame PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
   target_link_libraries(fuzz_cunet_frame -fsanitize=fuzzer,address,undefined rt)
+  install(TARGETS fuzz_cunet_frame RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)

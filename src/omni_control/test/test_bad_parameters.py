@@ -51,6 +51,43 @@ class BadParameters(unittest.TestCase):
         self.assertNotEqual(code, 0)
         self.assertIn('wheel_9_joint', out)
 
+    def load_cunet(self, ns):
+        import yaml
+        path = roslib.packages.get_pkg_dir('omni_hw') + '/config/cunet.yaml'
+        rospy.set_param(ns, yaml.safe_load(open(path)))
+
+    def test_cunet_overlapping_blocks(self):
+        self.load_cunet('/cunet_overlap')
+        rospy.set_param('/cunet_overlap/cunet/drivers/wheel_1_joint/first_block', 9)
+        code, out = run_with('cunet_overlap', '_hardware:=cunet')
+        self.assertNotEqual(code, 0)
+        self.assertIn('both own block 9', out)
+
+    def test_cunet_board_transport_is_not_faked(self):
+        self.load_cunet('/cunet_board')
+        code, out = run_with('cunet_board', '_hardware:=cunet', '_cunet/transport:=board')
+        self.assertNotEqual(code, 0)
+        self.assertIn('no CUnet board driver', out)
+        self.assertIn('allowed now: udp, shm', out)
+
+    def test_cunet_bad_direction_and_missing_map(self):
+        self.load_cunet('/cunet_dir')
+        rospy.set_param('/cunet_dir/cunet/drivers/wheel_3_joint/direction', 0)
+        code, out = run_with('cunet_dir', '_hardware:=cunet')
+        self.assertNotEqual(code, 0)
+        self.assertIn('wheel_3_joint/direction', out)
+        code, out = run_with('cunet_none', '_hardware:=cunet')
+        self.assertNotEqual(code, 0)
+        self.assertIn('cunet/joints', out)
+
+    def test_driver_sim_bad_fraction(self):
+        self.load_cunet('/ds_bad')
+        sim = roslib.packages.find_node('omni_hw', 'cunet_driver_sim')[0]
+        code, out = run_with('ds_bad', '_driver_sim/drop_fraction:=2.0', node=sim)
+        self.assertNotEqual(code, 0)
+        self.assertIn('driver_sim/drop_fraction', out)
+        self.assertIn('[0, 1]', out)
+
     def test_follower_negative_gain(self):
         code, out = run_with('f_gain', '_linear/kp:=-1.0', node=FOLLOWER)
         self.assertNotEqual(code, 0)

@@ -1,5 +1,5 @@
 // libFuzzer target: any datagram into the CUnet frame decoder, the endpoint's checks and
-// the motor-protocol block decoders. Built only with -DOMNI_HW_FUZZ=ON and clang
+// the motor-protocol block decoders. Built only with -Domni_hw_FUZZ=ON and clang
 // (`make fuzz`). A crash, a sanitizer report or a broken invariant aborts.
 #include <cstdint>
 #include <cstdlib>
