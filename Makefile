@@ -44,7 +44,15 @@ install: build
 	cmake --build $(BUILD_DIR) --target install
 
 clean:
-	rm -rf $(BUILD_DIR) build_fuzz build_fuzz.configure.log
+	rm -rf $(BUILD_DIR) build_fuzz build_fuzz.configure.log build_asan
+
+# The suite under ASan/UBSan in build_asan (slow: its own target, not in `make test`).
+asan: deps
+	tools/asan.sh
+
+# One simulated hour of the whole system at full speed; checks that nothing grows.
+soak: build
+	tools/soak.sh $(BUILD_DIR)
 
 # libFuzzer on the CUnet frame decoder (clang, its own build folder); FUZZ_SECONDS=60.
 fuzz: deps
