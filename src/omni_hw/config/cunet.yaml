@@ -2,7 +2,8 @@
 # interface (control_loop, hardware: cunet) and by the driver simulator alike.
 cunet:
   transport: udp            # udp (loopback by default) | shm (one host) | board (a CUnet board driver)
-  lost_after_cycles: 10     # a station is lost after this many silent cycles of the reader (20 ms at 500 Hz)
+  lost_after_cycles: 25     # a station is lost after this many silent cycles of the reader (50 ms at 500 Hz,
+                            # as the heartbeat timeout: a loaded PC can miss a 20 ms window)
   heartbeat_timeout: 0.05   # s: the driver stops its motor, the PC declares a driver lost
   pc: {address: 1, first_block: 0}   # command block of joint i: first_block + i
   udp:

@@ -101,8 +101,8 @@ TEST(CunetRobotHW, ALostDriverStopsEveryWheelAndNothingMovesUntilAFreshCommand) 
   r.run(0.5, kDrive);
   ASSERT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
   EXPECT_NE(r.pc->health().message.find("station 3 (wheel_1_joint) lost"), std::string::npos) << r.pc->health().message;
-  // Declared lost after 10 silent PC cycles (20 ms) plus one.
-  EXPECT_LT(r.first_error - t_drop, 0.025);
+  // Declared lost after 25 silent PC cycles (50 ms) plus one.
+  EXPECT_LT(r.first_error - t_drop, 0.055);
   // The other three were commanded to zero and have stopped; the unplugged one stopped on
   // its own watchdog (it no longer sees... it still sees the PC: it was told zero too).
   for (std::size_t i = 0; i < 4; ++i) {

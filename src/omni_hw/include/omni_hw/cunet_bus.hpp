@@ -24,7 +24,7 @@ struct CunetBusConfig {
   std::uint8_t pc_address = 1;
   std::uint8_t pc_first_block = 0;  // command block of joint i: pc_first_block + i
   std::vector<CunetDriverConfig> drivers;
-  unsigned lost_after_cycles = 10;  // participation: a station is lost after this many silent cycles
+  unsigned lost_after_cycles = 25;  // participation: a station is lost after this many silent cycles
   double heartbeat_timeout = 0.05;  // s: both watchdogs
 
   // The network: the PC owns one command block per driver, each driver two status blocks.
