@@ -4,21 +4,13 @@
 
 #include <boost/crc.hpp>
 
+#include "omni_hw/little_endian.hpp"
+
 namespace omni_hw {
 namespace cunet {
-namespace {
 
-void putU32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-
-std::uint32_t getU32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= std::uint32_t(p[i]) << (8 * i);
-  return v;
-}
-
-}  // namespace
+using little_endian::getU32;
+using little_endian::putU32;
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t size) {
   boost::crc_32_type crc;

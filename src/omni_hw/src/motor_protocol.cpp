@@ -7,25 +7,15 @@
 
 #include <boost/crc.hpp>
 
+#include "omni_hw/little_endian.hpp"
+
 namespace omni_hw {
 namespace motor_protocol {
-namespace {
 
-void putU32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-std::uint32_t getU32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= std::uint32_t(p[i]) << (8 * i);
-  return v;
-}
-void putU16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-std::uint16_t getU16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
-
-}  // namespace
+using little_endian::getU16;
+using little_endian::getU32;
+using little_endian::putU16;
+using little_endian::putU32;
 
 std::uint16_t crc16(const std::uint8_t* data, std::size_t size) {
   boost::crc_optimal<16, 0x1021, 0xFFFF, 0, false, false> crc;  // CRC-16/CCITT-FALSE

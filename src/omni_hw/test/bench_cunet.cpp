@@ -18,22 +18,13 @@
 #include "omni_hw/driver_station.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/motor_protocol.hpp"
+#include "cunet_test_bus.hpp"
 
 using namespace omni_hw;
 
 namespace {
 
-CunetBusConfig bus() {
-  CunetBusConfig b;
-  for (int i = 0; i < 4; ++i) {
-    CunetDriverConfig d;
-    d.joint = "wheel_" + std::to_string(i) + "_joint";
-    d.address = static_cast<std::uint8_t>(2 + i);
-    d.first_block = static_cast<std::uint8_t>(8 + 2 * i);
-    b.drivers.push_back(d);
-  }
-  return b;
-}
+CunetBusConfig bus() { return test::fourDriverBus(); }
 
 // Keeps the last datagram sent; hands it back on receive (decode benchmarks feed it).
 class CaptureLink : public cunet::Link {

@@ -7,23 +7,13 @@
 
 #include "omni_hw/cunet_robot_hw.hpp"
 #include "omni_hw/driver_station.hpp"
+#include "cunet_test_bus.hpp"
 
 using namespace omni_hw;
 
 namespace {
 
-CunetBusConfig bus() {
-  CunetBusConfig b;
-  for (int i = 0; i < 4; ++i) {
-    CunetDriverConfig d;
-    d.joint = "wheel_" + std::to_string(i) + "_joint";
-    d.address = static_cast<std::uint8_t>(2 + i);
-    d.first_block = static_cast<std::uint8_t>(8 + 2 * i);
-    d.direction = i == 3 ? -1 : 1;  // one motor mounted reversed
-    b.drivers.push_back(d);
-  }
-  return b;
-}
+CunetBusConfig bus() { return test::fourDriverBus(3); }  // one motor mounted reversed
 
 struct Rig {
   explicit Rig(CunetBusConfig config = bus()) : config(config) {

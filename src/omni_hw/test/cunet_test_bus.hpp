@@ -1,0 +1,27 @@
+// The four-driver bus of config/cunet.yaml, for the CUnet gtests and benchmarks.
+#pragma once
+
+#include <string>
+
+#include "omni_hw/cunet_bus.hpp"
+
+namespace omni_hw {
+namespace test {
+
+// Joint i's driver at station 2 + i with its status at blocks 8 + 2i; `reversed` is the
+// index of a motor mounted the other way round (-1: none).
+inline CunetBusConfig fourDriverBus(int reversed = -1) {
+  CunetBusConfig b;
+  for (int i = 0; i < 4; ++i) {
+    CunetDriverConfig d;
+    d.joint = "wheel_" + std::to_string(i) + "_joint";
+    d.address = static_cast<std::uint8_t>(2 + i);
+    d.first_block = static_cast<std::uint8_t>(8 + 2 * i);
+    d.direction = i == reversed ? -1 : 1;
+    b.drivers.push_back(d);
+  }
+  return b;
+}
+
+}  // namespace test
+}  // namespace omni_hw
