@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo test bench lint install asan soak clean fuzz
+.PHONY: all deps build demo test bench lint install asan soak clean fuzz graph
 
 all: build
 
@@ -53,6 +53,10 @@ asan: deps
 # One simulated hour of the whole system at full speed; checks that nothing grows.
 soak: build
 	tools/soak.sh $(BUILD_DIR)
+
+# The README's node/topic graph, from its hand-kept source.
+graph: deps
+	dot -Tpng -Gdpi=80 docs/node_graph.dot -o docs/node_graph.png
 
 # libFuzzer on the CUnet frame decoder (clang, its own build folder); FUZZ_SECONDS=60.
 fuzz: deps
