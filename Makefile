@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo test bench lint install asan soak clean
+.PHONY: all deps build demo demo-manual test bench lint install asan soak clean
 
 all: build
 
@@ -29,8 +29,13 @@ build: deps
 	  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON $(CMAKE_ARGS)
 	cmake --build $(BUILD_DIR) -- -j$(JOBS)
 
+# The paper's seed experiment under camera feedback (plot and rosbag in output/demo/).
 demo: build
 	tools/demo.sh $(BUILD_DIR)
+
+# The paper's manual patterns (forward, sideways, diagonal, spin, circle) on the simulated base.
+demo-manual: build
+	tools/manual_demo.sh $(BUILD_DIR)
 
 test: build
 	tools/run_tests.sh $(BUILD_DIR)

@@ -37,12 +37,12 @@
   <!-- Frames (INTERFACES): world -> map identity for clients that use map. -->
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
         args="0 0 0 0 0 0 world map"/>
-  <!-- world -> odom: camera + odometry fusion, in the camera's manager (the fixes are not
-       copied). As INTERFACES says, it is identity until the first camera fix (one frame,
-       33 ms, after the start). -->
-  <include file="$(find omni_control)/launch/pose_fusion.launch">
-    <arg name="manager" value="camera_manager"/>
-  </include>
+  <!-- world -> odom: camera + odometry fusion. As INTERFACES says, it is identity until the
+       first camera fix (one frame, 33 ms, after the start). Its own process, on the control
+       side, not in the camera's manager: the camera pipeline (the paper's PC2) can die without
+       taking the fusion with it, so world -> odom keeps its last correction and the follower
+       sees "camera lost" rather than a dead fusion (a fix is a few hundred bytes to copy). -->
+  <include file="$(find omni_control)/launch/pose_fusion.launch"/>
 
   <!-- The simulated camera and the tracker share one nodelet manager: frames are not copied. -->
   <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>

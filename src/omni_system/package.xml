@@ -1,0 +1,34 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>omni_system</name>
+  <version>0.1.0</version>
+  <description>
+    System level: the seed-experiment monitor behind `make demo` (progress, final errors,
+    plot, rosbag) and the integration rostests of the whole simulated stack (sim.launch).
+    It sits above omni_control, omni_vision and omni_hw because it exercises all of them.
+  </description>
+  <maintainer email="omni@example.com">Omni Stack Team</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
+  <exec_depend>move_base_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>omni_hw</exec_depend>
+  <exec_depend>omni_control</exec_depend>
+  <exec_depend>omni_vision</exec_depend>
+  <exec_depend>omni_description</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+</package>

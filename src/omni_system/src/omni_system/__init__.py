@@ -1,0 +1,1 @@
+"""System-level helpers of the omni stack: the record and analysis of a goal run."""
