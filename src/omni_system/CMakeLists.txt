@@ -14,6 +14,6 @@ catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/latency_probe.py
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/seed_run.test)
-  #add_rostest(test/camera_loss.test)
+  add_rostest(test/camera_loss.test)
   #add_rostest(test/bad_inputs.test)
 endif()

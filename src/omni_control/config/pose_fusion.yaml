@@ -14,7 +14,9 @@ max_age: 1.0
 history_length: 2.0
 # How far odometry may be extrapolated past its newest sample (a fix that beat odometry in).
 max_extrapolation: 0.05
-# /omni_control/pose falls silent when the last accepted fix is older than this.
-camera_timeout: 0.2
+# /omni_control/pose falls silent when the last accepted fix is older than this: three frame
+# periods at 30 fps, so two frames may be lost in a row (or a camera may be 60 ms late). The
+# follower stops on that silence, so this is most of the stopping delay after a camera loss.
+camera_timeout: 0.1
 # Share of each fix's innovation taken, in (0, 1]; 1 takes each fix whole.
 correction_gain: 1.0

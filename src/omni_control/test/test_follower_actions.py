@@ -2,7 +2,7 @@
 """rostest: what move_base clients get from the follower, and what bad input does.
 
 Timing bars come from the defaults (config/follower.yaml, base_controller.yaml): a stale
-pose stops the robot after pose_timeout 0.2 s plus the base's braking from 0.4 m/s at
+pose stops the robot after pose_timeout (POSE_TIMEOUT) plus the base's braking from 0.4 m/s at
 1.2 m/s² (0.33 s); the goal is aborted after lost_timeout 2 s more. "No motion" means the
 ground truth moved less than 0.5 mm: the simulated base at rest drifts < 1 µm.
 """
@@ -25,6 +25,7 @@ from std_srvs.srv import Trigger
 sys.path.insert(0, os.path.dirname(__file__))
 from sim_client import make_goal, yaw_of  # noqa: E402
 
+POSE_TIMEOUT = 0.05  # s, config/follower.yaml
 NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
 
 
@@ -189,13 +190,13 @@ class FollowerActions(unittest.TestCase):
         stop = self.wait_stopped(1.5)
         self.assertIsNotNone(stop)
         print(f'pose lost -> stopped in {stop:.2f} s', flush=True)
-        self.assertLess(stop, 0.2 + 0.34 + 0.15)  # + motor lag, the 20 ms pose spacing
+        self.assertLess(stop, POSE_TIMEOUT + 0.34 + 0.15)  # + motor lag, the 20 ms pose spacing
         state = self.wait_state(self.client, [GoalStatus.ABORTED, GoalStatus.SUCCEEDED], 5.0)
         self.assertEqual(state, GoalStatus.ABORTED)
         self.assertIn('pose lost', self.client.get_goal_status_text())
         waited = (rospy.Time.now() - lost).to_sec()
         self.assertGreater(waited, 2.0)
-        self.assertLess(waited, 2.0 + 0.2 + 0.2)
+        self.assertLess(waited, 2.0 + POSE_TIMEOUT + 0.2)
         # Without a pose new goals are refused.
         self.client.send_goal(make_goal(0.0, 1.5))
         self.assertEqual(self.wait_state(self.client, [GoalStatus.REJECTED, GoalStatus.ACTIVE], 5.0), GoalStatus.REJECTED)

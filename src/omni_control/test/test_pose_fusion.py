@@ -36,7 +36,7 @@ from tf2_msgs.msg import TFMessage
 sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
 from sim_client import SimClient, pose_of, yaw_of  # noqa: E402
 
-CAMERA_TIMEOUT = 0.2   # config/pose_fusion.yaml
+CAMERA_TIMEOUT = 0.1   # config/pose_fusion.yaml
 ODOM_PERIOD = 0.02     # /odom at 50 Hz
 
 
