@@ -149,7 +149,7 @@ void ControlLoop::runSimulated() {
   // Simulated time starts at one period: ros::Time(0) means "no time yet" to ROS.
   const double period = 1.0 / loop_rate_;
   std::int64_t cycle_index = 0;
-  const double wall_start = omni_hw::monotonicNow();
+  double wall_start = omni_hw::monotonicNow();
   double wall_last = wall_start;
   double rtf_wall = wall_start, rtf_sim = 0.0;
   // Clients named in sync_clients are waited for before simulated time starts, so that
@@ -169,6 +169,8 @@ void ControlLoop::runSimulated() {
       if (!sync_clients_.count(name))
         ROS_WARN("sim: lockstep client '%s' never appeared; starting without it", name.c_str());
     }
+    // sim_speed paces from here: the wait for the clients must not be made up at full speed.
+    wall_start = wall_last = rtf_wall = omni_hw::monotonicNow();
   }
   while (running_ && ros::ok()) {
     ++cycle_index;
