@@ -233,7 +233,7 @@ def plot_run(record, png_path, title, t_end=None):
     ax_path.set_ylabel('world y (m)')
     ax_path.set_title('path in world')
     ax_path.grid(True, alpha=0.4)
-    ax_path.legend(fontsize=7, loc='lower right')
+    ax_path.legend(fontsize=7, loc='upper left')
 
     # 2. Offset from the line, along it (the line is 0.89 m long, the offset millimetres).
     if truth:
