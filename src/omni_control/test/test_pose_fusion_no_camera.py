@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'te
 from sim_client import SimClient, pose_of  # noqa: E402
 from test_pose_fusion import Series, errors, rms, tf_pose  # noqa: E402
 
-CAMERA_TIMEOUT = 0.1
+CAMERA_TIMEOUT = 0.2  # pose_fusion_no_camera.test
 ODOM_PERIOD = 0.02
 NODE = roslib.packages.find_node('omni_control', 'pose_fusion_node')[0]
 
