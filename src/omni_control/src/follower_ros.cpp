@@ -97,7 +97,7 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   c.settle_timeout = readRange(pnh_, "settle_timeout", c.settle_timeout, 0.0, 600.0);
   const std::string error = follower_.setConfig(c);
   if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
-  workspace_ = readWorkspace(pnh_);
+  area_ = GoalArea(readWorkspace(pnh_));
   actual_path_.header.frame_id = world_frame_;
   // A goal given at start (sim.launch's goal_x, goal_y, goal_yaw), in world.
   if (pnh_.hasParam("goal_x") || pnh_.hasParam("goal_y")) {
@@ -105,7 +105,7 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
     goal.x = readRange(pnh_, "goal_x", 0.0, -1e3, 1e3, false);
     goal.y = readRange(pnh_, "goal_y", 0.0, -1e3, 1e3, false);
     goal.yaw = readRange(pnh_, "goal_yaw", 0.0, -10.0, 10.0, false);
-    const std::string why = omni_control::checkGoal(goal, workspace_);
+    const std::string why = area_.check(goal);
     if (!why.empty()) throw ParameterError("parameters '" + pnh_.resolveName("goal_x") + "', 'goal_y': " + why);
     start_goal_ = goal;
   }
@@ -120,12 +120,17 @@ void FollowerRos::start() {
   planned_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/planned_path", 1, true);
   actual_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/actual_path", 1, true);
   workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
+  goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("omni_control/goal", 1, true);
   if (lockstep_) sync_pub_ = nh_.advertise<omni_hw::SimSync>("/sim/sync", 100);
   pose_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
                             &FollowerRos::onPose, this, ros::TransportHints().tcpNoDelay());
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &FollowerRos::onSimpleGoal, this);
   teleop_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "teleop_topic", "/teleop/cmd_vel"), 10,
                               &FollowerRos::onTeleop, this, ros::TransportHints().tcpNoDelay());
+  // The tracker's floor footprint (latched); "" runs on the workspace alone.
+  const std::string footprint_topic = readParam<std::string>(pnh_, "footprint_topic", "/omni_vision/footprint");
+  if (!footprint_topic.empty()) footprint_sub_ = nh_.subscribe(footprint_topic, 1, &FollowerRos::onFootprint, this);
+  else footprint_status_ = "not used (footprint_topic is empty): the workspace alone applies";
   stop_srv_ = nh_.advertiseService("omni_control/stop", &FollowerRos::onStop, this);
 
   action_server_ = std::make_unique<ActionServer>(nh_, "move_base", false);
@@ -206,6 +211,36 @@ void FollowerRos::onTeleop(const geometry_msgs::Twist::ConstPtr& msg) {
   }
 }
 
+void FollowerRos::onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg) {
+  std::vector<Eigen::Vector2d> vertices;
+  for (const auto& p : msg->polygon.points) vertices.emplace_back(p.x, p.y);
+  std::string error;
+  if (msg->header.frame_id != world_frame_)
+    error = "the footprint is refused: its frame is '" + msg->header.frame_id + "', not '" + world_frame_ + "'";
+  std::size_t allowed_vertices = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error.empty()) error = area_.setFootprint(vertices);
+    allowed_vertices = area_.allowed().size();
+    if (error.empty())
+      footprint_status_ = "from " + footprint_sub_.getTopic() + ", " + std::to_string(vertices.size()) + " vertices" +
+                          (area_.allowed().empty() ? ": it does not overlap the workspace, no goal is allowed" : "");
+    else
+      footprint_status_ = error + " (the previous area stays)";
+    force_diagnostics_ = true;
+  }
+  if (!error.empty()) {
+    ROS_ERROR("follower: %s", error.c_str());
+    return;
+  }
+  if (allowed_vertices == 0)
+    ROS_ERROR("follower: the camera's floor footprint does not overlap the workspace: every goal will be refused");
+  else
+    ROS_INFO("follower: goals allowed in the workspace cut to the camera's floor footprint (%zu vertices)",
+             allowed_vertices);
+  publishWorkspace();
+}
+
 std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& goal, std::string& reason) {
   const std::string& frame = goal.header.frame_id;
   if (frame.empty()) {
@@ -228,7 +263,7 @@ std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& g
   // Non-finite values survive the transform, so this check also catches a NaN goal.
   if (!pose) return std::nullopt;
   std::lock_guard<std::mutex> lock(mutex_);
-  reason = omni_control::checkGoal(*pose, workspace_);
+  reason = area_.check(*pose);
   if (!reason.empty()) return std::nullopt;
   const double now = ros::Time::now().toSec();
   if (!poseFresh(now)) {
@@ -377,9 +412,21 @@ void FollowerRos::tick(const ros::Time& stamp) {
   std::optional<move_base_msgs::MoveBaseFeedback> feedback;
   std::optional<GoalHandle> feedback_handle;
   bool new_plan = false, publish_actual = false;
+  std::optional<geometry_msgs::PoseStamped> goal_msg;  // a goal that started now
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++ticks_;
+    if (start_goal_ && poseFresh(now) && !pending_goal_ && !follower_.busy()) {
+      // Checked again: the camera's footprint may have come since the parameters were read.
+      const std::string why = area_.check(*start_goal_);
+      if (!why.empty()) {
+        ++goals_refused_;
+        last_refusal_ = why;
+        force_diagnostics_ = true;
+        ROS_ERROR("follower: goal from parameters refused: %s", why.c_str());
+        start_goal_.reset();
+      }
+    }
     if (start_goal_ && poseFresh(now) && !pending_goal_ && !follower_.busy()) {
       pending_goal_ = start_goal_;
       start_goal_.reset();
@@ -393,6 +440,7 @@ void FollowerRos::tick(const ros::Time& stamp) {
         if (active_handle_ && follower_.busy())
           ended.push_back({active_handle_, false, true, "preempted by a newer goal (" + goal_source_ + ")"});
         follower_.start(*pose_, *pending_goal_, now);
+        goal_msg = toPoseStamped(*pending_goal_, world_frame_, stamp);
         active_handle_ = pending_handle_;
         actual_path_.poses.clear();
         new_plan = true;
@@ -467,6 +515,7 @@ void FollowerRos::tick(const ros::Time& stamp) {
     msg.angular.z = command->wz;
     cmd_pub_.publish(msg);
   }
+  if (goal_msg) goal_pub_.publish(*goal_msg);
   if (new_plan) publishPlannedPath();
   if (publish_actual) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -568,19 +617,26 @@ void FollowerRos::publishPlannedPath() {
   planned_pub_.publish(path);
 }
 
+// Where goals are allowed: the workspace cut to the camera's floor footprint (the workspace
+// alone without one); no points when nothing is allowed.
 void FollowerRos::publishWorkspace() {
+  std::vector<Eigen::Vector2d> allowed;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    allowed = area_.allowed();
+  }
   visualization_msgs::Marker m;
   m.header.frame_id = world_frame_;
   m.ns = "workspace";
   m.type = visualization_msgs::Marker::LINE_STRIP;
-  m.action = visualization_msgs::Marker::ADD;
+  m.action = allowed.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
   m.pose.orientation.w = 1.0;
-  m.scale.x = 0.01;
   m.color.r = 1.0f;
   m.color.g = 0.6f;
   m.color.a = 1.0f;
-  for (std::size_t i = 0; i <= workspace_.vertices().size(); ++i) {
-    const Eigen::Vector2d& v = workspace_.vertices()[i % workspace_.vertices().size()];
+  m.scale.x = 0.015;
+  for (std::size_t i = 0; !allowed.empty() && i <= allowed.size(); ++i) {
+    const Eigen::Vector2d& v = allowed[i % allowed.size()];
     geometry_msgs::Point p;
     p.x = v.x();
     p.y = v.y();
@@ -606,6 +662,7 @@ void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("goals accepted", goals_accepted_);
   stat.add("goals refused", goals_refused_);
   stat.add("last refusal", last_refusal_);
+  stat.add("camera footprint", footprint_status_);
   stat.add("poses refused", bad_poses_);
   stat.add("teleop commands refused", bad_teleop_);
   const auto in_control = mux_.active(now);

@@ -101,3 +101,110 @@ TEST(CommandMux, ReleaseAndBadCommands) {
   EXPECT_THROW(CommandMux({{"", 1, 0.5}}), std::invalid_argument);
   EXPECT_THROW(CommandMux({{"a", 1, 0.0}}), std::invalid_argument);
 }
+
+namespace {
+using Poly = std::vector<Eigen::Vector2d>;
+Poly square(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+bool hasVertex(const Poly& p, const Eigen::Vector2d& v) {
+  for (const auto& q : p)
+    if ((q - v).norm() < 1e-9) return true;
+  return false;
+}
+}  // namespace
+
+TEST(Polygons, AreaAndConvexity) {
+  EXPECT_NEAR(twiceSignedArea(square(0, 0, 2, 1)), 4.0, 1e-12);
+  Poly cw = square(0, 0, 2, 1);
+  std::reverse(cw.begin(), cw.end());
+  EXPECT_NEAR(twiceSignedArea(cw), -4.0, 1e-12);
+  EXPECT_TRUE(isConvex(square(0, 0, 2, 1)));
+  EXPECT_TRUE(isConvex(cw));
+  EXPECT_TRUE(isConvex({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {0, 1}}));  // a collinear vertex
+  EXPECT_FALSE(isConvex({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}));  // L shape
+  EXPECT_FALSE(isConvex({{0, 0}, {1, 0}}));
+  EXPECT_FALSE(isConvex({{0, 0}, {1, 0}, {1, NAN}}));
+  // A pentagram turns the same way at every vertex but twice around: not convex.
+  Poly star;
+  for (int i = 0; i < 5; ++i) star.emplace_back(std::cos(i * 4 * M_PI / 5), std::sin(i * 4 * M_PI / 5));
+  EXPECT_FALSE(isConvex(star));
+}
+
+TEST(Polygons, SutherlandHodgmanClipping) {
+  // Overlapping squares: the overlap, counter-clockwise.
+  const Poly a = square(0, 0, 2, 2), b = square(1, 1, 3, 3);
+  const Poly ab = clipToConvex(a, b);
+  ASSERT_EQ(ab.size(), 4u);
+  EXPECT_NEAR(twiceSignedArea(ab), 2.0, 1e-12);
+  for (const Eigen::Vector2d& v : square(1, 1, 2, 2)) EXPECT_TRUE(hasVertex(ab, v)) << v.transpose();
+  // The clip's orientation does not matter.
+  Poly b_cw = b;
+  std::reverse(b_cw.begin(), b_cw.end());
+  EXPECT_NEAR(twiceSignedArea(clipToConvex(a, b_cw)), 2.0, 1e-12);
+  // Inside entirely: itself; around entirely: the subject; apart or only touching: empty.
+  EXPECT_NEAR(twiceSignedArea(clipToConvex(square(0.5, 0.5, 1, 1), a)), 0.5, 1e-12);
+  EXPECT_NEAR(twiceSignedArea(clipToConvex(a, square(-1, -1, 5, 5))), 8.0, 1e-12);
+  EXPECT_TRUE(clipToConvex(a, square(3, 3, 4, 4)).empty());
+  EXPECT_TRUE(clipToConvex(a, square(2, 0, 3, 2)).empty());
+  // A concave subject (L) by a convex clip: the clip keeps the notch out.
+  const Poly l = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  EXPECT_NEAR(twiceSignedArea(clipToConvex(l, square(0.5, 0.5, 2, 2))), 2.0 * 1.25, 1e-12);
+  // The seed case: the workspace inside a trapezoid footprint is the workspace; a footprint
+  // cutting its far corners takes them off.
+  const Poly ws = square(-0.7, 1.0, 0.7, 3.0);
+  const Poly trapezoid = {{-0.9, 0.8}, {0.9, 0.8}, {1.6, 3.5}, {-1.6, 3.5}};
+  EXPECT_NEAR(twiceSignedArea(clipToConvex(ws, trapezoid)), twiceSignedArea(ws), 1e-12);
+  const Poly narrow = {{-0.5, 0.5}, {0.5, 0.5}, {1.0, 3.5}, {-1.0, 3.5}};
+  const Poly cut = clipToConvex(ws, narrow);
+  EXPECT_EQ(cut.size(), 6u);
+  EXPECT_TRUE(hasVertex(cut, {0.7, 3.0}));
+  EXPECT_FALSE(hasVertex(cut, {0.7, 1.0}));
+  EXPECT_TRUE(hasVertex(cut, {0.5 + 0.5 * 0.5 / 3.0, 1.0}));  // the edge x = 0.5 + (y - 0.5) / 6
+}
+
+TEST(GoalArea, WorkspaceAloneWithoutAFootprint) {
+  const GoalArea area(Workspace::rectangle(-0.7, 0.7, 1.0, 3.0));
+  EXPECT_FALSE(area.hasFootprint());
+  EXPECT_NEAR(twiceSignedArea(area.allowed()), 2.8 * 2.0, 1e-12);
+  EXPECT_EQ(area.check({0.69, 2.9, 0.0}), "");
+  EXPECT_NE(area.check({0.8, 2.0, 0.0}).find("outside the workspace"), std::string::npos);
+}
+
+TEST(GoalArea, FootprintCutsTheWorkspaceAndRejectsWithAReason) {
+  GoalArea area(Workspace::rectangle(-0.7, 0.7, 1.0, 3.0, 0.02));
+  // The camera sees x in [-0.5, 0.5] only, over y in [0.8, 4].
+  ASSERT_EQ(area.setFootprint(square(-0.5, 0.8, 0.5, 4.0)), "");
+  EXPECT_TRUE(area.hasFootprint());
+  EXPECT_NEAR(twiceSignedArea(area.allowed()), 2.0 * 1.0 * 2.0, 1e-12);
+  EXPECT_EQ(area.check({0.3, 2.2, 0.0}), "");
+  const std::string out = area.check({0.6, 2.0, 0.0});
+  EXPECT_NE(out.find("outside the camera's view, 0.100 m beyond the edge of its floor footprint"), std::string::npos)
+      << out;
+  const std::string near = area.check({0.49, 2.0, 0.0});
+  EXPECT_NE(near.find("0.010 m from the edge of the camera's floor footprint; the margin is 0.020 m"),
+            std::string::npos) << near;
+  // The workspace's own reasons come first.
+  EXPECT_NE(area.check({2.0, 2.0, 0.0}).find("outside the workspace"), std::string::npos);
+  // No overlap: nothing is allowed.
+  ASSERT_EQ(area.setFootprint(square(1.0, 0.0, 2.0, 1.0)), "");
+  EXPECT_TRUE(area.allowed().empty());
+  EXPECT_NE(area.check({0.0, 2.0, 0.0}).find("does not overlap the workspace"), std::string::npos);
+  // Refused footprints leave the area as it was.
+  ASSERT_EQ(area.setFootprint(square(-0.5, 0.8, 0.5, 4.0)), "");
+  EXPECT_NE(area.setFootprint({{0, 0}, {1, 1}}).find("refused"), std::string::npos);
+  EXPECT_NE(area.setFootprint({{0, 0}, {1, NAN}, {0, 1}}).find("refused"), std::string::npos);
+  EXPECT_EQ(area.check({0.3, 2.2, 0.0}), "");
+  area.clearFootprint();
+  EXPECT_EQ(area.check({0.6, 2.0, 0.0}), "");
+}
+
+TEST(GoalArea, ConcaveFootprintOrWorkspace) {
+  const Poly l = {{-1, 0}, {1, 0}, {1, 2}, {0, 2}, {0, 1}, {-1, 1}};  // L-shaped footprint
+  GoalArea area(Workspace::rectangle(-0.7, 0.7, 0.5, 1.5));
+  ASSERT_EQ(area.setFootprint(l), "");  // clipped by the convex workspace instead
+  EXPECT_NEAR(twiceSignedArea(area.allowed()), 2.0 * (0.7 * 0.5 + 0.7 * 1.0), 1e-12);
+  EXPECT_NE(area.check({-0.3, 1.3, 0.0}).find("outside the camera's view"), std::string::npos);
+  GoalArea concave(Workspace({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}));
+  EXPECT_NE(concave.setFootprint(l).find("neither it nor the workspace is convex"), std::string::npos);
+  EXPECT_EQ(concave.setFootprint(square(0.5, 0.5, 3, 3)), "");
+  EXPECT_NEAR(twiceSignedArea(concave.allowed()), 2.0 * 1.25, 1e-12);
+}

@@ -19,3 +19,8 @@ min_fill: 0.45          # blob area / bounding box
 pair_tolerance: 0.025    # m, error allowed on the balls' 0.12 m spacing
 centroid_sigma: 0.15     # px, centroid noise for the published covariance
 use_roi: true
+# The floor footprint published on /omni_vision/footprint (latched, world): the image border
+# cast onto the plane of the centre ball, this far inside the border; rays past the horizon
+# stop at the range. The follower allows goals only inside it.
+footprint_inset_px: 16.0
+footprint_max_range: 10.0  # m

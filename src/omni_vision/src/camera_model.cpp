@@ -1,5 +1,6 @@
 #include "omni_vision/camera_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -95,6 +96,61 @@ cv::Point2d CameraModel::worldToPixel(const Eigen::Vector3d& world) const {
 double CameraModel::sphereRadiusPx(const Eigen::Vector3d& world, double radius) const {
   const double depth = (world_from_optical_.inverse() * world).z();
   return depth > 0.0 ? intrinsics_.K(0, 0) * radius / depth : 0.0;
+}
+
+std::vector<Eigen::Vector2d> floorFootprint(const CameraModel& camera, double plane_z, double inset_px,
+                                            double max_range, double step_px) {
+  const double w = camera.intrinsics().width, h = camera.intrinsics().height;
+  const Eigen::Vector3d& c = camera.worldFromOptical().translation();
+  if (!std::isfinite(inset_px) || inset_px < 0.0 || 2.0 * inset_px >= std::min(w, h))
+    throw std::invalid_argument("footprint inset " + std::to_string(inset_px) + " px leaves no image");
+  if (!std::isfinite(plane_z) || !(plane_z < c.z()))
+    throw std::invalid_argument("footprint plane z = " + std::to_string(plane_z) + " m is not below the camera");
+  if (!(max_range > 0.0) || !std::isfinite(max_range) || !(step_px > 0.0) || !std::isfinite(step_px))
+    throw std::invalid_argument("footprint range and step must be positive");
+  // The border of the visible pixel area (pixel centres 0 .. w-1), clockwise on the screen.
+  const double u0 = inset_px, v0 = inset_px, u1 = w - 1.0 - inset_px, v1 = h - 1.0 - inset_px;
+  const cv::Point2d corners[4] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
+  std::vector<Eigen::Vector2d> out;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a = corners[k], b = corners[(k + 1) % 4];
+    const int n = std::max(1, static_cast<int>(std::ceil(cv::norm(b - a) / step_px)));
+    for (int i = 0; i < n; ++i) {
+      const cv::Point2d px = a + (b - a) * (static_cast<double>(i) / n);
+      Eigen::Vector3d p;
+      const Eigen::Vector2d foot = c.head<2>();
+      if (camera.pixelToPlane(px, plane_z, p) && (p.head<2>() - foot).norm() <= max_range) {
+        out.push_back(p.head<2>());
+      } else {
+        Eigen::Vector2d azimuth = camera.rayInWorld(px).head<2>();
+        if (azimuth.norm() < 1e-12) continue;  // straight up: no direction on the plane
+        out.push_back(foot + max_range * azimuth.normalized());
+      }
+    }
+  }
+  // Counter-clockwise in world, then without the vertices on a straight edge.
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Eigen::Vector2d& p = out[i];
+    const Eigen::Vector2d& q = out[(i + 1) % out.size()];
+    twice_area += p.x() * q.y() - q.x() * p.y();
+  }
+  if (twice_area < 0.0) std::reverse(out.begin(), out.end());
+  bool removed = true;
+  while (removed && out.size() > 3) {
+    removed = false;
+    for (std::size_t i = 0; i < out.size() && out.size() > 3; ++i) {
+      const Eigen::Vector2d& prev = out[(i + out.size() - 1) % out.size()];
+      const Eigen::Vector2d& next = out[(i + 1) % out.size()];
+      const Eigen::Vector2d e1 = out[i] - prev, e2 = next - out[i];
+      const double cross = e1.x() * e2.y() - e1.y() * e2.x();
+      if (std::abs(cross) <= 1e-9 * e1.norm() * e2.norm() || e1.norm() < 1e-9) {
+        out.erase(out.begin() + static_cast<std::ptrdiff_t>(i));
+        removed = true;
+      }
+    }
+  }
+  return out;
 }
 
 Eigen::Vector2d paperPixelToWorld(const cv::Point2d& pixel, double f, double cx, double cy,

@@ -7,6 +7,7 @@
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
@@ -37,6 +38,10 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       layout_.heading = markers[1].position;
       layout_.radius = markers[0].radius;
       config_.centroid_sigma = omni_hw::readRange(pnh, "centroid_sigma", config_.centroid_sigma, 0.0, 10.0);
+      // The floor footprint: where the centre ball can be seen, at least this far inside the
+      // image border (room for the ball itself and, in most headings, the heading ball).
+      footprint_inset_px_ = omni_hw::readRange(pnh, "footprint_inset_px", footprint_inset_px_, 0.0, 1000.0, false);
+      footprint_max_range_ = omni_hw::readRange(pnh, "footprint_max_range", footprint_max_range_, 0.0, 1000.0);
     } catch (const std::exception& e) {
       NODELET_FATAL("marker tracker not started: %s", e.what());
       throw;
@@ -47,6 +52,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     reconfigure_->setCallback([this](TrackerParamsConfig& c, uint32_t) { onReconfigure(c); });
 
     pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("omni_vision/pose", 10);
+    footprint_pub_ = nh.advertise<geometry_msgs::PolygonStamped>("omni_vision/footprint", 1, true);
     image_transport::ImageTransport it(nh);
     debug_pub_ = it.advertise("omni_vision/debug_image", 1);
     mask_pub_ = it.advertise("omni_vision/mask", 1);
@@ -108,6 +114,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     }
     model_info_ = info;
     model_frame_ = info.header.frame_id;
+    publishFootprint(CameraModel(in, tf2::transformToEigen(tf)), info.header.stamp);
     NODELET_INFO("tracking on %ux%u images from '%s' (coarse step %d px)", info.width, info.height,
                  model_frame_.c_str(), tracker_->coarseStep());
     return true;
@@ -156,6 +163,30 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Where base_link can be and the camera see its centre ball (which is at the robot centre,
+  // INTERFACES): the image border, inset, on the plane of the ball's centre, in world.
+  // Latched; sent again when the camera model changes.
+  void publishFootprint(const CameraModel& camera, const ros::Time& stamp) {
+    geometry_msgs::PolygonStamped msg;
+    msg.header.frame_id = world_frame_;
+    msg.header.stamp = stamp;
+    try {
+      for (const Eigen::Vector2d& v : floorFootprint(camera, layout_.centre.z(), footprint_inset_px_,
+                                                     footprint_max_range_)) {
+        geometry_msgs::Point32 p;
+        p.x = static_cast<float>(v.x());
+        p.y = static_cast<float>(v.y());
+        msg.polygon.points.push_back(p);
+      }
+    } catch (const std::invalid_argument& e) {
+      NODELET_ERROR("no floor footprint published: %s", e.what());
+      return;
+    }
+    footprint_pub_.publish(msg);
+    NODELET_INFO("floor footprint: %zu vertices at z = %.3f m, %.0f px inside the image border",
+                 msg.polygon.points.size(), layout_.centre.z(), footprint_inset_px_);
+  }
+
   void publishDebug(const cv_bridge::CvImage& in, const Detection& d) {
     cv_bridge::CvImage out(in.header, sensor_msgs::image_encodings::BGR8, in.image.clone());
     if (d.valid) {
@@ -197,7 +228,9 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<TrackerParamsConfig>> reconfigure_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Publisher pose_pub_;
+  ros::Publisher pose_pub_, footprint_pub_;
+  double footprint_inset_px_ = 16.0;
+  double footprint_max_range_ = 10.0;
   image_transport::Publisher debug_pub_, mask_pub_;
   image_transport::CameraSubscriber camera_sub_;
   diagnostic_updater::Updater diagnostics_;

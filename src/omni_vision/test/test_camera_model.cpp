@@ -139,3 +139,81 @@ TEST(CameraModel, CostOfCalibrationErrorsAndOfThePaperFormula) {
   // The paper: hundreds of millimetres.
   EXPECT_GT(rms[2], 0.1);
 }
+
+namespace {
+double twiceArea(const std::vector<Eigen::Vector2d>& poly) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& p = poly[i];
+    const Eigen::Vector2d& q = poly[(i + 1) % poly.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return a;
+}
+// Even-odd point-in-polygon, independent of the code under test.
+bool inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
+        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) + poly[i].x())
+      in = !in;
+  return in;
+}
+}  // namespace
+
+TEST(FloorFootprint, SeedCameraAtMarkerHeightIsATrapezoidAroundTheWorkspace) {
+  const CameraModel cam(seed(), worldFromOptical(kHeight, kTilt));
+  const double z = 0.2;
+  const auto fp = floorFootprint(cam, z);
+  ASSERT_EQ(fp.size(), 4u);  // straight edges: the corners only
+  EXPECT_GT(twiceArea(fp), 0.0);  // counter-clockwise
+  // Each vertex is the ray of an image corner (pixel centres 0 and w-1, h-1) on the plane.
+  const cv::Point2d corners[4] = {{0, 0}, {319, 0}, {319, 239}, {0, 239}};
+  for (const cv::Point2d& c : corners) {
+    Eigen::Vector3d w;
+    ASSERT_TRUE(cam.pixelToPlane(c, z, w));
+    double best = 1e9;
+    for (const auto& v : fp) best = std::min(best, (v - w.head<2>()).norm());
+    EXPECT_LT(best, 1e-9) << c;
+  }
+  // The near edge (the bottom row, pixel centre 239) at (h - z) tan(tilt - atan(119 / f)).
+  const double near_y = (kHeight - z) * std::tan(kTilt - std::atan(119.0 / 343.0));
+  double min_y = 1e9;
+  for (const auto& v : fp) min_y = std::min(min_y, v.y());
+  EXPECT_NEAR(min_y, near_y, 1e-9);
+  // The INTERFACES workspace lies inside it (the default camera sees it whole), with a 10 px inset too.
+  const auto inset = floorFootprint(cam, z, 10.0);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(-0.7, 1.0), Eigen::Vector2d(0.7, 1.0), Eigen::Vector2d(0.7, 3.0),
+                                   Eigen::Vector2d(-0.7, 3.0)}) {
+    EXPECT_TRUE(inside(fp, p)) << p.transpose();
+    EXPECT_TRUE(inside(inset, p)) << p.transpose();
+  }
+  EXPECT_FALSE(inside(fp, {0.0, 0.5}));
+  EXPECT_LT(twiceArea(inset), twiceArea(fp));
+}
+
+TEST(FloorFootprint, DistortedEdgesAreFollowedOnTheImageBorder) {
+  const CameraModel cam(seed({-0.12, 0.03, 0.0, 0.0, 0.0}), worldFromOptical(kHeight, kTilt));
+  const auto fp = floorFootprint(cam, 0.0, 0.0, 10.0, 4.0);
+  EXPECT_GT(fp.size(), 20u);
+  EXPECT_GT(twiceArea(fp), 0.0);
+  for (const auto& v : fp) {
+    const cv::Point2d px = cam.worldToPixel({v.x(), v.y(), 0.0});
+    const double border = std::min({std::abs(px.x), std::abs(px.x - 319), std::abs(px.y), std::abs(px.y - 239)});
+    EXPECT_LT(border, 1e-4) << px;  // undistortPoints iterates to about this
+  }
+}
+
+TEST(FloorFootprint, HorizonInViewStopsAtTheRange) {
+  // Tilted 80 deg: the top of the image sees the sky; its rays end 5 m out.
+  const CameraModel cam(seed(), worldFromOptical(kHeight, 80.0 * M_PI / 180.0));
+  const auto fp = floorFootprint(cam, 0.0, 0.0, 5.0);
+  double max_r = 0.0;
+  for (const auto& v : fp) max_r = std::max(max_r, v.norm());
+  EXPECT_NEAR(max_r, 5.0, 1e-9);
+  EXPECT_GT(twiceArea(fp), 0.0);
+  EXPECT_THROW(floorFootprint(cam, 2.0), std::invalid_argument);          // plane above the camera
+  EXPECT_THROW(floorFootprint(cam, 0.0, 120.0), std::invalid_argument);   // inset eats the image
+  EXPECT_THROW(floorFootprint(cam, 0.0, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(floorFootprint(cam, 0.0, 0.0, 5.0, NAN), std::invalid_argument);
+}

@@ -1,6 +1,8 @@
 // The follower's ROS layer: goals from rviz (/move_base_simple/goal) and the /move_base
-// action, the pose in, the command mux (teleop over follower) out to /cmd_vel, paths,
-// the stop service, dynamic_reconfigure and diagnostics. The control itself is
+// action, checked against the workspace cut to the camera's floor footprint
+// (/omni_vision/footprint), the pose in, the command mux (teleop over follower) out to
+// /cmd_vel, paths, the running goal, the allowed-area marker, the stop service,
+// dynamic_reconfigure and diagnostics. The control itself is
 // PoseFollower's; this class only converts and schedules.
 #pragma once
 
@@ -16,6 +18,7 @@
 #include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <move_base_msgs/MoveBaseAction.h>
@@ -57,6 +60,7 @@ class FollowerRos {
   void onActionGoal(GoalHandle handle);
   void onActionCancel(GoalHandle handle);
   void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
+  void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
 
@@ -83,7 +87,8 @@ class FollowerRos {
   std::mutex mutex_;  // everything below; never held while calling actionlib
   std::condition_variable pose_cv_;  // a new pose (wakes the lockstep thread)
   PoseFollower follower_;
-  Workspace workspace_;
+  GoalArea area_;  // the workspace, cut to the camera's floor footprint once it is known
+  std::string footprint_status_ = "none received: the workspace alone applies";
   CommandMux mux_;
   std::size_t follower_input_ = 0, teleop_input_ = 1;
   std::optional<Pose2D> pose_;
@@ -103,8 +108,8 @@ class FollowerRos {
   unsigned ticks_ = 0;
   bool force_diagnostics_ = false;
 
-  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_;
-  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, sync_pub_;
+  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_;
+  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, sync_pub_;
   ros::ServiceServer stop_srv_;
   ros::Timer timer_;
   std::unique_ptr<ActionServer> action_server_;

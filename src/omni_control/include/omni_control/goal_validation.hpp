@@ -40,4 +40,43 @@ std::optional<Pose2D> poseFromQuaternion(double x, double y, double z, double qx
 // Empty when `goal` (in world) is acceptable; otherwise why not.
 std::string checkGoal(const Pose2D& goal, const Workspace& workspace);
 
+// Twice the signed area of a polygon: positive when its vertices run counter-clockwise.
+double twiceSignedArea(const std::vector<Eigen::Vector2d>& polygon);
+// True for a convex polygon of at least three vertices, in either orientation (collinear
+// vertices allowed).
+bool isConvex(const std::vector<Eigen::Vector2d>& polygon);
+// Sutherland-Hodgman: the part of `subject` (any simple polygon) inside `convex_clip` (convex,
+// either orientation). Counter-clockwise when `subject` is; empty when they do not overlap
+// (or touch only along an edge or at a point).
+std::vector<Eigen::Vector2d> clipToConvex(const std::vector<Eigen::Vector2d>& subject,
+                                          const std::vector<Eigen::Vector2d>& convex_clip);
+
+// Where goals are allowed: the configured workspace and, once the tracker has published it,
+// the camera's floor footprint (where it sees the robot's centre ball). With no footprint the
+// workspace alone applies.
+class GoalArea {
+ public:
+  GoalArea() = default;
+  explicit GoalArea(Workspace workspace);
+  const Workspace& workspace() const { return workspace_; }
+  // Takes a footprint (world x, y): empty when taken, otherwise why it was refused (too few or
+  // non-finite vertices, no area, or neither it nor the workspace convex); a refused one
+  // leaves the area as it was.
+  std::string setFootprint(const std::vector<Eigen::Vector2d>& footprint);
+  void clearFootprint();
+  bool hasFootprint() const { return !footprint_.empty(); }
+  const std::vector<Eigen::Vector2d>& footprint() const { return footprint_.vertices(); }
+  // The workspace cut to the footprint (the workspace itself without one); empty when the
+  // two do not overlap, and then no goal is allowed. Counter-clockwise.
+  const std::vector<Eigen::Vector2d>& allowed() const { return allowed_; }
+  // Empty when `goal` (in world) is acceptable; otherwise why not. The robot's centre must
+  // stay the workspace's margin inside both polygons.
+  std::string check(const Pose2D& goal) const;
+
+ private:
+  Workspace workspace_;
+  Workspace footprint_;  // empty: none known
+  std::vector<Eigen::Vector2d> allowed_;
+};
+
 }  // namespace omni_control

@@ -55,6 +55,16 @@ class CameraModel {
   bool distorted_ = false;
 };
 
+// What the camera sees of a horizontal plane: the outline, on z = plane_z in world, of the
+// image border inset by `inset_px`, sampled every `step_px` pixels along it (curved edges of a
+// distorted lens are followed to that resolution) and cast onto the plane. A ray that misses
+// the plane (the horizon is in view) or meets it further than `max_range` (m, horizontal, from
+// the point below the focal point) stops at max_range along its azimuth. Returns world (x, y)
+// vertices, counter-clockwise, without collinear ones. Throws std::invalid_argument for an
+// inset that leaves no image, a plane not below the camera, or a non-positive range or step.
+std::vector<Eigen::Vector2d> floorFootprint(const CameraModel& camera, double plane_z, double inset_px = 0.0,
+                                            double max_range = 10.0, double step_px = 8.0);
+
 // The paper's eq. 3-7 (image origin at the centre, X' right, Y' up, f in pixels, camera
 // height h_c, tilt from the vertical): y = h_c tan(tilt + atan(Y'/f)), x = y tan(atan(X'/f)).
 // Only for measuring its error; never used for the pose.
