@@ -108,4 +108,8 @@ if(CATKIN_ENABLE_TESTING)
     CALIBRATE_EXTRINSICS_PATH="$<TARGET_FILE:calibrate_extrinsics>")
   add_dependencies(test_${PROJECT_NAME}_calibration calibrate_extrinsics)
   add_rostest(test/capture.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
+
+  # rviz end to end: the whole simulated system, rviz on a virtual display the test starts,
+  # a "2D Nav Goal" click at a computed pixel; the robot must drive to the clicked point.
+  add_rostest(test/rviz_click_goal.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
 endif()

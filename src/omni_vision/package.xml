@@ -39,6 +39,13 @@
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-opencv</test_depend>
   <test_depend>rostest</test_depend>
+  <!-- the rviz click test: rviz on a virtual display, driven by xdotool -->
+  <test_depend>rviz</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>xdotool</test_depend>
+  <test_depend>x11-utils</test_depend>
+  <test_depend>imagemagick</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
