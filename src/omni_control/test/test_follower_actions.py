@@ -17,7 +17,7 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
@@ -113,6 +113,27 @@ class FollowerActions(unittest.TestCase):
         bad.pose.orientation.w = 1.0
         self.simple_pub.publish(bad)
         rospy.sleep(0.5)
+        # A camera floor footprint (latched, as the tracker publishes it) narrower than the
+        # workspace: a goal inside the workspace but outside the camera's view is refused.
+        footprint_pub = rospy.Publisher('/omni_vision/footprint', PolygonStamped, queue_size=1, latch=True)
+
+        def footprint(x0, x1, y0, y1):
+            msg = PolygonStamped()
+            msg.header.frame_id = 'world'
+            msg.polygon.points = [Point32(x0, y0, 0), Point32(x1, y0, 0), Point32(x1, y1, 0), Point32(x0, y1, 0)]
+            return msg
+        footprint_pub.publish(footprint(-0.5, 0.5, 0.8, 4.0))
+        time.sleep(1.0)
+        self.client.send_goal(make_goal(0.6, 2.0))
+        state = self.wait_state(self.client, [GoalStatus.REJECTED, GoalStatus.ACTIVE, GoalStatus.SUCCEEDED], 5.0)
+        self.assertEqual(state, GoalStatus.REJECTED, f'outside the footprint: got {NAMES.get(state)}')
+        self.assertIn("outside the camera's view, 0.100 m beyond the edge of its floor footprint",
+                      self.client.get_goal_status_text())
+        print(f'REJECTED: {self.client.get_goal_status_text()}', flush=True)
+        # A footprint around the whole workspace: the workspace alone decides again.
+        footprint_pub.publish(footprint(-2.0, 2.0, 0.0, 5.0))
+        time.sleep(1.0)
+        footprint_pub.unregister()
         after = self.pose()
         self.assertLess(math.hypot(after[0] - before[0], after[1] - before[1]), 5e-4)
 
