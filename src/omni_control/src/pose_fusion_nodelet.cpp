@@ -43,13 +43,14 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     }
     tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     pose_pub_ = nh.advertise<nav_msgs::Odometry>("omni_control/pose", 10);
-    // Callbacks run on this nodelet's single-threaded queue: no locking needed.
-    odom_sub_ = nh.subscribe("odom", 50, &PoseFusionNodelet::onOdometry, this, ros::TransportHints().tcpNoDelay());
-    fix_sub_ = nh.subscribe("omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, ros::TransportHints().tcpNoDelay());
-
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     diagnostics_->setHardwareID("pose_fusion");
     diagnostics_->add("pose_fusion", this, &PoseFusionNodelet::diagnose);
+    // Callbacks run on this nodelet's single-threaded queue: no locking needed. They may run
+    // before onInit returns (the queue's thread is not onInit's), so subscribe last: an
+    // odometry message used to reach tick() before diagnostics_ existed (a startup segfault).
+    odom_sub_ = nh.subscribe("odom", 50, &PoseFusionNodelet::onOdometry, this, ros::TransportHints().tcpNoDelay());
+    fix_sub_ = nh.subscribe("omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, ros::TransportHints().tcpNoDelay());
     // Freshness is judged at odometry stamps; this timer stands in while odometry is silent,
     // so that a dead base still shows as a stale fusion.
     diag_timer_ = nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
