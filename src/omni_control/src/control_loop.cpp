@@ -99,6 +99,8 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     for (auto& name : expected_clients_)
       if (name.empty() || name[0] != '/') name = "/" + name;
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    const double clock_rate = readRange(pnh_, "clock_rate", 100.0, 0.0, loop_rate_);
+    clock_divider_ = std::max<std::int64_t>(1, std::llround(loop_rate_ / clock_rate));
     sync_sub_ = nh_.subscribe("/sim/sync", 100, &ControlLoop::onSync, this,
                               ros::TransportHints().tcpNoDelay());
   }
@@ -179,9 +181,14 @@ void ControlLoop::runSimulated() {
     const double busy_start = omni_hw::monotonicNow();
     const ros::Time now(t);
     cycle(now, period);
-    rosgraph_msgs::Clock clock;
-    clock.clock = now;
-    clock_pub_.publish(clock);
+    // /clock goes to every node with use_sim_time: at the loop's 500 Hz that traffic, not the
+    // physics, set the pace. It is published at clock_rate, and always just before a lockstep
+    // client would hold the loop, so every client sees the time it asked for.
+    if (cycle_index % clock_divider_ == 0 || clientWouldHold(t + period)) {
+      rosgraph_msgs::Clock clock;
+      clock.clock = now;
+      clock_pub_.publish(clock);
+    }
     const double busy_end = omni_hw::monotonicNow();
     timing_.addCycle(busy_start - wall_last, busy_end - busy_start);
     wall_last = busy_start;
@@ -210,6 +217,13 @@ void ControlLoop::onSync(const omni_hw::SimSync& msg) {
     c.heard_wall = omni_hw::monotonicNow();
   }
   sync_cv_.notify_all();
+}
+
+bool ControlLoop::clientWouldHold(double t) {
+  std::lock_guard<std::mutex> lock(sync_mutex_);
+  for (const auto& [name, client] : sync_clients_)
+    if (client.until < t - 1e-6) return true;
+  return false;
 }
 
 void ControlLoop::waitForSyncClients(double t) {

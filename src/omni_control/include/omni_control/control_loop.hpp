@@ -43,6 +43,7 @@ class ControlLoop {
   void onSync(const omni_hw::SimSync& msg);
   // Lockstep: blocks until no sync client still has to react to a time before `t`.
   void waitForSyncClients(double t);
+  bool clientWouldHold(double t);
   void publishJointStates(const ros::Time& now);
   void publishOdometry(const ros::Time& now);
   void diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -92,6 +93,7 @@ class ControlLoop {
   std::map<std::string, std::uint64_t> inputs_received_;
   std::vector<std::string> expected_clients_;
   double sync_timeout_ = 2.0;
+  std::int64_t clock_divider_ = 1;  // loop cycles per /clock message
   std::atomic<bool> running_{false};
   std::thread thread_;
 };
