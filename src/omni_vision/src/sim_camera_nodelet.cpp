@@ -7,6 +7,11 @@
 // at or after the next publication time, so that every image reaches its subscribers at the
 // simulated time it is due, at any sim_speed.
 //
+// camera_clock_offset (s) simulates a camera computer whose clock is ahead of the control
+// computer's (the paper's two-PC split, sim.launch pc:=vision): every stamp is
+// t_k + offset, while capture and publication stay at t_k and t_k + latency. Negative: the
+// clock is behind (frames whose stamp would fall before time 0 are not taken).
+//
 // All the work is done on one thread of its own; the subscriber callbacks only store the
 // clock and the ground truth.
 #include <algorithm>
@@ -113,9 +118,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, getPrivateNodeHandle(), getName());
     updater_->setHardwareID("sim_camera");
     updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
-    NODELET_INFO("sim camera: %dx%d at %.1f fps (latency %.3f s), true camera h = %.3f m, tilt %.2f deg, "
-                 "%zu markers%s; lockstep client '%s'",
-                 intrinsics_.width, intrinsics_.height, fps_, latency_, pose_.height,
+    NODELET_INFO("sim camera: %dx%d at %.1f fps (latency %.3f s, clock offset %+.3f s), true camera h = %.3f m, "
+                 "tilt %.2f deg, %zu markers%s; lockstep client '%s'",
+                 intrinsics_.width, intrinsics_.height, fps_, latency_, clock_offset_, pose_.height,
                  pose_.tilt * 180.0 / M_PI, scene_.markers.size(),
                  settings_.distractors ? ", distractors" : "", getName().c_str());
     thread_ = std::thread(&SimCameraNodelet::run, this);
@@ -163,6 +168,8 @@ class SimCameraNodelet : public nodelet::Nodelet {
 
     fps_ = readRange(pnh, "fps", 30.0, 0.0, 1000.0);
     latency_ = readRange(pnh, "latency", 0.0, 0.0, 10.0, false);
+    // Beyond +-10 s a clock is not "off", it is unset; the fusion refuses fixes far sooner.
+    clock_offset_ = readRange(pnh, "camera_clock_offset", 0.0, -10.0, 10.0, false);
     settings_.noise = readRange(pnh, "noise", 1.0, 0.0, 25.0, false);
     settings_.blur = readRange(pnh, "blur", 0.0, 0.0, 20.0, false);
     settings_.light = readRange(pnh, "light", 1.0, 0.0, 10.0, false);
@@ -325,8 +332,11 @@ class SimCameraNodelet : public nodelet::Nodelet {
           cv_.wait_for(lock, std::chrono::milliseconds(50));
           continue;
         }
-        // The first frame after the time we joined at.
+        // The first frame after the time we joined at (and with a stamp after time 0: a
+        // clock behind would give early frames a negative stamp).
         k = static_cast<std::uint64_t>(std::floor(simNow() * fps_ + kTimeEps)) + 1;
+        if (clock_offset_ < 0.0)
+          k = std::max(k, static_cast<std::uint64_t>(std::floor(-clock_offset_ * fps_ + kTimeEps)) + 1);
         started = true;
         lock.unlock();
         sendSync(k / fps_ + latency_);
@@ -416,7 +426,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
                    start.x(), start.y());
     }
     auto image = boost::make_shared<sensor_msgs::Image>();
-    image->header.stamp = ros::Time(k / fps_);
+    image->header.stamp = ros::Time(stampOf(k));
     image->header.frame_id = frame_id_;
     image->height = static_cast<std::uint32_t>(intrinsics_.height);
     image->width = static_cast<std::uint32_t>(intrinsics_.width);
@@ -433,9 +443,12 @@ class SimCameraNodelet : public nodelet::Nodelet {
     render_last_ = dt;
     render_sum_ += dt;
     render_max_ = std::max(render_max_, dt);
-    last_stamp_ = k / fps_;
+    last_stamp_ = stampOf(k);
     return image;
   }
+
+  // The camera computer's stamp of frame k: its capture time on a clock ahead by the offset.
+  double stampOf(std::uint64_t k) const { return k / fps_ + clock_offset_; }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -456,6 +469,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     stat.add("last frame stamp (s)", last_stamp_);
     stat.add("fps", fps_);
     stat.add("latency (s)", latency_);
+    stat.add("camera clock offset (s, stamps = capture time + this)", clock_offset_);
     stat.add("image size", std::to_string(intrinsics_.width) + "x" + std::to_string(intrinsics_.height));
     stat.add("simulator cycle (s)", simStep());
   }
@@ -468,6 +482,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   sensor_msgs::CameraInfo info_;
   double fps_ = 30.0;
   double latency_ = 0.0;
+  double clock_offset_ = 0.0;
   std::string frame_id_;
 
   // ROS.

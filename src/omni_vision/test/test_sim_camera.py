@@ -3,21 +3,25 @@
 
 The test is a lockstep client of the simulator itself (omni_control's SimClient), and so is
 the camera. It checks:
-  - images: 320x240 bgr8, frame camera_optical_frame, stamped k / 30 s (within 1 us), one
-    frame period apart, none missing, none repeated;
+  - images: 320x240 bgr8, frame camera_optical_frame, stamped k / 30 s (within 1 us) plus the
+    camera_clock_offset (a camera PC's clock ahead; everything below is on the capture times,
+    stamp - offset), one frame period apart, none missing, none repeated;
   - camera_info: the seed camera's YAML, with the image's header;
   - content: the blue ball's pixel centroid (HSV threshold) within 1 px of the pinhole
     projection of the ground-truth marker position, computed here from the camera
     convention (h = 1.83 m, tilt 45.47 deg), at the start pose and while the robot drives;
   - lockstep: over N seconds of simulated time that only the camera holds back, N * 30 +- 1
     frames arrive; and after each frame the camera lets the simulator run only to the first
-    cycle at or after the next frame time (its /sim/sync messages), never further.
+    cycle at or after the next frame time (its /sim/sync messages), never further;
+  - diagnostics show the clock offset, and an offset out of range stops the nodelet with a
+    message naming the parameter, the value and the range.
 (Arrival times are not compared across topics: rospy delivers each topic on its own thread,
 in bursts, so the /clock seen when an image arrives says little.)
 """
 import bisect
 import math
 import os
+import subprocess
 import sys
 import threading
 import time
@@ -25,10 +29,12 @@ import unittest
 
 import cv2
 import numpy as np
+import roslib.packages
 import rospkg
 import rospy
 import rostest
 import yaml
+from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from omni_hw.msg import SimSync
 from rosgraph_msgs.msg import Clock
@@ -99,6 +105,15 @@ class SimCameraTest(unittest.TestCase):
         with open(path) as f:
             self.yaml = yaml.safe_load(f)
         self.latency = rospy.get_param('/sim_camera/latency', 0.0)
+        self.offset = rospy.get_param('/sim_camera/camera_clock_offset', 0.0)
+        self.diagnostics = []  # the sim camera's key/value pairs, newest last
+        rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=None)
+
+    def on_diag(self, msg):
+        for s in msg.status:
+            if s.name.startswith('sim_camera') or s.name.startswith('/sim_camera'):
+                with self.lock:
+                    self.diagnostics.append({kv.key: kv.value for kv in s.values})
 
     def on_clock(self, msg):
         with self.lock:
@@ -117,11 +132,12 @@ class SimCameraTest(unittest.TestCase):
 
     def on_image(self, msg):
         with self.lock:
-            self.images.append((msg.header.stamp.to_sec(), msg, self.clock))
+            # By capture time: the stamp less the camera clock's offset.
+            self.images.append((msg.header.stamp.to_sec() - self.offset, msg, self.clock))
 
     def on_info(self, msg):
         with self.lock:
-            self.infos[msg.header.stamp.to_sec()] = msg
+            self.infos[msg.header.stamp.to_sec() - self.offset] = msg
 
     def marker_at(self, t):
         """The blue marker in world at time t, interpolated between ground-truth samples."""
@@ -263,7 +279,27 @@ class SimCameraTest(unittest.TestCase):
         report(f'free run: the camera sent {len(distinct)} sync times, one per frame, each less than a '
                f'2 ms cycle after its frame time (max {max(u - k / FPS for u, k in zip(distinct, ks)) * 1000:.3f} ms)')
         self.assertGreaterEqual(len(distinct), N * FPS - 1)
+
+        # The diagnostics show the clock offset.
+        with self.lock:
+            diags = list(self.diagnostics)
+        self.assertTrue(diags, 'no sim camera diagnostics')
+        key = 'camera clock offset (s, stamps = capture time + this)'
+        self.assertIn(key, diags[-1])
+        self.assertAlmostEqual(float(diags[-1][key]), self.offset, places=9)
+        report(f'clock offset {self.offset:+.3f} s: every stamp is k/30 s + offset; diagnostics say {diags[-1][key]}')
         client.release()
+
+    def test_sim_camera_bad_clock_offset(self):
+        # After test_sim_camera (alphabetical order): the simulator waits for that one's client.
+        nodelet = roslib.packages.find_node('nodelet', 'nodelet')[0]
+        for value, shown in (('20.0', '20'), ('-10.5', '-10.5')):
+            proc = subprocess.run([nodelet, 'standalone', 'omni_vision/SimCamera', '__name:=bad_offset',
+                                   '_camera_clock_offset:=' + value], capture_output=True, text=True, timeout=30)
+            out = proc.stdout + proc.stderr
+            self.assertNotEqual(proc.returncode, 0, out)
+            self.assertIn("parameter '/bad_offset/camera_clock_offset' is " + shown + '; allowed: a number in [-10, 10]',
+                          out)
 
 
 if __name__ == '__main__':
