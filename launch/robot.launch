@@ -12,18 +12,27 @@
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
   <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml" doc="transport, ports and memory map"/>
+  <!-- The paper's two-PC split (README "Two PCs"), as in sim.launch: `pc:=control` on the PC
+       on the CUnet, `pc:=vision` on the camera's, against one master, clocks kept in step by
+       chrony. The groups below are not indented, to keep this file's history readable. -->
+  <arg name="pc" default="both"
+       doc="both: everything here | vision: the camera side (capture, tracker, camera tf) | control: the rest (CUnet base, fusion as its own node, follower, teleop)"/>
+  <arg name="pc_allowed_both_vision_control" value="$(eval {'both': 0, 'vision': 0, 'control': 0}[pc])"/>
 
+  <group if="$(eval pc != 'vision')">
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="cunet_config" value="$(arg cunet_config)"/>
   </include>
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
         args="0 0 0 0 0 0 world map"/>
+  </group>
 
   <!-- With vision: capture and tracker in one nodelet manager (frames are not copied), the
        fusion (world -> odom) there too, the follower with the command mux, and teleop
        through it. -->
   <group if="$(arg vision)">
+    <group if="$(eval pc != 'control')">
     <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
     <node pkg="nodelet" type="nodelet" name="capture" output="screen"
           args="load omni_vision/Capture camera_manager">
@@ -33,21 +42,25 @@
     <include file="$(find omni_vision)/launch/tracker.launch">
       <arg name="manager" value="camera_manager"/>
       <arg name="start_manager" value="false"/>
-      <arg name="load_description" value="false"/>
+      <arg name="load_description" value="$(eval pc == 'vision')"/>
       <arg name="camera_height" value="$(arg camera_height)"/>
       <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
     </include>
+    </group>
+    <group if="$(eval pc != 'vision')">
+    <!-- Split: the fusion runs with the control, a node of its own. -->
     <include file="$(find omni_control)/launch/pose_fusion.launch">
-      <arg name="manager" value="camera_manager"/>
+      <arg name="manager" value="$(eval 'camera_manager' if pc == 'both' else '')"/>
     </include>
     <include file="$(find omni_control)/launch/follower.launch"/>
     <include file="$(find omni_control)/launch/teleop.launch">
       <arg name="joy" value="$(arg joy)"/>
       <arg name="joy_dev" value="$(arg joy_dev)"/>
     </include>
+    </group>
   </group>
   <!-- The base alone: world -> odom stays identity, and teleop drives /cmd_vel directly. -->
-  <group unless="$(arg vision)">
+  <group unless="$(eval vision or pc == 'vision')">
     <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
           args="0 0 0 0 0 0 world odom"/>
     <include file="$(find omni_control)/launch/teleop.launch">

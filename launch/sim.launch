@@ -21,10 +21,19 @@
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="bullet" doc="fake hardware: bullet (physics) or loopback (ideal wheels)"/>
+  <!-- The paper's two-PC split (README "Two PCs"): run `pc:=control` on the robot's PC and
+       `pc:=vision` on the camera's, against one master. The groups below are not indented, to
+       keep this file's history readable. -->
+  <arg name="pc" default="both"
+       doc="both: everything here | vision: the camera side (sim camera, tracker, camera tf, in their manager) | control: the rest (simulator, fusion as its own node, follower, teleop, rviz)"/>
+  <arg name="pc_allowed_both_vision_control" value="$(eval {'both': 0, 'vision': 0, 'control': 0}[pc])"/>
+  <arg name="camera_clock_offset" default="0.0"
+       doc="s the camera PC's clock is ahead: the simulated camera adds it to every image stamp"/>
 
   <!-- The simulator owns time. -->
   <param name="/use_sim_time" value="$(eval hardware == 'bullet')"/>
 
+  <group if="$(eval pc != 'vision')">
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="floor" value="$(arg floor)"/>
@@ -40,11 +49,15 @@
   <!-- world -> odom: camera + odometry fusion, in the camera's manager (the fixes are not
        copied). As INTERFACES says, it is identity until the first camera fix (one frame,
        33 ms, after the start). -->
+  <!-- Split: the fusion runs with the control (a node of its own), so it sees the camera PC's
+       stamps against the control PC's clock. -->
   <include file="$(find omni_control)/launch/pose_fusion.launch">
-    <arg name="manager" value="camera_manager"/>
+    <arg name="manager" value="$(eval 'camera_manager' if pc == 'both' else '')"/>
   </include>
+  </group>
 
   <!-- The simulated camera and the tracker share one nodelet manager: frames are not copied. -->
+  <group if="$(eval pc != 'control')">
   <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="sim_camera" output="screen"
         args="load omni_vision/SimCamera camera_manager">
@@ -53,17 +66,20 @@
     <param name="true_camera_tilt_deg" value="$(arg true_camera_tilt_deg)"/>
     <param name="noise" value="$(arg camera_noise)"/>
     <param name="distractors" value="$(arg distractors)"/>
+    <param name="camera_clock_offset" value="$(arg camera_clock_offset)"/>
   </node>
   <include file="$(find omni_vision)/launch/tracker.launch">
     <arg name="manager" value="camera_manager"/>
     <arg name="start_manager" value="false"/>
-    <arg name="load_description" value="false"/>
+    <arg name="load_description" value="$(eval pc == 'vision')"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
     <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
   </include>
+  </group>
 
   <!-- The follower (goals from rviz, the action or goal_x/goal_y; PID on the fused pose) with
        the command mux, and joystick teleop through it. -->
+  <group if="$(eval pc != 'vision')">
   <include file="$(find omni_control)/launch/follower.launch">
     <arg name="goal_x" value="$(arg goal_x)"/>
     <arg name="goal_y" value="$(arg goal_y)"/>
@@ -76,4 +92,5 @@
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find omni_description)/rviz/omni.rviz"/>
+  </group>
 </launch>
