@@ -50,6 +50,7 @@ from urllib.parse import urlparse
 import actionlib
 import rosgraph
 import roslib.packages
+import rospkg
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
@@ -159,7 +160,11 @@ class TwoPcSplit(unittest.TestCase):
         env.pop('ROS_IP', None)
         env['ROS_HOSTNAME'] = VISION_IP
         env['ROSCONSOLE_STDOUT_LINE_BUFFERED'] = '1'  # its log below, when it fails
-        self.vision_log = tempfile.NamedTemporaryFile(prefix='two_pc_vision_', suffix='.log', delete=False)
+        # Its output, kept with the other ROS logs (ROS_HOME/log).
+        log_dir = rospkg.get_log_dir()
+        os.makedirs(log_dir, exist_ok=True)
+        self.vision_log = tempfile.NamedTemporaryFile(prefix='two_pc_vision_', suffix='.log', dir=log_dir,
+                                                      delete=False)
         cmd = ['roslaunch', self.sim_launch, 'pc:=vision', 'rviz:=false',
                'camera_clock_offset:=%r' % self.offset]
         report('vision PC: ' + ' '.join(cmd) + ' (ROS_HOSTNAME=%s)' % VISION_IP)
@@ -230,7 +235,17 @@ class TwoPcSplit(unittest.TestCase):
             # the camera is in step. The goal starts 0.7 s (20 frames) later, on a control step.
             t = round(first_frame + 0.004, 3)
             client.sync(t)
-            self.wait_for('the first camera fix', lambda: bool(self.fixes), 60, client, t)
+            wall_end = time.monotonic() + 60
+            while not self.fixes:
+                # Rarely (1 run in ~10 here) the camera never takes that frame while we hold
+                # the simulator there (not understood yet: its thread waits, see the report);
+                # after 10 s, let time creep on, a cycle per 0.5 s, as while joining.
+                if time.monotonic() > wall_end:
+                    self.fail('no camera fix:\n' + self.vision_log_tail())
+                if time.monotonic() > wall_end - 50:
+                    t = round(t + 0.002, 6)
+                client.sync(t)
+                time.sleep(0.5)
             report(f'the camera joined at {first_frame:.3f} s of simulated time')
             t = client.idle(t, round(math.ceil((first_frame + 0.7) * 50) / 50 - t, 6))
             self.wait_for('15 fixes', lambda: len(self.fixes) >= 15, 10, client, t)
