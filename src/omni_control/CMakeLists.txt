@@ -113,6 +113,6 @@ if(CATKIN_ENABLE_TESTING)
   # The paper's two-PC split (two roslaunch processes, ROS_IP 127.0.0.1 / 127.0.0.2): the camera
   # PC's clock in step, 20 ms ahead (accepted, costs speed x offset), 0.2 s ahead (refused).
   add_rostest(test/two_pc_split.test)
-  add_rostest(test/two_pc_split.test ARGS camera_clock_offset:=0.02)
-  add_rostest(test/two_pc_split.test ARGS camera_clock_offset:=0.2)
+  add_rostest(test/two_pc_split.test ARGS case:=ahead_20ms camera_clock_offset:=0.02)
+  add_rostest(test/two_pc_split.test ARGS case:=ahead_200ms camera_clock_offset:=0.2)
 endif()

@@ -80,6 +80,9 @@ FUTURE, NO_ODOM = 'refused: stamp in the future', 'refused: no odometry at the s
 STATES = {v: k for k, v in vars(GoalStatus).items() if k.isupper() and isinstance(v, int)}
 
 
+CLOCK_TRAIL = 0.0061  # s: three 2 ms simulator cycles
+
+
 def along(x, y):
     """Distance from the start along the line."""
     return (x - START[0]) * U[0] + (y - START[1]) * U[1]
@@ -236,14 +239,17 @@ class TwoPcSplit(unittest.TestCase):
             t = round(first_frame + 0.004, 3)
             client.sync(t)
             wall_end = time.monotonic() + 60
+            next_step = time.monotonic() + 2.0
             while not self.fixes:
-                # Rarely (1 run in ~10 here) the camera never takes that frame while we hold
-                # the simulator there (not understood yet: its thread waits, see the report);
-                # after 10 s, let time creep on, a cycle per 0.5 s, as while joining.
+                # Rarely (1 run in ~10) the camera's ground-truth subscription connects only
+                # after the simulator has passed that frame: the camera then skips it (no
+                # ground truth for it) and waits for the next, 33 ms on. After 2 s without a
+                # fix, let time move a frame on per second.
                 if time.monotonic() > wall_end:
                     self.fail('no camera fix:\n' + self.vision_log_tail())
-                if time.monotonic() > wall_end - 50:
-                    t = round(t + 0.002, 6)
+                if time.monotonic() > next_step:
+                    t = round(t + 0.034, 6)
+                    next_step = time.monotonic() + 1.0
                 client.sync(t)
                 time.sleep(0.5)
             report(f'the camera joined at {first_frame:.3f} s of simulated time')
@@ -339,7 +345,9 @@ class TwoPcSplit(unittest.TestCase):
         self.assertLess(overshoot * 1e3, expected_lag * 1e3 + OVERSHOOT_MM)
         self.assertLess(abs(lag - expected_lag) * 1e3, LAG_MM)
         self.assertGreaterEqual(ahead, self.offset - ARRIVAL_SPREAD - 1e-6)
-        self.assertLessEqual(ahead, self.offset + 1e-6)
+        # A node's ROS time is the last /clock it took in, which can trail the ground truth
+        # (published first in the same cycle) by a cycle or two when the machine is loaded.
+        self.assertLessEqual(ahead, self.offset + CLOCK_TRAIL)
         # Every fix was taken (the diagnostics are of up to a second ago: count refusals).
         refused = {k: int(v) for k, v in values.items() if k.startswith('refused: ')}
         self.assertEqual(sum(refused.values()), 0, refused)
