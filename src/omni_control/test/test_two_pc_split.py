@@ -394,7 +394,7 @@ class TwoPcSplit(unittest.TestCase):
         self.assertIn('chrony', message)
         for measured in (ahead, float(m.group(1))):
             self.assertGreaterEqual(measured, self.offset - ARRIVAL_SPREAD - 1e-3)
-            self.assertLessEqual(measured, self.offset + 1e-3)
+            self.assertLessEqual(measured, self.offset + CLOCK_TRAIL)
 
 
 if __name__ == '__main__':
