@@ -387,7 +387,9 @@ class TwoPcSplit(unittest.TestCase):
         self.assertLess(moved, 0.0005)
         self.assertEqual(fused, [], '/omni_control/pose published on refused fixes')
         self.assertEqual(int(values['fixes accepted']), 0)
-        self.assertGreaterEqual(int(values[FUTURE]), len(fixes) - 2)
+        # The diagnostics are up to a second old (more fixes at sim_speed 0): none accepted is
+        # the exact check; the refusal count must cover most of what was sent.
+        self.assertGreaterEqual(int(values[FUTURE]), 0.8 * len(fixes))
         self.assertGreater(level, 0, 'the fusion does not warn')
         self.assertIsNotNone(m, 'the fusion does not name the offset: ' + message)
         self.assertIn('max_future', message)
