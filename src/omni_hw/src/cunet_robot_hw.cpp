@@ -39,6 +39,7 @@ CunetRobotHW::CunetRobotHW(const CunetBusConfig& bus, MotorParams motor, std::un
     drivers_.push_back(Driver{DriverLink::NeverHeard, motor_protocol::HeartbeatWatchdog(bus.heartbeat_timeout),
                               {}, false, 0, 0, -1e9, -1e9, -1, {}});
   heartbeat_sent_at_.assign(256, -1.0);
+  for (std::size_t i = 0; i < bus.drivers.size(); ++i) names_.push_back(bus.describe(i));
   updateHealth(0.0);
 }
 
@@ -101,39 +102,51 @@ void CunetRobotHW::read(double time, double period) {
 }
 
 void CunetRobotHW::updateHealth(double time) {
-  HardwareHealth h;
-  std::ostringstream errors, warnings;
-  stop_all_ = false;
+  // Runs every read (500 Hz): the message is rebuilt only when a condition changes, or
+  // while a driver is lost (its reason counts the silent cycles).
+  std::vector<std::uint8_t> conditions(drivers_.size(), 0);
+  bool lost = false;
   for (std::size_t i = 0; i < drivers_.size(); ++i) {
     const Driver& d = drivers_[i];
-    const std::string who = bus_.describe(i);
+    std::uint8_t& c = conditions[i];
     if (d.link != DriverLink::Ok) {
-      stop_all_ = true;
-      errors << (errors.tellp() > 0 ? "; " : "") << who << " " << toString(d.link) << ": " << d.problem;
+      c = 0x80;
+      lost = true;
       continue;
     }
-    if (time - d.stall_time < kStallHold) {
-      stop_all_ = true;
-      errors << (errors.tellp() > 0 ? "; " : "") << who << " motor stalled (driver output off "
-             << time - d.stall_time << " s ago)";
-    }
-    if (d.status.faults & motor_protocol::kFaultWatchdog)
-      warnings << (warnings.tellp() > 0 ? "; " : "") << who << " reports the PC heartbeat stale";
-    if (d.status.faults & motor_protocol::kFaultBadCommand)
-      warnings << (warnings.tellp() > 0 ? "; " : "") << who << " refused a command block (check)";
-    if (time - d.glitch_time < kGlitchWarnFor)
-      warnings << (warnings.tellp() > 0 ? "; " : "") << who << " encoder glitch ignored";
+    if (time - d.stall_time < kStallHold) c |= 0x01;
+    if (d.status.faults & motor_protocol::kFaultWatchdog) c |= 0x02;
+    if (d.status.faults & motor_protocol::kFaultBadCommand) c |= 0x04;
+    if (time - d.glitch_time < kGlitchWarnFor) c |= 0x08;
   }
-  if (errors.tellp() > 0) {
+  stop_all_ = false;
+  for (std::uint8_t c : conditions)
+    if (c & 0x81) stop_all_ = true;
+  if (stop_all_) hold_zero_ = true;
+  if (!lost && conditions == conditions_) return;
+  conditions_ = conditions;
+
+  std::string errors, warnings;
+  auto add = [](std::string& list, const std::string& item) { list += (list.empty() ? "" : "; ") + item; };
+  for (std::size_t i = 0; i < drivers_.size(); ++i) {
+    const std::string& who = names_[i];
+    const std::uint8_t c = conditions[i];
+    if (c & 0x80) add(errors, who + " " + toString(drivers_[i].link) + ": " + drivers_[i].problem);
+    if (c & 0x01) add(errors, who + " motor stalled (driver output off; an error for 1 s after the report)");
+    if (c & 0x02) add(warnings, who + " reports the PC heartbeat stale");
+    if (c & 0x04) add(warnings, who + " refused a command block (check)");
+    if (c & 0x08) add(warnings, who + " encoder glitch ignored");
+  }
+  HardwareHealth h;
+  if (!errors.empty()) {
     h.level = HardwareHealth::Level::Error;
-    h.message = errors.str();
-  } else if (warnings.tellp() > 0) {
+    h.message = errors;
+  } else if (!warnings.empty()) {
     h.level = HardwareHealth::Level::Warn;
-    h.message = warnings.str();
+    h.message = warnings;
   } else {
     h.message = "all " + std::to_string(drivers_.size()) + " drivers on CUnet ok";
   }
-  if (stop_all_) hold_zero_ = true;
   health_ = std::move(h);
 }
 
@@ -141,7 +154,7 @@ DiagnosticValues CunetRobotHW::diagnosticValues() const {
   DiagnosticValues v;
   for (std::size_t i = 0; i < drivers_.size(); ++i) {
     const Driver& d = drivers_[i];
-    const std::string p = bus_.describe(i);
+    const std::string& p = names_[i];
     v.emplace_back(p + " link", toString(d.link));
     v.emplace_back(p + " faults", std::to_string(d.status.faults));
     v.emplace_back(p + " encoder glitches", std::to_string(d.glitches));

@@ -67,6 +67,8 @@ class CunetRobotHW : public RobotHW {
   bool stop_all_ = true;   // some driver is not fit to drive
   bool hold_zero_ = true;  // wait for a zero command before moving again
   HardwareHealth health_;
+  std::vector<std::string> names_;           // "station 3 (wheel_1_joint)", made once
+  std::vector<std::uint8_t> conditions_;     // what health_ was built from
 };
 
 const char* toString(CunetRobotHW::DriverLink link);
