@@ -80,7 +80,7 @@ FUTURE, NO_ODOM = 'refused: stamp in the future', 'refused: no odometry at the s
 STATES = {v: k for k, v in vars(GoalStatus).items() if k.isupper() and isinstance(v, int)}
 
 
-CLOCK_TRAIL = 0.0061  # s: three 2 ms simulator cycles
+CLOCK_TRAIL = 0.0221  # s: one 20 ms odometry step (the fusion takes fixes in at its steps) and a cycle
 
 
 def along(x, y):
