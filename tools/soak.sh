@@ -5,8 +5,11 @@
 set -u
 build=${1:-build}
 cd "$(dirname "$0")/.."
+# The ROS setup scripts read unset variables: source them with -u off.
+set +u
 # shellcheck disable=SC1091
 source "$build/devel/setup.bash"
+set -u
 export ROS_HOME="${ROS_HOME:-$PWD/$build/ros_home}"
 mkdir -p output/soak
 roslaunch launch/sim.launch rviz:=false sim_speed:=0 > output/soak/launch.log 2>&1 &

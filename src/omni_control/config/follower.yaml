@@ -24,8 +24,8 @@ yaw_tolerance: 0.004        # rad (0.23 deg)
 settle_time: 0.2            # s within both tolerances
 pose_timeout: 0.05          # s: an older pose is stale; stop and hold the goal. The fused pose
                             # comes with every odometry message (50 Hz) while the camera is fresh
-                            # (the fusion's own camera_timeout), so 2.5 periods only need to cover
-                            # a dead fusion, not the camera: the two timeouts add up on a camera loss
+                            # (the fusion's own camera_timeout), so 2.5 periods cover a dead fusion
+                            # or a fix a frame late; on a camera loss the two timeouts add up
 lost_timeout: 2.0           # s of stale pose before the goal is aborted
 max_tracking_error: 0.1     # m behind the reference before the goal is aborted (blocked)
 settle_timeout: 10.0        # s after the trajectory's end before the goal is aborted

@@ -14,9 +14,12 @@ max_age: 1.0
 history_length: 2.0
 # How far odometry may be extrapolated past its newest sample (a fix that beat odometry in).
 max_extrapolation: 0.05
-# /omni_control/pose falls silent when the last accepted fix is older than this: three frame
-# periods at 30 fps, so two frames may be lost in a row (or a camera may be 60 ms late). The
-# follower stops on that silence, so this is most of the stopping delay after a camera loss.
-camera_timeout: 0.1
+# /omni_control/pose falls silent when the last accepted fix is older than this: 2.25 frame
+# periods at 30 fps, so one frame may be lost (or a fix be 40 ms late) without a gap. The
+# follower bridges short gaps (its pose_timeout) and stops on a longer silence: this plus
+# pose_timeout is the time to notice a lost camera, 0.145 s or 58 mm at 0.4 m/s, which with
+# the base's stop braking keeps a camera loss within 100 mm. Capture stamps a frame when it
+# is read, so the stamp's age is the pipeline's, not the camera's exposure latency.
+camera_timeout: 0.075
 # Share of each fix's innovation taken, in (0, 1]; 1 takes each fix whole.
 correction_gain: 1.0

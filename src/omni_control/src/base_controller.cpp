@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "omni_hw/validation.hpp"
 
@@ -15,6 +16,14 @@ double clampTo(double value, double limit, bool& clamped) {
   return std::copysign(limit, value);
 }
 
+// A stop may not brake more gently than a slow-down.
+std::string checkStop(const std::string& name, double value, double floor, const std::string& floor_name) {
+  if (std::isfinite(value) && value >= floor) return "";
+  std::ostringstream s;
+  s << name << " is " << value << "; allowed: a number >= " << floor_name << " (" << floor << ")";
+  return s.str();
+}
+
 }  // namespace
 
 std::string validate(const AxisLimits& a, const std::string& prefix) {
@@ -25,6 +34,10 @@ std::string validate(const AxisLimits& a, const std::string& prefix) {
 
 std::string validate(const BaseControllerConfig& c) {
   return omni_hw::firstError({validate(c.linear, "linear"), validate(c.angular, "angular"),
+                              checkStop("linear/stop_deceleration", c.linear_stop_deceleration,
+                                        c.linear.max_deceleration, "linear/max_deceleration"),
+                              checkStop("angular/stop_deceleration", c.angular_stop_deceleration,
+                                        c.angular.max_deceleration, "angular/max_deceleration"),
                               omni_hw::checkPositive("max_wheel_speed", c.max_wheel_speed),
                               omni_hw::checkPositive("cmd_vel_timeout", c.cmd_timeout),
                               omni_hw::checkAtLeast("sanity_factor", c.sanity_factor, 1.0)});
@@ -97,9 +110,15 @@ Eigen::VectorXd BaseController::update(double now, double dt) {
     target_ = Twist2D{};
     have_command_ = false;
   }
-  current_.vx = limitAxis(current_.vx, target_.vx, config_.linear, dt);
-  current_.vy = limitAxis(current_.vy, target_.vy, config_.linear, dt);
-  current_.wz = limitAxis(current_.wz, target_.wz, config_.angular, dt);
+  stopping_ = target_.vx == 0.0 && target_.vy == 0.0 && target_.wz == 0.0;
+  AxisLimits linear = config_.linear, angular = config_.angular;
+  if (stopping_) {
+    linear.max_deceleration = config_.linear_stop_deceleration;
+    angular.max_deceleration = config_.angular_stop_deceleration;
+  }
+  current_.vx = limitAxis(current_.vx, target_.vx, linear, dt);
+  current_.vy = limitAxis(current_.vy, target_.vy, linear, dt);
+  current_.wz = limitAxis(current_.wz, target_.wz, angular, dt);
   Eigen::VectorXd wheels = kinematics_.jointVelocities(current_);
   saturation_scale_ = OmniKinematics::saturate(wheels, config_.max_wheel_speed);
   return wheels;

@@ -48,6 +48,8 @@ BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
   };
   c.linear = axis("linear", d.linear);
   c.angular = axis("angular", d.angular);
+  c.linear_stop_deceleration = readRange(pnh, "linear/stop_deceleration", d.linear_stop_deceleration, 0.0, 1000.0);
+  c.angular_stop_deceleration = readRange(pnh, "angular/stop_deceleration", d.angular_stop_deceleration, 0.0, 1000.0);
   c.max_wheel_speed = readRange(pnh, "max_wheel_speed", d.max_wheel_speed, 0.0, 1000.0);
   c.cmd_timeout = readRange(pnh, "cmd_vel_timeout", d.cmd_timeout, 0.0, 10.0);
   c.sanity_factor = readRange(pnh, "sanity_factor", d.sanity_factor, 1.0, 1000.0, false);

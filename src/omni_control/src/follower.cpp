@@ -100,7 +100,10 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
   const double dt = last_update_ >= 0.0 ? now - last_update_ : 0.0;
   last_update_ = now;
   const double t = now - t0_;
-  const LineTrajectory::Sample ref = trajectory_.at(t);
+  // The error is taken where the robot should have been when the pose was measured: a pose
+  // a step or two old (a late fix, a camera going quiet before pose_timeout) must not read
+  // as the robot falling behind and wind the command up.
+  const LineTrajectory::Sample ref = trajectory_.at(std::min(t, pose_stamp - t0_));
   const Pose2D& p = *pose;
   const double ex = ref.pose.x - p.x, ey = ref.pose.y - p.y;
   const double eyaw = wrapAngle(ref.pose.yaw - p.yaw);

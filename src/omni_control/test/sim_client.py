@@ -17,6 +17,7 @@ from rosgraph_msgs.msg import Clock
 
 # The base controller's defaults (omni_control/config/base_controller.yaml).
 LIMITS = {'linear': (0.4, 0.8, 1.2), 'angular': (1.5, 3.0, 4.5)}  # max v, accel, decel
+STOP_DECEL = {'linear': 2.5, 'angular': 9.0}  # a zero target on every axis (a stop, a timeout)
 CMD_TIMEOUT = 0.25
 LOOP_PERIOD = 0.002
 
@@ -76,9 +77,12 @@ def ideal_motion(commands, t_start, t_end):
         target = (0.0, 0.0, 0.0)
         if last is not None and t - last[0] <= CMD_TIMEOUT + 1e-9:
             target = last[1:]
-        v = [limit_axis(v[0], target[0], LIMITS['linear'], LOOP_PERIOD),
-             limit_axis(v[1], target[1], LIMITS['linear'], LOOP_PERIOD),
-             limit_axis(v[2], target[2], LIMITS['angular'], LOOP_PERIOD)]
+        lin, ang = LIMITS['linear'], LIMITS['angular']
+        if not any(target):  # a stop: the base brakes at stop_deceleration
+            lin, ang = lin[:2] + (STOP_DECEL['linear'],), ang[:2] + (STOP_DECEL['angular'],)
+        v = [limit_axis(v[0], target[0], lin, LOOP_PERIOD),
+             limit_axis(v[1], target[1], lin, LOOP_PERIOD),
+             limit_axis(v[2], target[2], ang, LOOP_PERIOD)]
         mid = th + 0.5 * v[2] * LOOP_PERIOD
         x += (math.cos(mid) * v[0] - math.sin(mid) * v[1]) * LOOP_PERIOD
         y += (math.sin(mid) * v[0] + math.cos(mid) * v[1]) * LOOP_PERIOD

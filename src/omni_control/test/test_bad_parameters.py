@@ -32,6 +32,12 @@ class BadParameters(unittest.TestCase):
         self.assertNotEqual(code, 0)
         self.assertIn('linear/max_deceleration', out)
 
+    def test_stop_gentler_than_a_slow_down(self):
+        code, out = run_with('soft_stop', '_linear/stop_deceleration:=0.5')
+        self.assertNotEqual(code, 0)
+        self.assertIn('linear/stop_deceleration is 0.5', out)
+        self.assertIn('>= linear/max_deceleration (1.2)', out)
+
     def test_unknown_hardware(self):
         code, out = run_with('bad_hw', '_hardware:=warp_drive')
         self.assertNotEqual(code, 0)

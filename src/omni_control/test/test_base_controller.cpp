@@ -37,6 +37,17 @@ TEST(BaseControllerConfig, ValidationNamesParameterValueAndRange) {
   c.sanity_factor = 0.5;
   EXPECT_NE(validate(c).find("sanity_factor"), std::string::npos);
   EXPECT_THROW(BaseController(OmniKinematics(paperWheels()), c), std::invalid_argument);
+  // A stop gentler than a slow-down is refused, naming both parameters.
+  c = BaseControllerConfig{};
+  c.linear_stop_deceleration = 1.0;
+  const std::string stop = validate(c);
+  EXPECT_NE(stop.find("linear/stop_deceleration is 1"), std::string::npos) << stop;
+  EXPECT_NE(stop.find(">= linear/max_deceleration (1.2)"), std::string::npos) << stop;
+  c = BaseControllerConfig{};
+  c.angular_stop_deceleration = std::numeric_limits<double>::infinity();
+  EXPECT_NE(validate(c).find("angular/stop_deceleration"), std::string::npos);
+  c.angular_stop_deceleration = c.angular.max_deceleration;  // equal is allowed
+  EXPECT_EQ(validate(c), "");
 }
 
 TEST(BaseController, OverLimitIsClampedPerAxis) {
@@ -126,13 +137,62 @@ TEST(BaseController, TimeoutStopsTheWheels) {
   // Fresh up to 0.25 s after the last command: still full speed.
   EXPECT_NEAR(runUntil(c, t, last_command + 0.24).vx, 0.4, 1e-9);
   EXPECT_TRUE(c.commandFresh(t));
-  // Then the target drops to zero and the base decelerates at 1.2 m/s² (1/3 s).
+  // Then the target drops to zero: a stop, braked at 2.5 m/s² (0.16 s).
   runUntil(c, t, last_command + 0.26);
   EXPECT_FALSE(c.commandFresh(t));
+  EXPECT_TRUE(c.stopping());
   EXPECT_LT(c.limitedTwist().vx, 0.4);
-  runUntil(c, t, last_command + 0.25 + 0.34);
+  runUntil(c, t, last_command + 0.25 + 0.1);
+  EXPECT_NEAR(c.limitedTwist().vx, 0.4 - 2.5 * 0.1, 2.5 * 3 * kDt);  // the stale edge within steps
+  runUntil(c, t, last_command + 0.25 + 0.17);
   EXPECT_EQ(c.limitedTwist().vx, 0.0);
   EXPECT_EQ(c.update(t + kDt, kDt).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(BaseController, AZeroCommandIsAStopAndBrakesHarderThanASlowDown) {
+  // Cruise on two axes and turning, then either slow to a crawl or stop.
+  auto cruise = [](BaseController& c, double& t) {
+    for (int i = 0; i < 400; ++i) {
+      c.setCommand({0.2, 0.4, 1.0}, t);
+      t += kDt;
+      c.update(t, kDt);
+    }
+  };
+  auto after = [](BaseController& c, double& t, const Twist2D& cmd, double duration) {
+    const double end = t + duration;
+    while (t < end - 1e-9) {
+      c.setCommand(cmd, t);
+      t += kDt;
+      c.update(t, kDt);
+    }
+    return c.limitedTwist();
+  };
+  BaseController slow(OmniKinematics(paperWheels()), {});
+  double t = 0.0;
+  cruise(slow, t);
+  // To 1 mm/s: max_deceleration, 1.2 m/s² and 4.5 rad/s².
+  Twist2D v = after(slow, t, {0.001, 0.001, 0.001}, 0.1);
+  EXPECT_FALSE(slow.stopping());
+  EXPECT_NEAR(v.vy, 0.4 - 1.2 * 0.1, 1e-9);
+  EXPECT_NEAR(v.vx, 0.2 - 1.2 * 0.1, 1e-9);
+  EXPECT_NEAR(v.wz, 1.0 - 4.5 * 0.1, 1e-9);
+
+  BaseController stop(OmniKinematics(paperWheels()), {});
+  t = 0.0;
+  cruise(stop, t);
+  // To zero: stop decelerations, 2.5 m/s² and 9 rad/s², each axis to rest without reversing.
+  v = after(stop, t, {0, 0, 0}, 0.1);
+  EXPECT_TRUE(stop.stopping());
+  EXPECT_NEAR(v.vy, 0.4 - 2.5 * 0.1, 1e-9);
+  EXPECT_EQ(v.vx, 0.0);  // 0.2 m/s is gone in 80 ms
+  EXPECT_NEAR(v.wz, 1.0 - 9.0 * 0.1, 1e-9);
+  v = after(stop, t, {0, 0, 0}, 0.07);
+  EXPECT_EQ(v.vy, 0.0);
+  EXPECT_EQ(v.wz, 0.0);
+  // A new command after the stop speeds up at max_acceleration again.
+  v = after(stop, t, {0, 0.4, 0}, 0.1);
+  EXPECT_FALSE(stop.stopping());
+  EXPECT_NEAR(v.vy, 0.8 * 0.1, 1e-9);
 }
 
 TEST(BaseController, ClockJumpingBackMakesCommandStale) {

@@ -184,6 +184,27 @@ TEST(PoseFollower, StalePoseHoldsThenResumes) {
   EXPECT_LT(r.max_line_deviation, 2e-3);
 }
 
+TEST(PoseFollower, APoseAFewStepsOldIsComparedWithTheReferenceAtItsStamp) {
+  // Mid-cruise on the seed line, the robot exactly on its reference; then the poses stop
+  // coming (a camera gone quiet, not yet pose_timeout). The last pose, compared with where
+  // the robot should be *now*, would read as falling behind by the cruise speed × its age
+  // and raise the command above cruise; compared at its stamp it reads as on track.
+  PoseFollower f;
+  f.start({0.0, 1.2, 0.0}, {0.4, 2.0, 0.0}, 0.0);
+  const double t1 = 1.2;  // cruising
+  const Pose2D on_track = f.trajectory().at(t1).pose;
+  FollowerOutput fresh{};
+  for (double t = 0.0; t <= t1 + 1e-9; t += 0.02) fresh = f.update(t, f.trajectory().at(t).pose, t);
+  const double cruise = std::hypot(fresh.world.vx, fresh.world.vy);
+  ASSERT_NEAR(cruise, std::hypot(0.18, 0.36), 0.005);
+  for (double t = t1 + 0.02; t <= t1 + 0.04 + 1e-9; t += 0.02) {
+    const FollowerOutput late = f.update(t, on_track, t1);  // 20 and 40 ms old (< pose_timeout)
+    EXPECT_EQ(f.state(), FollowerState::Tracking);
+    EXPECT_NEAR(late.position_error, 0.0, 1e-6) << "at " << t;
+    EXPECT_NEAR(std::hypot(late.world.vx, late.world.vy), cruise, 1e-3) << "at " << t;
+  }
+}
+
 TEST(PoseFollower, StaleCommandsAZeroAndAbortsWhenThePoseStaysAway) {
   PoseFollower f;
   f.start({0.0, 1.2, 0.0}, {0.4, 2.0, 0.0}, 0.0);

@@ -2,9 +2,10 @@
 """rostest: what move_base clients get from the follower, and what bad input does.
 
 Timing bars come from the defaults (config/follower.yaml, base_controller.yaml): a stale
-pose stops the robot after pose_timeout (POSE_TIMEOUT) plus the base's braking from 0.4 m/s at
-1.2 m/s² (0.33 s); the goal is aborted after lost_timeout 2 s more. "No motion" means the
-ground truth moved less than 0.5 mm: the simulated base at rest drifts < 1 µm.
+pose stops the robot after pose_timeout (POSE_TIMEOUT) plus the base's braking for a stop from
+0.4 m/s (stop_deceleration 2.5 m/s², 0.16 s; the bar allows 1.2 m/s², 0.33 s); the goal is
+aborted after lost_timeout 2 s more. "No motion" means the ground truth moved less than 0.5 mm:
+the simulated base at rest drifts < 1 µm.
 """
 import math
 import os

@@ -4,7 +4,7 @@
 The test plays the joystick: it writes Linux `struct js_event` records (u32 ms, s16 value,
 u8 type, u8 number) into the FIFO that joy_node reads, as the kernel would from /dev/input/js*.
 Expected values are worked out here from the joy node's conventions and teleop.yaml, and the
-stop times from base_controller.yaml: 0.8 m/s^2 up, 1.2 m/s^2 down, 0.25 s cmd_vel timeout.
+stop times from base_controller.yaml: 0.8 m/s^2 up, 2.5 m/s^2 for a stop, 0.25 s cmd_vel timeout.
 """
 import errno
 import math
@@ -28,7 +28,7 @@ EV_BUTTON, EV_AXIS, EV_INIT = 0x01, 0x02, 0x80
 N_AXES, N_BUTTONS = 8, 12
 DEADZONE = 0.05                # teleop.launch
 SCALE_LINEAR = 0.3             # teleop.yaml, x and y
-ACCEL, DECEL = 0.8, 1.2        # base_controller.yaml, per linear axis
+ACCEL, DECEL = 0.8, 2.5        # base_controller.yaml, per linear axis: speeding up, stopping
 JOY_TIMEOUT = 0.5              # teleop.yaml
 AUTOREPEAT = 20.0              # teleop.launch
 
@@ -225,7 +225,7 @@ class JoystickFifoTest(unittest.TestCase):
         self.assertEqual(len(zeros), 1, [(m.linear.x, m.linear.y) for m in after])
         self.assertEqual(zeros[0], len(after) - 1)
         self.assertLessEqual(len(after), 2)
-        # Braking at 1.2 m/s^2 from 0.3 m/s takes 0.25 s, the longer axis; +0.15 s margin for
+        # A release is a stop: braking at 2.5 m/s^2 from 0.3 m/s takes 0.12 s, the longer axis; +0.15 s margin for
         # transport and the 50 Hz odom.
         with self.lock:
             stopped = [r for r, m in self.odoms if r >= t_release and m.twist.twist.linear.x == 0.0
@@ -276,7 +276,7 @@ class JoystickFifoTest(unittest.TestCase):
         rospy.loginfo('device lost: teleop zero %.3f s after the close', t_zero)
         self.assertGreater(t_zero, JOY_TIMEOUT - 1.0 / AUTOREPEAT - 0.02)
         self.assertLess(t_zero, JOY_TIMEOUT + 0.05 + 0.1)
-        # The robot stops within joy_timeout + braking (0.25 s) + 0.15 s margin; the base's own
+        # The robot stops within joy_timeout + braking (0.12 s) + 0.15 s margin; the base's own
         # 0.25 s cmd_vel timeout usually stops it sooner.
         with self.lock:
             stopped = [r for r, m in self.odoms if r >= t_close and m.twist.twist.linear.x == 0.0

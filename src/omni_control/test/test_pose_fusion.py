@@ -36,7 +36,6 @@ from tf2_msgs.msg import TFMessage
 sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
 from sim_client import SimClient, pose_of, yaw_of  # noqa: E402
 
-CAMERA_TIMEOUT = 0.1   # config/pose_fusion.yaml
 ODOM_PERIOD = 0.02     # /odom at 50 Hz
 
 
@@ -187,6 +186,7 @@ class PoseFusionSim(unittest.TestCase):
             wo = list(world_odom)
             diag_list = list(diags)
         latency = rospy.get_param('~latency')
+        camera_timeout = rospy.get_param('/pose_fusion/camera_timeout')  # pose_fusion.test
         initial = (0.0, rospy.get_param('~initial_y'), 0.0)
 
         # 1. Before the first fix world -> odom is the initial value (odometry starts at
@@ -250,12 +250,12 @@ class PoseFusionSim(unittest.TestCase):
         silent_after = last_fused - last_fix
         print(f'tracker shutdown requested at {t_loss:.3f} s; last fix stamped {last_fix:.3f} s; fused pose published '
               f'{silent_after * 1000:.0f} ms past it ({len(after)} messages), then silent '
-              f'(camera_timeout {CAMERA_TIMEOUT * 1000:.0f} ms)', flush=True)
+              f'(camera_timeout {camera_timeout * 1000:.0f} ms)', flush=True)
         self.assertLess(last_fix, t_loss + 0.5, 'the fixes did not stop')
-        self.assertLessEqual(silent_after, CAMERA_TIMEOUT + 1e-6)
-        self.assertGreaterEqual(silent_after, CAMERA_TIMEOUT - ODOM_PERIOD - 1e-6)
+        self.assertLessEqual(silent_after, camera_timeout + 1e-6)
+        self.assertGreaterEqual(silent_after, camera_timeout - ODOM_PERIOD - 1e-6)
         # ... while world -> odom goes on at 50 Hz, unchanged.
-        wo_after = [w for w in wo if w[0] > last_fix + CAMERA_TIMEOUT]
+        wo_after = [w for w in wo if w[0] > last_fix + camera_timeout]
         self.assertGreater(len(wo_after), 40)
         self.assertGreater(wo_after[-1][0], t_loss + 0.9)
         for _, p in wo_after:
@@ -264,7 +264,7 @@ class PoseFusionSim(unittest.TestCase):
         stale = [d for d in diag_list if d[0] > last_fix and d[1] == DiagnosticStatus.WARN and 'stale' in d[2]]
         self.assertTrue(stale, 'no stale warning on /diagnostics')
         print(f'stale warning on /diagnostics at {stale[0][0]:.3f} s: "{stale[0][2]}"', flush=True)
-        self.assertLess(stale[0][0], last_fix + CAMERA_TIMEOUT + 0.1)
+        self.assertLess(stale[0][0], last_fix + camera_timeout + 0.1)
         ok = [d for d in diag_list if last_fix - 1.0 < d[0] < last_fix and d[1] == DiagnosticStatus.OK]
         self.assertTrue(ok, 'no OK status while the camera was fresh')
         self.assertGreater(float(ok[-1][3]['fix rate (Hz)']), 25.0)  # 30 fps, all frames detected

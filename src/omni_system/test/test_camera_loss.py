@@ -13,9 +13,10 @@ what a crashed camera computer looks like to the rest. Then, against /sim/ground
 
 The stop budget, from the configuration: the fusion falls silent when its last fix is older than
 camera_timeout (pose_fusion.yaml), the follower stops when its fused pose is older than
-pose_timeout (follower.yaml), at its next 20 ms step; then the base brakes at 1.2 m/s^2 per axis
-(base_controller.yaml) from (0.18, 0.36) m/s: 0.30 s and 56 mm. The kill can come up to one
-frame (33 ms) after the last fix.
+pose_timeout (follower.yaml), at its next 20 ms step; then the base brakes for a stop at
+stop_deceleration per axis (base_controller.yaml, 2.5 m/s^2) from (0.18, 0.36) m/s: 0.14 s and
+27 mm. The kill can come up to one frame (33 ms) after the last fix. The budget must fit the
+issue's 100 mm and 0.5 s, and the measured stop must fit both.
 """
 import errno
 import math
@@ -46,8 +47,11 @@ from sim_client import make_goal, yaw_of  # noqa: E402
 START = (0.0, 1.2, 0.0)  # sim.launch's default start
 GOAL = (0.4, 2.0, 0.0)
 STEP = 0.02                 # the follower's control period
-BRAKE_TIME = 0.36 / 1.2     # s, the slower axis (y) from cruise
-BRAKE_DISTANCE = math.hypot(0.36 ** 2 / 2.4, 0.18 ** 2 / 2.4)  # m
+CRUISE = (0.18, 0.36)       # m/s in (x, y) on the seed line
+MAX_STOP = (0.5, 0.100)     # s, m: what the issue asks of a camera loss
+# At rest: the drivers' PI loops hold the wheels within a few mm/s of zero for a while after
+# a hard stop (the carpet's creep); below this the robot travels well under a millimetre.
+REST_SPEED = 0.005          # m/s
 MOTOR_LAG = 0.03            # s: the motor and driver behind the commanded ramp (sim_hard_floor)
 EV_BUTTON, EV_AXIS, EV_INIT = 0x01, 0x02, 0x80
 
@@ -61,6 +65,9 @@ class CameraLossTest(unittest.TestCase):
         rospy.init_node('test_camera_loss')
         camera_timeout = rospy.get_param('/pose_fusion/camera_timeout')
         pose_timeout = rospy.get_param('/follower/pose_timeout')
+        stop_decel = rospy.get_param('/control_loop/linear/stop_deceleration')
+        brake_time = max(CRUISE) / stop_decel
+        brake_distance = math.hypot(*(v * v / (2.0 * stop_decel) for v in CRUISE))
         fifo = rospy.get_param('/joy_node/dev')
         if os.path.lexists(fifo):
             os.unlink(fifo)
@@ -105,25 +112,31 @@ class CameraLossTest(unittest.TestCase):
                 after = [s for s in rec.truth if s[0] > t_kill]
             if not after or after[-1][0] < t_kill + 1.0:
                 return None
-            moving = [s for s in after if s[4] > 0.002]
+            moving = [s for s in after if s[4] > REST_SPEED]
             return (moving[-1] if moving else after[0]), after[-1]
         last_moving, settled = self.wait_for(rest, 60.0, 'no ground truth 1 s after the kill')
         stop_time = last_moving[0] - t_kill
+        # What is left below REST_SPEED is the drivers settling, not travel.
+        creep = math.hypot(settled[1] - last_moving[1], settled[2] - last_moving[2])
+        self.assertLess(creep, 0.001, 'still creeping %.1f mm after coming to rest' % (creep * 1e3))
+        with rec.lock:
+            trace = [(round((s[0] - t_kill) * 1e3), round(s[4] * 1e3, 1)) for s in rec.truth
+                     if t_kill <= s[0] <= t_kill + stop_time + 0.02]
+        print('speed after the kill (ms, mm/s): %s' % trace[::5], flush=True)
         stop_distance = math.hypot(settled[1] - at_kill[1], settled[2] - at_kill[2])
         # The budget: detection (from the last fix, which is at most one frame before the kill),
         # then braking.
         detect = camera_timeout + pose_timeout + STEP
-        budget_time = detect + BRAKE_TIME + MOTOR_LAG
-        budget_distance = 0.40 * detect + BRAKE_DISTANCE + 0.40 * MOTOR_LAG
+        budget_time = detect + brake_time + MOTOR_LAG
+        budget_distance = 0.40 * detect + brake_distance + 0.40 * MOTOR_LAG
         print('stopped %.3f s after the kill (last fix %.3f s before it), %.1f mm from the kill point; '
-              'budget %.3f s, %.1f mm (camera_timeout %.2f s, pose_timeout %.2f s)' % (
+              'budget %.3f s, %.1f mm (camera_timeout %.3f s, pose_timeout %.3f s, stop_deceleration %.1f m/s^2)' % (
                   stop_time, t_kill - last_fix, stop_distance * 1e3, budget_time, budget_distance * 1e3,
-                  camera_timeout, pose_timeout), flush=True)
-        self.assertLessEqual(stop_time, 0.5)
+                  camera_timeout, pose_timeout, stop_decel), flush=True)
+        # The configuration itself must keep the promise, not only this run.
+        self.assertLessEqual(budget_time, MAX_STOP[0], 'the configured timeouts and braking cannot stop in time')
+        self.assertLessEqual(budget_distance, MAX_STOP[1], 'the configured timeouts and braking cannot stop in 100 mm')
         self.assertLessEqual(stop_time, budget_time)
-        # Not 100 mm, the figure once asked for: at 0.40 m/s and 1.2 m/s^2 the braking alone is
-        # 56 mm (+ 12 mm motor lag), so 100 mm would leave 80 ms to notice a camera that is gone,
-        # less than three frames. The measured 128 mm is the physics of these limits.
         self.assertLessEqual(stop_distance, budget_distance)
 
         # 3. world -> odom keeps its last correction; the control side is alive.

@@ -13,7 +13,7 @@ namespace omni_control {
 struct AxisLimits {
   double max_velocity;      // m/s or rad/s
   double max_acceleration;  // speeding up, m/s² or rad/s²
-  double max_deceleration;  // slowing down (also on timeout), m/s² or rad/s²
+  double max_deceleration;  // slowing down to a lower commanded speed, m/s² or rad/s²
 };
 
 // Empty when every limit is a finite number > 0; otherwise names `prefix`/field.
@@ -23,6 +23,11 @@ struct BaseControllerConfig {
   AxisLimits linear{0.4, 0.8, 1.2};  // INTERFACES defaults, per linear axis
   // INTERFACES gives no angular deceleration; 1.5× the acceleration, as for linear.
   AxisLimits angular{1.5, 3.0, 4.5};
+  // A stop (zero on every axis: a deadman release, a lost pose, a finished or cancelled
+  // goal, a timed-out command) brakes harder than a slow-down: the time to notice a lost
+  // camera already eats most of the stopping distance. At least max_deceleration.
+  double linear_stop_deceleration = 2.5;    // m/s² per axis (carpet grips to ~9 m/s²)
+  double angular_stop_deceleration = 9.0;   // rad/s²
   double max_wheel_speed = 14.0;  // joint rad/s (0.7 m/s rim at r = 0.05)
   double cmd_timeout = 0.25;      // s without a command before stopping
   double sanity_factor = 10.0;    // beyond factor × limit a command is refused, not clamped
@@ -45,7 +50,8 @@ class BaseController {
   // target untouched; over-limit ones are clamped per axis.
   CommandResult setCommand(const Twist2D& command, double now);
   // Advances the limited twist to `now` and returns the joint velocity commands (rad/s).
-  // Without a fresh command (cmd_timeout) the target is zero.
+  // Without a fresh command (cmd_timeout) the target is zero. A zero target is a stop and
+  // is braked at the stop decelerations.
   Eigen::VectorXd update(double now, double dt);
   // Drops the target and the current twist to zero at once (hardware fault).
   void halt();
@@ -53,6 +59,8 @@ class BaseController {
   bool commandFresh(double now) const;
   const Twist2D& target() const { return target_; }
   const Twist2D& limitedTwist() const { return current_; }
+  // Whether the last update braked for a stop (zero target) rather than following a command.
+  bool stopping() const { return stopping_; }
   double lastSaturationScale() const { return saturation_scale_; }
   std::uint64_t refusedCount() const { return refused_; }
   std::uint64_t clampedCount() const { return clamped_; }
@@ -67,6 +75,7 @@ class BaseController {
   Twist2D current_;
   double last_command_time_ = -1.0;
   bool have_command_ = false;
+  bool stopping_ = false;
   double saturation_scale_ = 1.0;
   std::uint64_t refused_ = 0;
   std::uint64_t clamped_ = 0;
