@@ -4,12 +4,15 @@ circuit through the /move_base action, and checking that nothing grows.
 
 Every 5 % of the run it samples each node's resident memory (/proc/<pid>/status, pid from
 the node's XML-RPC getPid), the simulator's real-time factor, the control loop's busy p99
-and the tracker's max processing time from /diagnostics. It passes when every goal
-succeeds and, between the first and the last quarter, memory grows by less than
-5 % + 4 MB per node, the real-time factor stays above 70 % of its early value and the
-loop's busy p99 below 2x (wide bounds: this is a 2-core VM where other work comes and goes).
+and the tracker's max processing time from /diagnostics, and after every goal the pose
+fusion's arrival - stamp of its last fix (the camera pipeline's latency, simulated time). It
+passes when every goal succeeds and, between the first and the last quarter, memory grows by
+less than 5 % + 4 MB per node, the real-time factor stays above 70 % of its early value, the
+loop's busy p99 below 2x and the median latency within a frame period (wide bounds: this is a
+2-core VM where other work comes and goes).
 """
 import argparse
+import math
 import sys
 import threading
 import time
@@ -26,7 +29,6 @@ CIRCUIT = [(0.40, 2.00, 0.0), (-0.40, 1.60, 1.57), (0.30, 2.60, -1.57), (0.00, 1
 
 
 def make_goal(x, y, yaw):
-    import math
     g = MoveBaseGoal()
     g.target_pose.header.frame_id = 'world'
     g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
@@ -73,6 +75,7 @@ def main():
     rospy.sleep(2.0)  # pose fresh
 
     samples = []  # (sim t, {node: rss}, rtf, busy_p99, tracker_max)
+    delays = []   # (sim t, the fusion's arrival - stamp of its last fix, s): the pipeline's latency
     next_sample = 0.0
     t0_wall = time.monotonic()
     t0 = rospy.get_time()
@@ -93,6 +96,11 @@ def main():
             next_sample += args.sim_seconds / 20.0
         if t >= args.sim_seconds:
             break
+        with lock:
+            key = 'arrival - stamp of the last fix (s)'  # the pose fusion's status
+            delay = float(next((v[key] for v in diag.values() if key in v), 'nan'))
+        if math.isfinite(delay):
+            delays.append((t, delay))
         x, y, yaw = CIRCUIT[i % len(CIRCUIT)]
         i += 1
         client.send_goal(make_goal(x, y, yaw))
@@ -126,6 +134,19 @@ def main():
     print('real-time factor: early %.1f, late %.1f' % (rtf_e, rtf_l))
     print('control loop busy p99: early %.3f ms, late %.3f ms' % (busy_e, busy_l))
     print('tracker max processing: early %.2f ms, late %.2f ms' % (trk_e, trk_l))
+    # Latency, camera image stamp -> fix in the fusion, in simulated time: one sample a goal.
+    qd = max(1, len(delays) // 4)
+    med = lambda xs: sorted(xs)[len(xs) // 2]
+    if len(delays) >= 8:
+        lat_e, lat_l = med([d for _, d in delays[1:1 + qd]]), med([d for _, d in delays[-qd:]])
+        print('camera -> fusion latency (simulated), median: early %.1f ms, late %.1f ms (%d samples)' %
+              (lat_e * 1e3, lat_l * 1e3, len(delays)))
+        # A frame period (33 ms) of slack: at full speed a few ms of wall time are tens of
+        # simulated ms, and the VM's load comes and goes.
+        if lat_l > lat_e + 1.0 / 30.0:
+            problems.append('camera -> fusion latency rose from %.1f to %.1f ms' % (lat_e * 1e3, lat_l * 1e3))
+    else:
+        problems.append('too few latency samples (%d): no pose fusion diagnostics?' % len(delays))
     if rtf_l < 0.7 * rtf_e:
         problems.append('real-time factor fell from %.1f to %.1f' % (rtf_e, rtf_l))
     if busy_l > 2.0 * busy_e + 0.05:
