@@ -8,7 +8,11 @@
 set -u
 cd "$(dirname "$0")/.."
 build=${ASAN_BUILD_DIR:-build_asan}
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer"
+# Eigen frees through its own aligned allocator when built with ASan but through malloc
+# without it; Debian's liborocos-kdl (under urdf) exports JacobiSVD instances built without,
+# which the dynamic linker picks for our allocations too: one heap path for all, glibc's
+# (x86-64 malloc, ASan's included, is 16-byte aligned).
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_ENABLE_TESTING=ON -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \

@@ -144,6 +144,10 @@ class CaptureNodelet : public nodelet::Nodelet {
       readParameters();
     } catch (const std::exception& e) {
       NODELET_FATAL("capture not started: %s", e.what());
+      // The camera_info service goes now: Debian's nodelet loader deletes a nodelet that threw
+      // after its callback queues (ros/nodelet_core#121, fixed upstream in #122), and its
+      // ServiceServer would unadvertise through a freed queue (ASan: SEGV in drop()).
+      info_manager_.reset();
       throw;
     }
     ros::NodeHandle nh = getNodeHandle();
