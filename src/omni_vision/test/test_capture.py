@@ -296,7 +296,9 @@ class CaptureTest(unittest.TestCase):
             proc.wait(30.0)
         except subprocess.TimeoutExpired:
             self.fail('the nodelet kept running with %s' % (params,))
-        self.assertNotEqual(proc.returncode, 0)
+        # A failure exit, not a signal: a crash on the way out (as the loader's once was,
+        # nodelet_core#121) is a bug too.
+        self.assertGreater(proc.returncode, 0, 'exit %d with %s' % (proc.returncode, params))
         return self.log_text(log)
 
     def test_bad_parameters(self):
