@@ -78,7 +78,11 @@ class RvizClickGoal(unittest.TestCase):
         rospy.init_node('test_rviz_click_goal')
         cls.procs = []
         cls.tmp = tempfile.mkdtemp(prefix='rviz_click_')
-        cls.env = dict(os.environ, DISPLAY=cls.start_xvfb(), LIBGL_ALWAYS_SOFTWARE='1')
+        # Xvfb, rviz and xdotool are Debian's, with nothing of ours inside: under `make asan`
+        # they run without the preloaded sanitizer runtimes (rviz never opened its window with
+        # them, 120 s, on software GL).
+        cls.base_env = {k: v for k, v in os.environ.items() if k != 'LD_PRELOAD'}
+        cls.env = dict(cls.base_env, DISPLAY=cls.start_xvfb(), LIBGL_ALWAYS_SOFTWARE='1')
         cls.config = rospy.get_param('~rviz_config')
         # As sim.launch's rviz node: rviz -d omni.rviz.
         cls.procs.append(subprocess.Popen(['rviz', '-d', cls.config, '__name:=rviz'], env=cls.env,
@@ -88,7 +92,7 @@ class RvizClickGoal(unittest.TestCase):
     def start_xvfb(cls):
         r, w = os.pipe()
         xvfb = subprocess.Popen(['Xvfb', '-displayfd', str(w), '-screen', '0', f'{SCREEN[0]}x{SCREEN[1]}x24',
-                                 '-nolisten', 'tcp'], pass_fds=(w,), stdout=subprocess.DEVNULL,
+                                 '-nolisten', 'tcp'], pass_fds=(w,), env=cls.base_env, stdout=subprocess.DEVNULL,
                                 stderr=subprocess.DEVNULL)
         cls.procs.append(xvfb)
         os.close(w)
