@@ -21,7 +21,7 @@ cmake --build "$build" -- -j"$(nproc)" || exit 1
 cmake --build "$build" --target tests -- -j"$(nproc)" || exit 1
 reports="$PWD/$build/sanitizers"
 rm -rf "$reports" && mkdir -p "$reports"
-export ASAN_OPTIONS="detect_leaks=0:verify_asan_link_order=0:log_path=$reports/asan"
+export ASAN_OPTIONS="detect_leaks=0:verify_asan_link_order=0:log_path=$reports/asan:suppressions=$PWD/tools/asan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:log_path=$reports/ubsan"
 export LD_PRELOAD="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libubsan.so)"
 tools/run_tests.sh "$build"

@@ -191,7 +191,16 @@ class TwoPcSplit(unittest.TestCase):
         master = rosgraph.Master('/test_two_pc_split')
         hosts = {}
         for name in VISION_NODES + CONTROL_NODES:
-            hosts[name] = urlparse(master.lookupNode(name)).hostname
+            # A node may still be registering (a slow start: the sanitizer build).
+            wall_end = time.monotonic() + 30
+            while True:
+                try:
+                    hosts[name] = urlparse(master.lookupNode(name)).hostname
+                    break
+                except rosgraph.masterapi.Error:
+                    if time.monotonic() > wall_end:
+                        raise
+                    time.sleep(0.1)
         report('XML-RPC hosts: ' + ', '.join(f'{n} {h}' for n, h in hosts.items()))
         for name in VISION_NODES:
             self.assertEqual(hosts[name], VISION_IP, f'{name} is not on the vision PC')
