@@ -13,6 +13,7 @@ loop's busy p99 below 2x and the median latency within a frame period (wide boun
 """
 import argparse
 import math
+import statistics
 import sys
 import threading
 import time
@@ -75,7 +76,7 @@ def main():
     rospy.sleep(2.0)  # pose fresh
 
     samples = []  # (sim t, {node: rss}, rtf, busy_p99, tracker_max)
-    delays = []   # (sim t, the fusion's arrival - stamp of its last fix, s): the pipeline's latency
+    delays = []   # the fusion's arrival - stamp of its last fix (s) after each goal: the pipeline's latency
     next_sample = 0.0
     t0_wall = time.monotonic()
     t0 = rospy.get_time()
@@ -100,7 +101,7 @@ def main():
             key = 'arrival - stamp of the last fix (s)'  # the pose fusion's status
             delay = float(next((v[key] for v in diag.values() if key in v), 'nan'))
         if math.isfinite(delay):
-            delays.append((t, delay))
+            delays.append(delay)
         x, y, yaw = CIRCUIT[i % len(CIRCUIT)]
         i += 1
         client.send_goal(make_goal(x, y, yaw))
@@ -136,9 +137,8 @@ def main():
     print('tracker max processing: early %.2f ms, late %.2f ms' % (trk_e, trk_l))
     # Latency, camera image stamp -> fix in the fusion, in simulated time: one sample a goal.
     qd = max(1, len(delays) // 4)
-    med = lambda xs: sorted(xs)[len(xs) // 2]
     if len(delays) >= 8:
-        lat_e, lat_l = med([d for _, d in delays[1:1 + qd]]), med([d for _, d in delays[-qd:]])
+        lat_e, lat_l = statistics.median(delays[1:1 + qd]), statistics.median(delays[-qd:])
         print('camera -> fusion latency (simulated), median: early %.1f ms, late %.1f ms (%d samples)' %
               (lat_e * 1e3, lat_l * 1e3, len(delays)))
         # A frame period (33 ms) of slack: at full speed a few ms of wall time are tens of

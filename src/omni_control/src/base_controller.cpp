@@ -110,9 +110,8 @@ Eigen::VectorXd BaseController::update(double now, double dt) {
     target_ = Twist2D{};
     have_command_ = false;
   }
-  stopping_ = target_.vx == 0.0 && target_.vy == 0.0 && target_.wz == 0.0;
   AxisLimits linear = config_.linear, angular = config_.angular;
-  if (stopping_) {
+  if (stopping()) {
     linear.max_deceleration = config_.linear_stop_deceleration;
     angular.max_deceleration = config_.angular_stop_deceleration;
   }

@@ -40,6 +40,16 @@ def make_goal(x, y, yaw=0.0, frame='world'):
     return g
 
 
+def wait_while_active(action, wall_timeout=60.0):
+    """Waits, by wall time (simulated time may run at any speed), for an ACTIVE goal of a
+    SimpleActionClient to end, or for wall_timeout; returns its (state, status text)."""
+    from actionlib_msgs.msg import GoalStatus
+    wall_end = time.monotonic() + wall_timeout
+    while action.get_state() == GoalStatus.ACTIVE and time.monotonic() < wall_end:
+        time.sleep(0.01)
+    return action.get_state(), action.get_goal_status_text()
+
+
 def relative(start, end):
     """`end` in the frame of `start` (x, y, yaw)."""
     dx, dy = end[0] - start[0], end[1] - start[1]

@@ -24,7 +24,7 @@ from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry, Path
 
 sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import SimClient, make_goal, pose_of  # noqa: E402
+from sim_client import SimClient, make_goal, pose_of, wait_while_active  # noqa: E402
 
 CONTROL_LOOP = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 FOLLOWER = roslib.packages.find_node('omni_control', 'follower_node')[0]
@@ -63,10 +63,8 @@ class StraightRun(unittest.TestCase):
             self.assertEqual(action.get_state(), GoalStatus.ACTIVE)
             t_goal = t
             client.release()
-            wall_end = time.monotonic() + 60
-            while action.get_state() == GoalStatus.ACTIVE and time.monotonic() < wall_end:
-                time.sleep(0.01)
-            state, text = action.get_state(), action.get_goal_status_text()
+            wall_end = time.monotonic() + 60  # for the goal and the rest after it
+            state, text = wait_while_active(action, 60)
             with lock:
                 t_done = truth[-1][0]
             # Half a second of simulated time at rest after the result.

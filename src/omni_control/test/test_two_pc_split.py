@@ -61,7 +61,7 @@ from nav_msgs.msg import Odometry
 from omni_hw.msg import SimSync
 
 sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient, make_goal, pose_of  # noqa: E402
+from sim_client import SimClient, make_goal, pose_of, wait_while_active  # noqa: E402
 
 START, GOAL = (0.0, 1.2), (0.40, 2.00)
 FPS = 30.0
@@ -301,10 +301,7 @@ class TwoPcSplit(unittest.TestCase):
         self.assertEqual(action.get_state(), GoalStatus.ACTIVE, action.get_goal_status_text())
         t_goal = t
         client.release()
-        wall_end = time.monotonic() + 60
-        while action.get_state() == GoalStatus.ACTIVE and time.monotonic() < wall_end:
-            time.sleep(0.01)
-        state, text = action.get_state(), action.get_goal_status_text()
+        state, text = wait_while_active(action)
         with self.lock:
             t_done = self.truth[-1][0]
         # A second at rest after the result, and the fusion's diagnostics (1 Hz) of that time.

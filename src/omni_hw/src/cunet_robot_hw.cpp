@@ -21,6 +21,10 @@ constexpr double kGlitchWarnFor = 1.0;  // s the warning stays up after a glitch
 // s a stall stays an error after the driver reports it: the driver re-arms as soon as it is
 // told zero, and the stop must stay visible on /diagnostics and on the floor for a while.
 constexpr double kStallHold = 1.0;
+// A driver's condition, the bits health_ is built from.
+constexpr std::uint8_t kLost = 0x80, kStalled = 0x01, kPcHeartbeatStale = 0x02, kBadCommand = 0x04,
+                       kGlitch = 0x08, kStopsAll = kLost | kStalled;
+constexpr std::uint8_t kNotYetBuilt = 0xff;
 
 }  // namespace
 
@@ -40,6 +44,7 @@ CunetRobotHW::CunetRobotHW(const CunetBusConfig& bus, MotorParams motor, std::un
                               {}, false, 0, 0, -1e9, -1e9, -1, {}});
   heartbeat_sent_at_.assign(256, -1.0);
   for (std::size_t i = 0; i < bus.drivers.size(); ++i) names_.push_back(bus.describe(i));
+  conditions_.assign(bus.drivers.size(), kNotYetBuilt);
   updateHealth(0.0);
 }
 
@@ -104,38 +109,37 @@ void CunetRobotHW::read(double time, double period) {
 void CunetRobotHW::updateHealth(double time) {
   // Runs every read (500 Hz): the message is rebuilt only when a condition changes, or
   // while a driver is lost (its reason counts the silent cycles).
-  std::vector<std::uint8_t> conditions(drivers_.size(), 0);
-  bool lost = false;
+  bool changed = false, lost = false;
+  stop_all_ = false;
   for (std::size_t i = 0; i < drivers_.size(); ++i) {
     const Driver& d = drivers_[i];
-    std::uint8_t& c = conditions[i];
+    std::uint8_t c = 0;
     if (d.link != DriverLink::Ok) {
-      c = 0x80;
+      c = kLost;
       lost = true;
-      continue;
+    } else {
+      if (time - d.stall_time < kStallHold) c |= kStalled;
+      if (d.status.faults & motor_protocol::kFaultWatchdog) c |= kPcHeartbeatStale;
+      if (d.status.faults & motor_protocol::kFaultBadCommand) c |= kBadCommand;
+      if (time - d.glitch_time < kGlitchWarnFor) c |= kGlitch;
     }
-    if (time - d.stall_time < kStallHold) c |= 0x01;
-    if (d.status.faults & motor_protocol::kFaultWatchdog) c |= 0x02;
-    if (d.status.faults & motor_protocol::kFaultBadCommand) c |= 0x04;
-    if (time - d.glitch_time < kGlitchWarnFor) c |= 0x08;
+    if (c & kStopsAll) stop_all_ = true;
+    if (c != conditions_[i]) changed = true;
+    conditions_[i] = c;
   }
-  stop_all_ = false;
-  for (std::uint8_t c : conditions)
-    if (c & 0x81) stop_all_ = true;
   if (stop_all_) hold_zero_ = true;
-  if (!lost && conditions == conditions_) return;
-  conditions_ = conditions;
+  if (!lost && !changed) return;
 
   std::string errors, warnings;
   auto add = [](std::string& list, const std::string& item) { list += (list.empty() ? "" : "; ") + item; };
   for (std::size_t i = 0; i < drivers_.size(); ++i) {
     const std::string& who = names_[i];
-    const std::uint8_t c = conditions[i];
-    if (c & 0x80) add(errors, who + " " + toString(drivers_[i].link) + ": " + drivers_[i].problem);
-    if (c & 0x01) add(errors, who + " motor stalled (driver output off; an error for 1 s after the report)");
-    if (c & 0x02) add(warnings, who + " reports the PC heartbeat stale");
-    if (c & 0x04) add(warnings, who + " refused a command block (check)");
-    if (c & 0x08) add(warnings, who + " encoder glitch ignored");
+    const std::uint8_t c = conditions_[i];
+    if (c & kLost) add(errors, who + " " + toString(drivers_[i].link) + ": " + drivers_[i].problem);
+    if (c & kStalled) add(errors, who + " motor stalled (driver output off; an error for 1 s after the report)");
+    if (c & kPcHeartbeatStale) add(warnings, who + " reports the PC heartbeat stale");
+    if (c & kBadCommand) add(warnings, who + " refused a command block (check)");
+    if (c & kGlitch) add(warnings, who + " encoder glitch ignored");
   }
   HardwareHealth h;
   if (!errors.empty()) {

@@ -59,8 +59,8 @@ class BaseController {
   bool commandFresh(double now) const;
   const Twist2D& target() const { return target_; }
   const Twist2D& limitedTwist() const { return current_; }
-  // Whether the last update braked for a stop (zero target) rather than following a command.
-  bool stopping() const { return stopping_; }
+  // A stop: the target (after the last update's timeout check) is zero on every axis.
+  bool stopping() const { return target_.vx == 0.0 && target_.vy == 0.0 && target_.wz == 0.0; }
   double lastSaturationScale() const { return saturation_scale_; }
   std::uint64_t refusedCount() const { return refused_; }
   std::uint64_t clampedCount() const { return clamped_; }
@@ -75,7 +75,6 @@ class BaseController {
   Twist2D current_;
   double last_command_time_ = -1.0;
   bool have_command_ = false;
-  bool stopping_ = false;
   double saturation_scale_ = 1.0;
   std::uint64_t refused_ = 0;
   std::uint64_t clamped_ = 0;

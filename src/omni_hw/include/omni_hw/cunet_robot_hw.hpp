@@ -68,7 +68,7 @@ class CunetRobotHW : public RobotHW {
   bool hold_zero_ = true;  // wait for a zero command before moving again
   HardwareHealth health_;
   std::vector<std::string> names_;           // "station 3 (wheel_1_joint)", made once
-  std::vector<std::uint8_t> conditions_;     // what health_ was built from
+  std::vector<std::uint8_t> conditions_;     // each driver's condition bits health_ was built from
 };
 
 const char* toString(CunetRobotHW::DriverLink link);
