@@ -43,9 +43,16 @@
     <arg name="sim_speed" value="$(arg sim_speed)"/>
   </include>
 
+  <!-- Simulated time starts once the camera and the follower are up (lockstep clients), so a
+       run is the same at any sim_speed. Split over two PCs, the vision side joins later. -->
+  <rosparam if="$(eval pc == 'both')" param="control_loop/sync_clients">[/sim_camera, /follower]</rosparam>
+
   <!-- Frames (INTERFACES): world -> map identity for clients that use map. -->
   <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
-        args="0 0 0 0 0 0 world map"/>
+        args="0 0 0 0 0 0 world map">
+    <!-- A static transform needs no time: spare it the simulator's /clock traffic. -->
+    <remap from="/clock" to="/clock_unused"/>
+  </node>
   <!-- world -> odom: camera + odometry fusion. As INTERFACES says, it is identity until the
        first camera fix (one frame, 33 ms, after the start). Its own process, on the control
        side, not in the camera's manager: the camera pipeline (the paper's PC2) can die without

@@ -101,9 +101,10 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     for (auto& name : expected_clients_)
       if (name.empty() || name[0] != '/') name = "/" + name;
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    // Every cycle by default: nodes compare ros::Time::now() with stamps (the fusion's
-    // "from the future" check), and a slower /clock makes their now() lag by its period.
-    const double clock_rate = readRange(pnh_, "clock_rate", loop_rate_, 0.0, loop_rate_);
+    // /clock goes to every node with use_sim_time: at every 2 ms cycle it was most of the
+    // simulation's cost. Lockstep clients get it at the times they wait for; the others see
+    // now() up to a clock period late.
+    const double clock_rate = readRange(pnh_, "clock_rate", 100.0, 0.0, loop_rate_);
     clock_divider_ = std::max<std::int64_t>(1, std::llround(loop_rate_ / clock_rate));
     sync_sub_ = nh_.subscribe("/sim/sync", 100, &ControlLoop::onSync, this,
                               ros::TransportHints().tcpNoDelay());
@@ -185,11 +186,11 @@ void ControlLoop::runSimulated() {
     const double busy_start = omni_hw::monotonicNow();
     const ros::Time now(t);
     cycle(now, period);
-    // /clock goes to every node with use_sim_time. It is published at clock_rate (a lower rate
-    // saves that traffic: demo RTF 2.5x -> 3-3.5x at 100 Hz, but every node's now() then lags
-    // by up to its period), and always just before a lockstep client would hold the loop, so
-    // every client sees the time it asked for.
-    if (cycle_index % clock_divider_ == 0 || clientWouldHold(t + period)) {
+    // /clock goes out at clock_rate, and always just before a lockstep client would hold the
+    // loop, with the simulation's state, so that every client sees the time it asked for.
+    const bool hold_next = clientWouldHold(t + period);
+    if (hold_next) hw_->publishSimState(t);
+    if (cycle_index % clock_divider_ == 0 || hold_next) {
       rosgraph_msgs::Clock clock;
       clock.clock = now;
       clock_pub_.publish(clock);

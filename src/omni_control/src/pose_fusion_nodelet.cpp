@@ -156,8 +156,18 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     tick(stamp);
   }
 
-  void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+  // The newest time known to have passed on this PC: ROS time, or the newest odometry stamp
+  // (this PC's control loop stamps it) if that is later. A process short of CPU in a
+  // simulation at many times real time takes /clock late, and a fix then looked "from the
+  // future" by the lag.
+  ros::Time knownNow() const {
     const ros::Time now = ros::Time::now();
+    const PoseHistory& h = fusion_->history();
+    return h.empty() || h.newest() <= now.toSec() ? now : ros::Time(h.newest());
+  }
+
+  void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+    const ros::Time now = knownNow();
     if (bare(msg->header.frame_id) != world_frame_) {
       ++wrong_frame_;
       if (warnDue("wrong frame", now))
@@ -252,7 +262,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const double now = ros::Time::now().toSec();
+    const double now = knownNow().toSec();
     using diagnostic_msgs::DiagnosticStatus;
     if (!fusion_->hasFix())
       stat.summary(DiagnosticStatus::WARN, std::string("no camera fix yet: ") + world_frame_ + " -> " + odom_frame_ +

@@ -13,8 +13,9 @@
 namespace omni_hw {
 namespace {
 
-// The Bullet fake hardware, publishing the simulator's ground truth after each read. Ground
-// truth is for tests and display: it goes to /sim/ground_truth and never into tf.
+// The Bullet fake hardware, publishing the simulator's ground truth at ground_truth_rate and at
+// every cycle a lockstep client waits at (so the simulated camera has a sample at each frame's
+// time). Ground truth is for tests and display: it goes to /sim/ground_truth, never into tf.
 class GroundTruthSimRobotHW : public SimRobotHW {
  public:
   GroundTruthSimRobotHW(std::vector<std::string> joints, std::unique_ptr<OmniPhysics> physics,
@@ -29,6 +30,12 @@ class GroundTruthSimRobotHW : public SimRobotHW {
     SimRobotHW::read(time, period);
     if (time + 1e-9 < next_publish_) return;
     next_publish_ = time + period_ - 1e-9;
+    publishSimState(time);
+  }
+
+  void publishSimState(double time) override {
+    if (time == last_published_) return;
+    last_published_ = time;
     const GroundTruth gt = physics().groundTruth();
     nav_msgs::Odometry msg;
     msg.header.stamp = ros::Time(time);
@@ -88,6 +95,7 @@ class GroundTruthSimRobotHW : public SimRobotHW {
   std::vector<omni_hw::SetWheelFault::Request> faults_;
   double period_;
   double next_publish_ = 0.0;
+  double last_published_ = -1.0;
 };
 
 std::unique_ptr<RobotHW> createBullet(const std::vector<std::string>& joints,
@@ -110,7 +118,7 @@ std::unique_ptr<RobotHW> createBullet(const std::vector<std::string>& joints,
   const double start_x = readRange(pnh, "start_x", 0.0, -100.0, 100.0, false);
   const double start_y = readRange(pnh, "start_y", 0.0, -100.0, 100.0, false);
   const double start_yaw = readRange(pnh, "start_yaw", 0.0, -10.0, 10.0, false);
-  const double gt_rate = readRange(pnh, "ground_truth_rate", 500.0, 0.0, 1000.0);
+  const double gt_rate = readRange(pnh, "ground_truth_rate", 100.0, 0.0, 1000.0);
 
   auto sim = std::make_unique<OmniPhysics>(model, floor, physics, readMotorParams(pnh),
                                            readDriverParams(pnh));

@@ -21,6 +21,8 @@
   </node>
 
   <node pkg="omni_vision" type="camera_tf_publisher" name="camera_tf" output="screen">
+    <!-- A static transform needs no time: in simulation, spare it the /clock traffic. -->
+    <remap from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg extrinsics)"/>
     <param if="$(eval camera_height != '')" name="camera_height" value="$(arg camera_height)"/>
     <param if="$(eval camera_tilt_deg != '')" name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>

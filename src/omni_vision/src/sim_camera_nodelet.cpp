@@ -227,6 +227,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
       }
       if (clock_ < 0.0) first_clock_ = t;
       clock_ = t;
+      if (!wakeDue()) return;
     }
     cv_.notify_all();
   }
@@ -259,9 +260,14 @@ class SimCameraNodelet : public nodelet::Nodelet {
       truth_.push_back(s);
       if (truth_.size() > 100000) truth_.pop_front();  // nobody is capturing: bound the history
       ++truth_received_;
+      if (!wakeDue()) return;
     }
     cv_.notify_all();
   }
+
+  // Whether the camera thread has something to do (lock held): at many times real time the
+  // clock and the ground truth come a thousand times a second, mostly between frames.
+  bool wakeDue() const { return restart_ || simNow() >= wake_at_; }
 
   // ---- the camera thread ----
 
@@ -402,9 +408,12 @@ class SimCameraNodelet : public nodelet::Nodelet {
         continue;
       }
 
-      // Nothing to do until the simulation moves on. A sync lost while the connection was
-      // being set up (or a changed estimate of the cycle period) is made good by resending.
+      // Nothing to do until the simulation reaches the next capture or publication. A sync
+      // lost while the connection was being set up (or a changed estimate of the cycle
+      // period) is made good by resending.
+      wake_at_ = std::min(t_cap, pending.empty() ? t_cap : pending.front().k / fps_ + latency_) - kTimeEps;
       cv_.wait_for(lock, std::chrono::milliseconds(20));
+      wake_at_ = -1.0;
       if (wallNow() - last_sync_wall_ > 0.1) {
         const double target = sync_target_;
         lock.unlock();
@@ -501,6 +510,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   bool stop_ = false;
   bool restart_ = false;
   double clock_ = -1.0, first_clock_ = -1.0, clock_step_ = 0.0, truth_step_ = 0.0;
+  double wake_at_ = -1.0;  // the simulated time the camera thread waits for
   std::deque<TruthSample> truth_;
   TruthSample start_pose_;
   bool start_pose_known_ = false;

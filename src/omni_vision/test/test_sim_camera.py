@@ -95,6 +95,9 @@ class SimCameraTest(unittest.TestCase):
         self.truth_stamps = []
         self.clock = 0.0
         self.camera_syncs = []  # the camera's `until`, in the order sent
+        # Read before subscribing: the callbacks use them.
+        self.latency = rospy.get_param('/sim_camera/latency', 0.0)
+        self.offset = rospy.get_param('/sim_camera/camera_clock_offset', 0.0)
         rospy.Subscriber('/sim/sync', SimSync, self.on_sync, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber('/clock', Clock, self.on_clock, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber('/sim/ground_truth', Odometry, self.on_truth, queue_size=None, tcp_nodelay=True)
@@ -104,8 +107,6 @@ class SimCameraTest(unittest.TestCase):
         path = os.path.join(rospkg.RosPack().get_path('omni_vision'), 'config', 'seed_camera.yaml')
         with open(path) as f:
             self.yaml = yaml.safe_load(f)
-        self.latency = rospy.get_param('/sim_camera/latency', 0.0)
-        self.offset = rospy.get_param('/sim_camera/camera_clock_offset', 0.0)
         self.diagnostics = []  # the sim camera's key/value pairs, newest last
         rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=None)
 
