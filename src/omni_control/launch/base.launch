@@ -32,5 +32,9 @@
     <rosparam command="load" file="$(arg cunet_config)"/>
   </group>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <!-- It stamps tf with the joint states' stamps and needs no clock of its own: in
+         simulation, spare it the /clock traffic. -->
+    <remap from="/clock" to="/clock_unused"/>
+  </node>
 </launch>

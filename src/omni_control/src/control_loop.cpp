@@ -200,6 +200,8 @@ void ControlLoop::runSimulated() {
     wall_last = busy_start;
     if (busy_end - rtf_wall >= 1.0) {
       real_time_factor_ = (t - rtf_sim) / (busy_end - rtf_wall);
+      lockstep_wait_share_ = lockstep_wait_ / (busy_end - rtf_wall);
+      lockstep_wait_ = 0.0;
       rtf_wall = busy_end;
       rtf_sim = t;
     }
@@ -247,7 +249,10 @@ void ControlLoop::waitForSyncClients(double t) {
         break;
       }
     }
-    if (blocking == sync_clients_.end()) return;
+    if (blocking == sync_clients_.end()) {
+      lockstep_wait_ += omni_hw::monotonicNow() - wait_start;
+      return;
+    }
     if (omni_hw::monotonicNow() - blocking->second.heard_wall > sync_timeout_) {
       ROS_WARN("sim: lockstep client '%s' silent for %.1f s of wall time at %.3f s (it allowed "
                "%.3f s; %lu of its %lu inputs arrived); dropped",
@@ -262,7 +267,9 @@ void ControlLoop::waitForSyncClients(double t) {
                       t, blocking->first.c_str(), blocking->second.until,
                       static_cast<unsigned long>(inputs_received_[blocking->first]),
                       static_cast<unsigned long>(blocking->second.published));
+    const double before = omni_hw::monotonicNow();
     sync_cv_.wait_for(lock, std::chrono::milliseconds(20));
+    blocking->second.waited += omni_hw::monotonicNow() - before;
   }
 }
 
@@ -393,6 +400,11 @@ void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat
   if (hw_->simulated()) {
     stat.add("sim_speed (0 = as fast as possible)", sim_speed_);
     stat.add("real-time factor", real_time_factor_);
+    stat.add("share of wall time waiting for lockstep clients", lockstep_wait_share_);
+    std::lock_guard<std::mutex> lock(sync_mutex_);
+    for (auto& [name, client] : sync_clients_) {
+      stat.add("wall time waited for " + name + " (s)", client.waited);
+    }
   }
 }
 

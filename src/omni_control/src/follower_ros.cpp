@@ -405,7 +405,7 @@ void FollowerRos::finish(const Finished& f) {
 
 // ---- the control step ----
 
-void FollowerRos::tick(const ros::Time& stamp) {
+void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   const double now = stamp.toSec();
   std::vector<Finished> ended;
   std::optional<Twist2D> command;
@@ -515,6 +515,9 @@ void FollowerRos::tick(const ros::Time& stamp) {
     msg.angular.z = command->wz;
     cmd_pub_.publish(msg);
   }
+  // In lockstep the simulator waits for this step's command and sync: both go before the
+  // paths, feedback and diagnostics.
+  if (sync_until >= 0.0) sendSync(sync_until);
   if (goal_msg) goal_pub_.publish(*goal_msg);
   if (new_plan) publishPlannedPath();
   if (publish_actual) {
@@ -577,9 +580,8 @@ void FollowerRos::runLockstep() {
     }
     if (!ready && clock >= t - kTimeEps && wallNow() - last_sync_wall > 0.2) ready = true;  // late pose: go on
     if (ready) {
-      tick(ros::Time(t));
       ++k;
-      sendSync(k * period);
+      tick(ros::Time(t), k * period);
       last_sync_wall = wallNow();
       continue;
     }

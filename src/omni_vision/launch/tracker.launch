@@ -17,6 +17,10 @@
         output="screen"/>
   <node pkg="nodelet" type="nodelet" name="marker_tracker" output="screen"
         args="load omni_vision/MarkerTracker $(arg manager)">
+    <!-- The loader only asks the manager to load the tracker and keeps the bond (on steady
+         timers): in simulation, spare it the /clock traffic. The tracker itself runs on the
+         manager's clock, which this remapping does not touch. -->
+    <remap from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg markers)"/>
   </node>
 

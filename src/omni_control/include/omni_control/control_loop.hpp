@@ -78,6 +78,8 @@ class ControlLoop {
   std::atomic<double> now_{0.0};  // the loop's current time, for stamping commands
   double sim_speed_ = 1.0;
   double real_time_factor_ = 0.0;
+  double lockstep_wait_ = 0.0;        // s of wall time waited for clients since the last report
+  double lockstep_wait_share_ = 0.0;  // of the last report's wall time
   ros::Publisher clock_pub_;
   ros::Subscriber sync_sub_;
 
@@ -86,6 +88,7 @@ class ControlLoop {
     double until = 0.0;
     std::uint64_t published = 0;
     double heard_wall = 0.0;
+    double waited = 0.0;  // s of wall time the loop waited for this client, in all
   };
   std::mutex sync_mutex_;
   std::condition_variable sync_cv_;

@@ -70,7 +70,8 @@ class FollowerRos {
   Finished queueGoal(const Pose2D& goal, std::optional<GoalHandle> handle, const std::string& source);
   void finish(const Finished& f);
 
-  void tick(const ros::Time& now);
+  // One control step at `now`; in lockstep, sync_until (>= 0) is sent right after the command.
+  void tick(const ros::Time& now, double sync_until = -1.0);
   // A pose younger than pose_timeout at `now` (lock held).
   bool poseFresh(double now) const { return pose_ && now - pose_stamp_ <= follower_.config().pose_timeout; }
   void runLockstep();
