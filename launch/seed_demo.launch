@@ -27,6 +27,8 @@
   <!-- Simulated time starts once the camera, the follower and the monitor (with its rosbag
        recorder connected) are all in, so the run is recorded from its first step. -->
   <rosparam param="control_loop/sync_clients">[/sim_camera, /follower, /seed_demo]</rosparam>
+  <!-- Every cycle's ground truth in the record: the line distance misses no sample. -->
+  <param name="control_loop/ground_truth_rate" value="500.0"/>
 
   <node pkg="omni_system" type="seed_demo.py" name="seed_demo" output="screen" required="true">
     <param name="start_x" value="0.0"/>

@@ -37,6 +37,7 @@ from test_pose_fusion import Series, errors, rms, tf_pose  # noqa: E402
 
 CAMERA_TIMEOUT = 0.2  # pose_fusion_no_camera.test
 ODOM_PERIOD = 0.02
+CLOCK_PERIOD = 0.01  # the simulator's /clock at its clock_rate (omni_hw/config/bullet.yaml)
 NODE = roslib.packages.find_node('omni_control', 'pose_fusion_node')[0]
 
 
@@ -103,8 +104,10 @@ class PoseFusionNoCamera(unittest.TestCase):
             return tf_pose(buffer.lookup_transform('world', 'odom', rospy.Time(0)))
 
         def diag_since(t0):
+            # Reports are stamped with the fusion's ROS time, which may trail the test's by
+            # one /clock period (the simulator's clock_rate, 100 Hz).
             with lock:
-                return [d for d in diags if d[0] >= t0 - 1e-6]
+                return [d for d in diags if d[0] >= t0 - CLOCK_PERIOD - 1e-6]
 
         # 1. No fix yet.
         t = client.register(until=0.1)
