@@ -153,6 +153,15 @@ def main():
         problems.append('control loop busy p99 rose from %.3f to %.3f ms' % (busy_e, busy_l))
     for p in problems[:20]:
         print('soak: FAIL: ' + p)
+    # Where the simulator's wall time went: waiting for each lockstep client (not judged).
+    with lock:
+        loop = diag.get('control_loop: control_loop', {})
+    prefix = 'wall time waited for '
+    waited = dict((k[len(prefix):-4], float(v)) for k, v in loop.items() if k.startswith(prefix))
+    total = time.monotonic() - t0_wall
+    print('simulator waiting for lockstep clients: %.0f %% of the wall time at the end; in all %s' % (
+        100.0 * float(loop.get('share of wall time waiting for lockstep clients', 'nan')),
+        ', '.join('%s %.0f s (%.0f %%)' % (n, w, 100.0 * w / total) for n, w in sorted(waited.items()))))
     print('soak: %s' % ('passed' if not problems else 'failed (%d problems)' % len(problems)))
     return 0 if not problems else 1
 
