@@ -158,8 +158,8 @@ def main():
         loop = diag.get('control_loop: control_loop', {})
     prefix = 'wall time waited for '
     waited = dict((k[len(prefix):-4], float(v)) for k, v in loop.items() if k.startswith(prefix))
-    total = time.monotonic() - t0_wall
-    print('simulator waiting for lockstep clients: %.0f %% of the wall time at the end; in all %s' % (
+    total = sum(waited.values()) or float('nan')
+    print('simulator waiting for lockstep clients: %.0f %% of its wall time at the end; of all its waiting, %s' % (
         100.0 * float(loop.get('share of wall time waiting for lockstep clients', 'nan')),
         ', '.join('%s %.0f s (%.0f %%)' % (n, w, 100.0 * w / total) for n, w in sorted(waited.items()))))
     print('soak: %s' % ('passed' if not problems else 'failed (%d problems)' % len(problems)))
