@@ -402,9 +402,7 @@ void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat
     stat.add("real-time factor", real_time_factor_);
     stat.add("share of wall time waiting for lockstep clients", lockstep_wait_share_);
     std::lock_guard<std::mutex> lock(sync_mutex_);
-    for (auto& [name, client] : sync_clients_) {
-      stat.add("wall time waited for " + name + " (s)", client.waited);
-    }
+    for (const auto& [name, client] : sync_clients_) stat.add("wall time waited for " + name + " (s)", client.waited);
   }
 }
 
