@@ -15,7 +15,7 @@ find_package(Eigen3 REQUIRED)
 #catkin_lint: ignore missing_depend
 find_package(urdfdom REQUIRED)
 
-generate_dynamic_reconfigure_options(cfg/Follower.cfg)
+generate_dynamic_reconfigure_options(cfg/FollowerParams.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

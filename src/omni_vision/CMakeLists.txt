@@ -12,7 +12,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
 
-generate_dynamic_reconfigure_options(cfg/Tracker.cfg)
+generate_dynamic_reconfigure_options(cfg/TrackerParams.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
