@@ -16,7 +16,7 @@
        on the CUnet, `pc:=vision` on the camera's, against one master, clocks kept in step by
        chrony. The groups below are not indented, to keep this file's history readable. -->
   <arg name="pc" default="both"
-       doc="both: everything here | vision: the camera side (capture, tracker, camera tf) | control: the rest (CUnet base, fusion as its own node, follower, teleop)"/>
+       doc="both: everything here | vision: the camera side (capture, tracker, camera tf) | control: the rest (CUnet base; fusion, follower and teleop in their manager)"/>
   <arg name="pc_allowed_both_vision_control" value="$(eval {'both': 0, 'vision': 0, 'control': 0}[pc])"/>
 
   <group if="$(eval pc != 'vision')">
@@ -28,9 +28,9 @@
         args="0 0 0 0 0 0 world map"/>
   </group>
 
-  <!-- With vision: capture and tracker in one nodelet manager (frames are not copied), the
-       fusion (world -> odom) there too, the follower with the command mux, and teleop
-       through it. -->
+  <!-- With vision: capture and tracker in one nodelet manager (frames are not copied); the
+       fusion (world -> odom), the follower with the command mux and teleop through it in the
+       control side's manager, as in sim.launch. -->
   <group if="$(arg vision)">
     <group if="$(eval pc != 'control')">
     <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
@@ -48,14 +48,17 @@
     </include>
     </group>
     <group if="$(eval pc != 'vision')">
-    <!-- Split: the fusion runs with the control, a node of its own. -->
+    <node pkg="nodelet" type="nodelet" name="control_manager" args="manager" output="screen" required="true"/>
     <include file="$(find omni_control)/launch/pose_fusion.launch">
-      <arg name="manager" value="$(eval 'camera_manager' if pc == 'both' else '')"/>
+      <arg name="manager" value="control_manager"/>
     </include>
-    <include file="$(find omni_control)/launch/follower.launch"/>
+    <include file="$(find omni_control)/launch/follower.launch">
+      <arg name="manager" value="control_manager"/>
+    </include>
     <include file="$(find omni_control)/launch/teleop.launch">
       <arg name="joy" value="$(arg joy)"/>
       <arg name="joy_dev" value="$(arg joy_dev)"/>
+      <arg name="manager" value="control_manager"/>
     </include>
     </group>
   </group>

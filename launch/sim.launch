@@ -25,7 +25,7 @@
        `pc:=vision` on the camera's, against one master. The groups below are not indented, to
        keep this file's history readable. -->
   <arg name="pc" default="both"
-       doc="both: everything here | vision: the camera side (sim camera, tracker, camera tf, in their manager) | control: the rest (simulator, fusion as its own node, follower, teleop, rviz)"/>
+       doc="both: everything here | vision: the camera side (sim camera, tracker, camera tf, in their manager) | control: the rest (simulator; fusion, follower and teleop in their manager; rviz)"/>
   <arg name="pc_allowed_both_vision_control" value="$(eval {'both': 0, 'vision': 0, 'control': 0}[pc])"/>
   <arg name="camera_clock_offset" default="0.0"
        doc="s the camera PC's clock is ahead: the simulated camera adds it to every image stamp"/>
@@ -53,13 +53,19 @@
     <!-- A static transform needs no time: spare it the simulator's /clock traffic. -->
     <remap from="/clock" to="/clock_unused"/>
   </node>
+  <!-- The control side's nodelet manager: the fusion, the follower and teleop. The fused pose
+       reaches the follower without being serialised, and at each control step the simulator
+       waits for one process less. Not the camera's manager: the camera pipeline (the paper's
+       PC2) can die without taking the fusion with it, so world -> odom keeps its last
+       correction and the follower sees "camera lost" rather than a dead fusion (a fix is a few
+       hundred bytes to copy); and split over two PCs the fusion sees the camera PC's stamps
+       against the control PC's clock. -->
+  <node pkg="nodelet" type="nodelet" name="control_manager" args="manager" output="screen" required="true"/>
   <!-- world -> odom: camera + odometry fusion. As INTERFACES says, it is identity until the
-       first camera fix (one frame, 33 ms, after the start). Its own process, on the control
-       side, not in the camera's manager: the camera pipeline (the paper's PC2) can die without
-       taking the fusion with it, so world -> odom keeps its last correction and the follower
-       sees "camera lost" rather than a dead fusion (a fix is a few hundred bytes to copy); and
-       split over two PCs it sees the camera PC's stamps against the control PC's clock. -->
-  <include file="$(find omni_control)/launch/pose_fusion.launch"/>
+       first camera fix (one frame, 33 ms, after the start). -->
+  <include file="$(find omni_control)/launch/pose_fusion.launch">
+    <arg name="manager" value="control_manager"/>
+  </include>
   </group>
 
   <!-- The simulated camera and the tracker share one nodelet manager: frames are not copied. -->
@@ -73,6 +79,8 @@
     <param name="noise" value="$(arg camera_noise)"/>
     <param name="distractors" value="$(arg distractors)"/>
     <param name="camera_clock_offset" value="$(arg camera_clock_offset)"/>
+    <!-- The loader needs no clock; the camera itself takes /clock past this remap. -->
+    <remap from="/clock" to="/clock_unused"/>
   </node>
   <include file="$(find omni_vision)/launch/tracker.launch">
     <arg name="manager" value="camera_manager"/>
@@ -87,6 +95,7 @@
        the command mux, and joystick teleop through it. -->
   <group if="$(eval pc != 'vision')">
   <include file="$(find omni_control)/launch/follower.launch">
+    <arg name="manager" value="control_manager"/>
     <arg name="goal_x" value="$(arg goal_x)"/>
     <arg name="goal_y" value="$(arg goal_y)"/>
     <arg name="goal_yaw" value="$(arg goal_yaw)"/>
@@ -94,6 +103,7 @@
   <include file="$(find omni_control)/launch/teleop.launch">
     <arg name="joy" value="$(arg joy)"/>
     <arg name="joy_dev" value="$(arg joy_dev)"/>
+    <arg name="manager" value="control_manager"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -84,6 +84,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)
   target_link_libraries(test_${PROJECT_NAME}_sim ${PROJECT_NAME}_sim gtest_main)
 
+  # The ROS layer's inline callback queue, against a live master.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_inline_callback_queue test/inline_callback_queue.test test/test_inline_callback_queue.cpp)
+  target_link_libraries(test_inline_callback_queue ${catkin_LIBRARIES})
+
   # Benchmarks are built with the tests and run by `make bench`, never as tests.
   find_package(benchmark REQUIRED)
   catkin_add_executable_with_gtest(bench_loop_jitter test/bench_loop_jitter.cpp EXCLUDE_FROM_ALL)

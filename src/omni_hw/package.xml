@@ -26,5 +26,7 @@
   <depend>bullet</depend>
   <build_depend>pkg-config</build_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rostopic</test_depend>
   <test_depend>libbenchmark-dev</test_depend>
 </package>

@@ -7,7 +7,14 @@
   <arg name="goal_x" default="" doc="a goal in world to run at start; empty: wait for goals"/>
   <arg name="goal_y" default=""/>
   <arg name="goal_yaw" default="0.0"/>
-  <node pkg="omni_control" type="follower_node" name="follower" output="screen" required="true">
+  <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone node"/>
+  <node name="follower" output="screen" required="true"
+        pkg="$(eval 'omni_control' if manager == '' else 'nodelet')"
+        type="$(eval 'follower_node' if manager == '' else 'nodelet')"
+        args="$(eval '' if manager == '' else 'load omni_control/Follower ' + manager)">
+    <!-- A nodelet's loader needs no clock (the nodelet runs on its manager's): spare it the
+         simulator's /clock traffic. -->
+    <remap if="$(eval manager != '')" from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg config)"/>
     <param name="pose_topic" value="$(arg pose_topic)"/>
     <param if="$(eval goal_x != '' and goal_y != '')" name="goal_x" value="$(arg goal_x)" type="double"/>

@@ -9,16 +9,13 @@
   <arg name="initial_yaw" default="0.0" doc="rad"/>
   <arg name="pose_topic" default="/omni_vision/pose" doc="camera fixes in"/>
 
-  <node if="$(eval manager == '')" pkg="omni_control" type="pose_fusion_node" name="pose_fusion"
-        output="screen" required="true">
-    <rosparam command="load" file="$(arg config)"/>
-    <param name="initial_x" value="$(arg initial_x)"/>
-    <param name="initial_y" value="$(arg initial_y)"/>
-    <param name="initial_yaw" value="$(arg initial_yaw)"/>
-    <remap from="omni_vision/pose" to="$(arg pose_topic)"/>
-  </node>
-  <node unless="$(eval manager == '')" pkg="nodelet" type="nodelet" name="pose_fusion" output="screen"
-        args="load omni_control/PoseFusion $(arg manager)" required="true">
+  <node name="pose_fusion" output="screen" required="true"
+        pkg="$(eval 'omni_control' if manager == '' else 'nodelet')"
+        type="$(eval 'pose_fusion_node' if manager == '' else 'nodelet')"
+        args="$(eval '' if manager == '' else 'load omni_control/PoseFusion ' + manager)">
+    <!-- A nodelet's loader needs no clock (the nodelet runs on its manager's): spare it the
+         simulator's /clock traffic. -->
+    <remap if="$(eval manager != '')" from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg config)"/>
     <param name="initial_x" value="$(arg initial_x)"/>
     <param name="initial_y" value="$(arg initial_y)"/>

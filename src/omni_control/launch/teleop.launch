@@ -5,6 +5,7 @@
   <arg name="joy_dev" default="/dev/input/js0" doc="joystick device, or a FIFO of js_event records"/>
   <arg name="cmd_vel" default="teleop/cmd_vel" doc="where teleop's commands go"/>
   <arg name="config" default="$(find omni_control)/config/teleop.yaml"/>
+  <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone node"/>
 
   <node if="$(arg joy)" pkg="omni_control" type="joy_node" name="joy_node" output="screen">
     <param name="dev" value="$(arg joy_dev)"/>
@@ -15,7 +16,13 @@
     <param name="coalesce_interval" value="0.001"/>
   </node>
 
-  <node pkg="omni_control" type="teleop_node" name="teleop" output="screen">
+  <node name="teleop" output="screen"
+        pkg="$(eval 'omni_control' if manager == '' else 'nodelet')"
+        type="$(eval 'teleop_node' if manager == '' else 'nodelet')"
+        args="$(eval '' if manager == '' else 'load omni_control/Teleop ' + manager)">
+    <!-- A nodelet's loader needs no clock (the nodelet runs on its manager's): spare it the
+         simulator's /clock traffic. -->
+    <remap if="$(eval manager != '')" from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg config)"/>
     <remap from="teleop/cmd_vel" to="$(arg cmd_vel)"/>
   </node>

@@ -106,8 +106,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     // now() up to a clock period late.
     const double clock_rate = readRange(pnh_, "clock_rate", 100.0, 0.0, loop_rate_);
     clock_divider_ = std::max<std::int64_t>(1, std::llround(loop_rate_ / clock_rate));
-    sync_sub_ = nh_.subscribe("/sim/sync", 100, &ControlLoop::onSync, this,
-                              ros::TransportHints().tcpNoDelay());
+    sync_sub_ = omni_hw::subscribeInline(nh_, "/sim/sync", 100, &ControlLoop::onSync, this, inline_queue_);
   }
   for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
 
@@ -118,8 +117,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &ControlLoop::onCommand, this,
-                           ros::TransportHints().tcpNoDelay());
+  cmd_sub_ = omni_hw::subscribeInline(nh_, "cmd_vel", 10, &ControlLoop::onCommand, this, inline_queue_);
   ROS_INFO("control loop: %zu wheels on '%s' hardware at %.0f Hz", joint_names.size(),
            hardware.c_str(), loop_rate_);
 }
@@ -222,6 +220,8 @@ void ControlLoop::onSync(const omni_hw::SimSync& msg) {
     SyncClient& c = sync_clients_[name];
     c.until = msg.until.toSec();
     c.published = msg.published;
+    c.publisher = msg.publisher.empty() ? name : msg.publisher;
+    if (c.publisher[0] != '/') c.publisher = "/" + c.publisher;
     c.heard_wall = omni_hw::monotonicNow();
   }
   sync_cv_.notify_all();
@@ -234,6 +234,14 @@ bool ControlLoop::clientWouldHold(double t) {
   return false;
 }
 
+std::uint64_t ControlLoop::publishedBy(const std::string& publisher) const {
+  // Clients in one process (nodelets in a manager) share a caller id: their inputs add up.
+  std::uint64_t n = 0;
+  for (const auto& [name, client] : sync_clients_)
+    if (client.publisher == publisher) n += client.published;
+  return n;
+}
+
 void ControlLoop::waitForSyncClients(double t) {
   std::unique_lock<std::mutex> lock(sync_mutex_);
   const double wait_start = omni_hw::monotonicNow();
@@ -243,7 +251,7 @@ void ControlLoop::waitForSyncClients(double t) {
       // A client wants to see the state at `until` before the simulation moves past it,
       // and its inputs must all have arrived.
       const bool behind = it->second.until < t - 1e-6;  // stamps are whole nanoseconds
-      const bool inputs_in_flight = inputs_received_[it->first] < it->second.published;
+      const bool inputs_in_flight = inputs_received_[it->second.publisher] < publishedBy(it->second.publisher);
       if (behind || inputs_in_flight) {
         blocking = it;
         break;
@@ -257,7 +265,7 @@ void ControlLoop::waitForSyncClients(double t) {
       ROS_WARN("sim: lockstep client '%s' silent for %.1f s of wall time at %.3f s (it allowed "
                "%.3f s; %lu of its %lu inputs arrived); dropped",
                blocking->first.c_str(), sync_timeout_, t, blocking->second.until,
-               static_cast<unsigned long>(inputs_received_[blocking->first]),
+               static_cast<unsigned long>(inputs_received_[blocking->second.publisher]),
                static_cast<unsigned long>(blocking->second.published));
       sync_clients_.erase(blocking);
       continue;
@@ -265,7 +273,7 @@ void ControlLoop::waitForSyncClients(double t) {
     if (omni_hw::monotonicNow() - wait_start > 1.0)
       ROS_WARN_THROTTLE(1.0, "sim: waiting at %.3f s for lockstep client '%s' (it allowed %.3f s; %lu of its %lu inputs arrived)",
                       t, blocking->first.c_str(), blocking->second.until,
-                      static_cast<unsigned long>(inputs_received_[blocking->first]),
+                      static_cast<unsigned long>(inputs_received_[blocking->second.publisher]),
                       static_cast<unsigned long>(blocking->second.published));
     const double before = omni_hw::monotonicNow();
     sync_cv_.wait_for(lock, std::chrono::milliseconds(20));

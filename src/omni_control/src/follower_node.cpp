@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "follower");
   ros::NodeHandle nh, pnh("~");
   try {
-    omni_control::FollowerRos follower(nh, pnh);
+    omni_control::FollowerRos follower(nh, pnh, ros::this_node::getName());
     follower.start();
     ros::AsyncSpinner spinner(2);
     spinner.start();

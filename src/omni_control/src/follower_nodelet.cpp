@@ -17,7 +17,7 @@ class FollowerNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     try {
-      follower_ = std::make_unique<FollowerRos>(getNodeHandle(), getPrivateNodeHandle());
+      follower_ = std::make_unique<FollowerRos>(getNodeHandle(), getPrivateNodeHandle(), getName());
     } catch (const std::exception& e) {
       NODELET_FATAL("follower not started: %s", e.what());
       throw;

@@ -75,8 +75,8 @@ geometry_msgs::PoseStamped toPoseStamped(const Pose2D& p, const std::string& fra
 }
 }  // namespace
 
-FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), mux_(readMux(pnh)) {
+FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name)
+    : nh_(nh), pnh_(pnh), name_(name), mux_(readMux(pnh)) {
   rate_ = readRange(pnh_, "rate", 50.0, 0.0, 1000.0);
   world_frame_ = readParam<std::string>(pnh_, "world_frame", "world");
   if (world_frame_.empty()) throw ParameterError("parameter '" + pnh_.resolveName("world_frame") + "' is empty; allowed: a frame name");
@@ -122,8 +122,10 @@ void FollowerRos::start() {
   workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
   goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("omni_control/goal", 1, true);
   if (lockstep_) sync_pub_ = nh_.advertise<omni_hw::SimSync>("/sim/sync", 100);
-  pose_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
-                            &FollowerRos::onPose, this, ros::TransportHints().tcpNoDelay());
+  // The pose is handled on roscpp's network thread: it only stores the pose and wakes the
+  // step, which in lockstep the simulator waits for.
+  pose_sub_ = omni_hw::subscribeInline(nh_, readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
+                                       &FollowerRos::onPose, this, inline_queue_);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &FollowerRos::onSimpleGoal, this);
   teleop_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "teleop_topic", "/teleop/cmd_vel"), 10,
                               &FollowerRos::onTeleop, this, ros::TransportHints().tcpNoDelay());
@@ -156,12 +158,17 @@ void FollowerRos::start() {
   }
   reconfigure_->setCallback([this](omni_control::FollowerParamsConfig& c, uint32_t l) { onReconfigure(c, l); });
 
-  updater_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_);
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, name_);
   updater_->setHardwareID("trajectory_follower");
   updater_->add("follower", this, &FollowerRos::diagnose);
   publishWorkspace();
 
   if (lockstep_) {
+    // The clock wakes the lockstep thread when it alone can make a step ready (a dead pose
+    // source). The simulator's own /clock, past any remapping of a nodelet's handles; in a
+    // process with use_sim_time roscpp already receives it, so this adds no connection.
+    ros::NodeHandle clock_nh;
+    clock_sub_ = omni_hw::subscribeInline(clock_nh, "/clock", 10, &FollowerRos::onClock, this, inline_queue_);
     lockstep_thread_ = std::thread([this] { runLockstep(); });
     ROS_INFO("follower: lockstep with the simulator at %.0f Hz", rate_);
   } else {
@@ -172,6 +179,9 @@ void FollowerRos::start() {
 void FollowerRos::stop() {
   if (!running_.exchange(false)) return;
   timer_.stop();
+  pose_sub_.shutdown();  // the inline callbacks: no more of them past this point
+  clock_sub_.shutdown();
+  pose_cv_.notify_all();
   if (lockstep_thread_.joinable()) lockstep_thread_.join();
 }
 
@@ -199,6 +209,18 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
   }
   pose_ = Pose2D{p.position.x, p.position.y, yaw};
   pose_stamp_ = stamp;
+  ++wake_seq_;
+  pose_cv_.notify_all();
+}
+
+void FollowerRos::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Kept here too: roscpp sets ros::Time on another thread, maybe after this runs.
+    sim_clock_ = msg->clock.toSec();
+    if (wake_clock_ < 0.0 || sim_clock_ < wake_clock_ - kTimeEps) return;
+    ++wake_seq_;
+  }
   pose_cv_.notify_all();
 }
 
@@ -537,7 +559,8 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
 
 void FollowerRos::sendSync(double until) {
   omni_hw::SimSync msg;
-  msg.client = ros::this_node::getName();  // the caller id the simulator sees on /cmd_vel
+  msg.client = name_;
+  msg.publisher = ros::this_node::getName();  // the caller id the simulator sees on /cmd_vel
   msg.until = ros::Time(std::max(0.0, until));
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -559,7 +582,15 @@ void FollowerRos::runLockstep() {
   sendSync(k * period);
   while (running_ && ros::ok()) {
     const double t = k * period;
-    const double clock = ros::Time::now().toSec();
+    double clock = 0.0;
+    std::uint64_t seen = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // From here on a clock at or past t wakes this thread (onClock).
+      wake_clock_ = t;
+      seen = wake_seq_;
+      clock = std::max(ros::Time::now().toSec(), sim_clock_);
+    }
     if (clock < last_clock - kTimeEps) {
       // The clock went back (simulator restarted): join it again.
       ROS_WARN("follower: simulated time went back from %.3f to %.3f s; joining again", last_clock, clock);
@@ -594,9 +625,10 @@ void FollowerRos::runLockstep() {
       sendSync(k * period);  // a sync lost while connections were being made
       last_sync_wall = wallNow();
     }
-    // Woken by the pose; the clock alone (a dead pose source) is polled each millisecond.
+    // Until a pose, or the clock at t (a dead pose source), came since the check above. The
+    // timeout is for the wall-time rules above: a late pose, a lost sync.
     std::unique_lock<std::mutex> lock(mutex_);
-    pose_cv_.wait_for(lock, std::chrono::milliseconds(1));
+    pose_cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return wake_seq_ != seen || !running_; });
   }
 }
 

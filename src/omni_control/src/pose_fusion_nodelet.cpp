@@ -5,9 +5,11 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 
+#include <boost/make_shared.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -19,6 +21,7 @@
 
 #include "omni_control/msg_conversions.hpp"
 #include "omni_control/pose_fusion.hpp"
+#include "omni_hw/inline_callback_queue.hpp"
 #include "omni_hw/ros_params.hpp"
 
 namespace omni_control {
@@ -31,6 +34,14 @@ std::string bare(const std::string& frame) { return !frame.empty() && frame[0] =
 }  // namespace
 
 class PoseFusionNodelet : public nodelet::Nodelet {
+ public:
+  // The inputs run on roscpp's network thread, not the nodelet's queue: stop them first.
+  ~PoseFusionNodelet() override {
+    odom_sub_.shutdown();
+    fix_sub_.shutdown();
+    diag_timer_.stop();
+  }
+
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -46,14 +57,17 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     diagnostics_->setHardwareID("pose_fusion");
     diagnostics_->add("pose_fusion", this, &PoseFusionNodelet::diagnose);
-    // Callbacks run on this nodelet's single-threaded queue: no locking needed. They can run
-    // before onInit returns, so everything they use (diagnostics_) exists before they are
-    // subscribed: an odometry message in between crashed the standalone node.
-    odom_sub_ = nh.subscribe("odom", 50, &PoseFusionNodelet::onOdometry, this, ros::TransportHints().tcpNoDelay());
-    fix_sub_ = nh.subscribe("omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, ros::TransportHints().tcpNoDelay());
+    // Odometry and fixes are handled as they arrive, on roscpp's network thread: the fused
+    // pose is on the simulator's lockstep path at every control step. They and the timer
+    // below hold mutex_. They can run before onInit returns, so everything they use
+    // (diagnostics_) exists before they are subscribed: an odometry message in between
+    // crashed the standalone node.
+    odom_sub_ = omni_hw::subscribeInline(nh, "odom", 50, &PoseFusionNodelet::onOdometry, this, inline_queue_);
+    fix_sub_ = omni_hw::subscribeInline(nh, "omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, inline_queue_);
     // Freshness is judged at odometry stamps; this timer stands in while odometry is silent,
     // so that a dead base still shows as a stale fusion.
     diag_timer_ = nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex_);
       const ros::Time now = ros::Time::now();
       const PoseHistory& h = fusion_->history();
       if (h.empty() || now.toSec() - h.newest() > 0.1)
@@ -62,6 +76,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
         diagnostics_->update();
     });
 
+    std::lock_guard<std::mutex> lock(mutex_);
     const Pose2D& c = fusion_->correction();
     NODELET_INFO("pose fusion: %s -> %s from '%s' fixes and '%s'; %s -> %s starts at (%.3f, %.3f, %.3f); "
                  "camera_timeout %.3f s, max_future %.3f s, max_age %.3f s, gain %.2f",
@@ -101,6 +116,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time stamp = msg->header.stamp;
     if (bare(msg->header.frame_id) != odom_frame_ || bare(msg->child_frame_id) != base_frame_) {
       NODELET_WARN_THROTTLE(2.0, "odometry refused: frames '%s' -> '%s'; expected '%s' -> '%s'",
@@ -140,17 +156,19 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     // The fused pose only while the camera is fresh: silence means "camera lost".
     if (fusion_->fresh(stamp.toSec())) {
       const Pose2D w = fusion_->fuse(odom);
-      nav_msgs::Odometry out;
-      out.header.stamp = stamp;
-      out.header.frame_id = world_frame_;
-      out.child_frame_id = base_frame_;
-      out.pose.pose.position.x = w.x;
-      out.pose.pose.position.y = w.y;
-      out.pose.pose.orientation = quaternionOf(w.yaw);
+      // A shared pointer: the follower in the same manager gets it without a copy, inside
+      // publish() (its callback is inline).
+      auto out = boost::make_shared<nav_msgs::Odometry>();
+      out->header.stamp = stamp;
+      out->header.frame_id = world_frame_;
+      out->child_frame_id = base_frame_;
+      out->pose.pose.position.x = w.x;
+      out->pose.pose.position.y = w.y;
+      out->pose.pose.orientation = quaternionOf(w.yaw);
       // The fix's own uncertainty: odometry adds well under a millimetre over a camera_timeout
       // (and a gain below 1 averages noise down, so this errs on the safe side).
-      out.pose.covariance = fix_covariance_;
-      out.twist = msg->twist;  // body frame, as odometry gives it
+      out->pose.covariance = fix_covariance_;
+      out->twist = msg->twist;  // body frame, as odometry gives it
       pose_pub_.publish(out);
     }
     tick(stamp);
@@ -167,6 +185,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   }
 
   void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = knownNow();
     if (bare(msg->header.frame_id) != world_frame_) {
       ++wrong_frame_;
@@ -293,6 +312,8 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     stat.add("correction yaw (rad)", c.yaw);
   }
 
+  omni_hw::InlineCallbackQueue inline_queue_;  // outlives the subscribers
+  std::mutex mutex_;  // the inputs (network thread) against the timer (the nodelet's queue)
   std::string world_frame_, odom_frame_, base_frame_;
   PoseFusionConfig config_;
   std::unique_ptr<PoseFusion> fusion_;

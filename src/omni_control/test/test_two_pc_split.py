@@ -67,7 +67,7 @@ START, GOAL = (0.0, 1.2), (0.40, 2.00)
 FPS = 30.0
 VISION_IP, CONTROL_IP = '127.0.0.2', '127.0.0.1'
 VISION_NODES = ['/camera_manager', '/sim_camera', '/marker_tracker', '/camera_tf']
-CONTROL_NODES = ['/control_loop', '/robot_state_publisher', '/world_to_map', '/pose_fusion', '/follower',
+CONTROL_NODES = ['/control_loop', '/robot_state_publisher', '/world_to_map', '/control_manager', '/pose_fusion', '/follower',
                  '/teleop']
 LINE = (GOAL[0] - START[0], GOAL[1] - START[1])
 LENGTH = math.hypot(*LINE)
@@ -206,12 +206,13 @@ class TwoPcSplit(unittest.TestCase):
             self.assertEqual(hosts[name], VISION_IP, f'{name} is not on the vision PC')
         for name in CONTROL_NODES:
             self.assertEqual(hosts[name], CONTROL_IP, f'{name} is not on the control PC')
-        # The data crosses: the fixes' publisher is on the vision PC, the fusion takes them.
+        # The data crosses: the fixes' publisher is on the vision PC, the fusion (a nodelet in
+        # the control side's manager, which the master knows it by) takes them.
         pubs, subs, _ = master.getSystemState()
         pose_pubs = dict(pubs).get('/omni_vision/pose', [])
         pose_subs = dict(subs).get('/omni_vision/pose', [])
         self.assertEqual(pose_pubs, ['/camera_manager'])
-        self.assertIn('/pose_fusion', pose_subs)
+        self.assertIn('/control_manager', pose_subs)
         self.assertEqual(urlparse(master.lookupNode('/camera_manager')).hostname, VISION_IP)
 
     # ---- the run ----
@@ -274,7 +275,7 @@ class TwoPcSplit(unittest.TestCase):
 
     def fusion_connected(self):
         pubs, subs, _ = rosgraph.Master('/test_two_pc_split').getSystemState()
-        return '/pose_fusion' in dict(subs).get('/omni_vision/pose', []) and \
+        return '/control_manager' in dict(subs).get('/omni_vision/pose', []) and \
             '/camera_manager' in dict(pubs).get('/omni_vision/pose', [])
 
     def check_stamps(self):

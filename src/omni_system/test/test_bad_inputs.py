@@ -35,7 +35,7 @@ from sim_client import make_goal  # noqa: E402
 START = (0.0, 1.2, 0.0)
 GOAL = (0.4, 2.0, 0.0)
 NO_MOTION = 0.0005   # m
-NODES = ('/control_loop', '/pose_fusion', '/follower', '/teleop', '/camera_manager', '/marker_tracker',
+NODES = ('/control_loop', '/control_manager', '/pose_fusion', '/follower', '/teleop', '/camera_manager', '/marker_tracker',
          '/sim_camera', '/camera_tf', '/robot_state_publisher', '/world_to_map')
 NAN, INF = float('nan'), float('inf')
 

@@ -151,7 +151,7 @@ class CameraLossTest(unittest.TestCase):
             self.assertEqual(a, b)
         self.assertAlmostEqual(t2.transform.translation.y, 1.2, delta=0.01)  # the start's correction
         alive = rosnode.rosnode_ping_all()[0]
-        for node in ('/control_loop', '/pose_fusion', '/follower', '/teleop', '/joy_node'):
+        for node in ('/control_loop', '/control_manager', '/pose_fusion', '/follower', '/teleop', '/joy_node'):
             self.assertIn(node, alive)
         self.assertNotIn('/camera_manager', alive)
         # The follower holds the goal for lost_timeout (2 s), then aborts it.

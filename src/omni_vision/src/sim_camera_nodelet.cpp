@@ -40,6 +40,7 @@
 #include <sensor_msgs/image_encodings.h>
 
 #include "omni_control/urdf_geometry.hpp"
+#include "omni_hw/inline_callback_queue.hpp"
 #include "omni_hw/ros_params.hpp"
 #include "omni_vision/sim_camera_renderer.hpp"
 
@@ -84,6 +85,9 @@ struct TruthSample {
 class SimCameraNodelet : public nodelet::Nodelet {
  public:
   ~SimCameraNodelet() override {
+    // The callbacks run on roscpp's network thread, not the nodelet's queue: stop them first.
+    clock_sub_.shutdown();
+    truth_sub_.shutdown();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
@@ -112,9 +116,13 @@ class SimCameraNodelet : public nodelet::Nodelet {
     // of 320x240 are 28 MB at most, per such subscriber.
     camera_pub_ = it.advertiseCamera("camera/image_raw", 120);
     sync_pub_ = nh.advertise<omni_hw::SimSync>("/sim/sync", 100);
-    clock_sub_ = nh.subscribe("/clock", 100, &SimCameraNodelet::onClock, this, ros::TransportHints().tcpNoDelay());
-    truth_sub_ = nh.subscribe("/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this,
-                              ros::TransportHints().tcpNoDelay());
+    // Handled on roscpp's network thread as they arrive: they only store and wake the camera
+    // thread, and at each frame the simulator waits for the ground truth to get here.
+    // The simulator's clock itself, past any remapping of the nodelet's: its loader keeps off
+    // /clock, which it has no use for.
+    ros::NodeHandle clock_nh;
+    clock_sub_ = omni_hw::subscribeInline(clock_nh, "/clock", 100, &SimCameraNodelet::onClock, this, inline_queue_);
+    truth_sub_ = omni_hw::subscribeInline(nh, "/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this, inline_queue_);
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, getPrivateNodeHandle(), getName());
     updater_->setHardwareID("sim_camera");
     updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
@@ -293,6 +301,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     }
     msg.client = getName();
     msg.published = 0;
+    msg.publisher = ros::this_node::getName();
     sync_pub_.publish(msg);
   }
 
@@ -497,6 +506,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   // ROS.
   image_transport::CameraPublisher camera_pub_;
   ros::Publisher sync_pub_;
+  omni_hw::InlineCallbackQueue inline_queue_;  // outlives the subscribers
   ros::Subscriber clock_sub_, truth_sub_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
 

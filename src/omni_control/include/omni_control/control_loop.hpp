@@ -18,6 +18,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
+#include "omni_hw/inline_callback_queue.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/robot_hw.hpp"
 
@@ -41,6 +42,8 @@ class ControlLoop {
   void runSimulated();  // steps simulated time, publishes /clock, paced by sim_speed
   void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
   void onSync(const omni_hw::SimSync& msg);
+  // Inputs the lockstep clients with this caller id have published (sync_mutex_ held).
+  std::uint64_t publishedBy(const std::string& publisher) const;
   // Lockstep: blocks until no sync client still has to react to a time before `t`.
   void waitForSyncClients(double t);
   bool clientWouldHold(double t);
@@ -65,6 +68,9 @@ class ControlLoop {
   double inconsistency_warn_;
   std::vector<double> pose_covariance_, twist_covariance_;
 
+  // cmd_vel and the lockstep syncs are handled on roscpp's network thread (declared before
+  // the subscribers, which it outlives).
+  omni_hw::InlineCallbackQueue inline_queue_;
   ros::Subscriber cmd_sub_;
   ros::Publisher joint_state_pub_, odom_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
@@ -87,6 +93,7 @@ class ControlLoop {
   struct SyncClient {
     double until = 0.0;
     std::uint64_t published = 0;
+    std::string publisher;  // the caller id of its inputs
     double heard_wall = 0.0;
     double waited = 0.0;  // s of wall time the loop waited for this client, in all
   };

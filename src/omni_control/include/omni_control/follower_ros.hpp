@@ -25,6 +25,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -33,13 +34,15 @@
 #include "omni_control/command_mux.hpp"
 #include "omni_control/follower.hpp"
 #include "omni_control/goal_validation.hpp"
+#include "omni_hw/inline_callback_queue.hpp"
 
 namespace omni_control {
 
 class FollowerRos {
  public:
-  // Reads and validates parameters; throws omni_hw::ParameterError naming a bad one.
-  FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  // Reads and validates parameters; throws omni_hw::ParameterError naming a bad one. `name`:
+  // the node's or nodelet's name, for the diagnostics and the simulator's lockstep.
+  FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
   ~FollowerRos();
   void start();
   void stop();
@@ -61,6 +64,7 @@ class FollowerRos {
   void onActionCancel(GoalHandle handle);
   void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
   void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
+  void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
 
@@ -81,12 +85,16 @@ class FollowerRos {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
+  std::string name_;
   double rate_ = 50.0;
   std::string world_frame_;
   bool lockstep_ = false;
 
   std::mutex mutex_;  // everything below; never held while calling actionlib
-  std::condition_variable pose_cv_;  // a new pose (wakes the lockstep thread)
+  std::condition_variable pose_cv_;  // a new pose, or the clock reached wake_clock_ (wakes the lockstep thread)
+  double wake_clock_ = -1.0;  // the lockstep step's time: a clock at it wakes the thread
+  double sim_clock_ = 0.0;    // the newest /clock (lockstep only)
+  std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
   PoseFollower follower_;
   GoalArea area_;  // the workspace, cut to the camera's floor footprint once it is known
   std::string footprint_status_ = "none received: the workspace alone applies";
@@ -109,7 +117,8 @@ class FollowerRos {
   unsigned ticks_ = 0;
   bool force_diagnostics_ = false;
 
-  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_;
+  omni_hw::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
+  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_;
   ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, sync_pub_;
   ros::ServiceServer stop_srv_;
   ros::Timer timer_;
