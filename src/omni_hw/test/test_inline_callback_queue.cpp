@@ -1,6 +1,6 @@
 // rostest: omni_hw::InlineCallbackQueue runs a subscription's callbacks on the thread that
 // delivers the message, with no spinner anywhere in this process, one at a time, and not
-// after the subscriber is shut down.
+// after the subscriber is shut down; a timer's it leaves to the fallback queue.
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -9,6 +9,7 @@
 
 #include <boost/make_shared.hpp>
 #include <gtest/gtest.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/UInt32.h>
 
@@ -123,6 +124,22 @@ TEST(InlineCallbackQueue, NoCallbackAfterShutdown) {
   const int calls = rec.calls;
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 15 messages at 50 Hz
   EXPECT_EQ(rec.calls.load(), calls);
+}
+
+// A timer made on a node handle that uses the queue is not run inline (roscpp would deadlock):
+// it goes to the fallback queue, and runs when that queue is served.
+TEST(InlineCallbackQueue, SendsTimersToTheFallbackQueue) {
+  ros::CallbackQueue fallback;
+  omni_hw::InlineCallbackQueue queue(&fallback);
+  ros::NodeHandle nh;
+  nh.setCallbackQueue(&queue);
+  std::atomic<int> fired{0};
+  ros::WallTimer timer = nh.createWallTimer(ros::WallDuration(0.01), [&](const ros::WallTimerEvent&) { ++fired; });
+  ASSERT_TRUE(waitFor([&] { return !fallback.isEmpty(); }, 5.0)) << "the timer's callback never reached the fallback";
+  EXPECT_EQ(fired.load(), 0) << "the timer ran inline";
+  fallback.callAvailable(ros::WallDuration(0.5));
+  EXPECT_GE(fired.load(), 1);
+  timer.stop();
 }
 
 }  // namespace

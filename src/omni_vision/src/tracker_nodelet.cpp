@@ -17,6 +17,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "omni_control/urdf_geometry.hpp"
+#include "omni_hw/inline_callback_queue.hpp"
 #include "omni_hw/ros_params.hpp"
 #include "omni_vision/TrackerParamsConfig.h"
 #include "omni_vision/marker_tracker.hpp"
@@ -24,6 +25,10 @@
 namespace omni_vision {
 
 class MarkerTrackerNodelet : public nodelet::Nodelet {
+ public:
+  // Frames are handled on the thread that delivers them, not the nodelet's queue: stop them first.
+  ~MarkerTrackerNodelet() override { camera_sub_.shutdown(); }
+
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -56,7 +61,16 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     image_transport::ImageTransport it(nh);
     debug_pub_ = it.advertise("omni_vision/debug_image", 1);
     mask_pub_ = it.advertise("omni_vision/mask", 1);
-    camera_sub_ = it.subscribeCamera("camera/image_raw", 2, &MarkerTrackerNodelet::onImage, this);
+    // Each frame is tracked on the thread that delivers it: in the camera's nodelet manager the
+    // camera's own, inside its publish(), with no hand-off to a worker thread. The pose is then
+    // out before the camera takes its next frame, and in simulation before the simulated camera
+    // lets the simulator run on: otherwise, at many times real time, a fix could reach the
+    // fusion tens of simulated milliseconds late and look stale.
+    inline_queue_ = std::make_unique<omni_hw::InlineCallbackQueue>(nh.getCallbackQueue());
+    ros::NodeHandle frames_nh(nh);
+    frames_nh.setCallbackQueue(inline_queue_.get());
+    image_transport::ImageTransport frames_it(frames_nh);
+    camera_sub_ = frames_it.subscribeCamera("camera/image_raw", 2, &MarkerTrackerNodelet::onImage, this);
 
     diagnostics_.setHardwareID("marker_tracker");
     diagnostics_.add("marker_tracker", this, &MarkerTrackerNodelet::diagnose);
@@ -232,6 +246,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
   double footprint_inset_px_ = 16.0;
   double footprint_max_range_ = 10.0;
   image_transport::Publisher debug_pub_, mask_pub_;
+  std::unique_ptr<omni_hw::InlineCallbackQueue> inline_queue_;  // outlives camera_sub_
   image_transport::CameraSubscriber camera_sub_;
   diagnostic_updater::Updater diagnostics_;
   ros::Timer diag_timer_;
