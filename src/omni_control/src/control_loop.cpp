@@ -309,6 +309,10 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
 void ControlLoop::cycle(const ros::Time& now, double period) {
   const double t = now.toSec();
   now_ = t;
+  // A command takes effect from the next cycle on, never halfway through this one: what read()
+  // publishes (the simulator's ground truth) can make a client answer before update() runs,
+  // and which cycle its command then lands in would be a race.
+  std::unique_lock<std::mutex> command_lock(controller_mutex_);
   hw_->read(t, period);
 
   const std::size_t n = joints_.size();
@@ -320,12 +324,9 @@ void ControlLoop::cycle(const ros::Time& now, double period) {
   odometry_->update(positions, velocities);
 
   const omni_hw::HardwareHealth health = hw_->health();
-  Eigen::VectorXd commands;
-  {
-    std::lock_guard<std::mutex> lock(controller_mutex_);
-    if (health.level == omni_hw::HardwareHealth::Level::Error) controller_->halt();
-    commands = controller_->update(t, period);
-  }
+  if (health.level == omni_hw::HardwareHealth::Level::Error) controller_->halt();
+  const Eigen::VectorXd commands = controller_->update(t, period);
+  command_lock.unlock();
   if (health.level != last_health_) {
     if (health.level == omni_hw::HardwareHealth::Level::Error)
       ROS_ERROR("hardware fault, wheels stopped: %s", health.message.c_str());
