@@ -56,6 +56,11 @@ BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
   return c;
 }
 
+// Node names as the master gives them (caller ids), whether or not a client wrote the slash.
+std::string globalName(const std::string& name) {
+  return !name.empty() && name[0] == '/' ? name : "/" + name;
+}
+
 const char* levelName(omni_hw::HardwareHealth::Level level) {
   switch (level) {
     case omni_hw::HardwareHealth::Level::Ok: return "ok";
@@ -98,8 +103,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     sim_speed_ = readRange(pnh_, "sim_speed", 1.0, 0.0, 1000.0, false);
     sync_timeout_ = readRange(pnh_, "sync_timeout", 2.0, 0.0, 600.0);
     expected_clients_ = readParam(pnh_, "sync_clients", std::vector<std::string>{});
-    for (auto& name : expected_clients_)
-      if (name.empty() || name[0] != '/') name = "/" + name;
+    for (auto& name : expected_clients_) name = globalName(name);
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     // /clock goes to every node with use_sim_time: at every 2 ms cycle it was most of the
     // simulation's cost. Lockstep clients get it at the times they wait for; the others see
@@ -213,15 +217,13 @@ void ControlLoop::runSimulated() {
 }
 
 void ControlLoop::onSync(const omni_hw::SimSync& msg) {
-  std::string name = msg.client;
-  if (name.empty() || name[0] != '/') name = "/" + name;
+  const std::string name = globalName(msg.client);
   {
     std::lock_guard<std::mutex> lock(sync_mutex_);
     SyncClient& c = sync_clients_[name];
     c.until = msg.until.toSec();
     c.published = msg.published;
-    c.publisher = msg.publisher.empty() ? name : msg.publisher;
-    if (c.publisher[0] != '/') c.publisher = "/" + c.publisher;
+    c.publisher = msg.publisher.empty() ? name : globalName(msg.publisher);
     c.heard_wall = omni_hw::monotonicNow();
   }
   sync_cv_.notify_all();
@@ -309,10 +311,6 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
 void ControlLoop::cycle(const ros::Time& now, double period) {
   const double t = now.toSec();
   now_ = t;
-  // A command takes effect from the next cycle on, never halfway through this one: what read()
-  // publishes (the simulator's ground truth) can make a client answer before update() runs,
-  // and which cycle its command then lands in would be a race.
-  std::unique_lock<std::mutex> command_lock(controller_mutex_);
   hw_->read(t, period);
 
   const std::size_t n = joints_.size();
@@ -324,9 +322,12 @@ void ControlLoop::cycle(const ros::Time& now, double period) {
   odometry_->update(positions, velocities);
 
   const omni_hw::HardwareHealth health = hw_->health();
-  if (health.level == omni_hw::HardwareHealth::Level::Error) controller_->halt();
-  const Eigen::VectorXd commands = controller_->update(t, period);
-  command_lock.unlock();
+  Eigen::VectorXd commands;
+  {
+    std::lock_guard<std::mutex> lock(controller_mutex_);
+    if (health.level == omni_hw::HardwareHealth::Level::Error) controller_->halt();
+    commands = controller_->update(t, period);
+  }
   if (health.level != last_health_) {
     if (health.level == omni_hw::HardwareHealth::Level::Error)
       ROS_ERROR("hardware fault, wheels stopped: %s", health.message.c_str());

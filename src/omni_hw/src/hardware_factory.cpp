@@ -16,6 +16,9 @@ namespace {
 // The Bullet fake hardware, publishing the simulator's ground truth at ground_truth_rate and at
 // every cycle a lockstep client waits at (so the simulated camera has a sample at each frame's
 // time). Ground truth is for tests and display: it goes to /sim/ground_truth, never into tf.
+// It goes out in write(), once the controller has used the cycle's state (read() stepped the
+// physics to `time`; write() only stores targets): a client that answers a sample at once,
+// whatever the timing, lands its command in the next cycle.
 class GroundTruthSimRobotHW : public SimRobotHW {
  public:
   GroundTruthSimRobotHW(std::vector<std::string> joints, std::unique_ptr<OmniPhysics> physics,
@@ -28,6 +31,10 @@ class GroundTruthSimRobotHW : public SimRobotHW {
   void read(double time, double period) override {
     applyFaults();
     SimRobotHW::read(time, period);
+  }
+
+  void write(double time, double period) override {
+    SimRobotHW::write(time, period);
     if (time + 1e-9 < next_publish_) return;
     next_publish_ = time + period_ - 1e-9;
     publishSimState(time);
