@@ -5,6 +5,6 @@
   <include file="$(dirname)/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
   </include>
-  <node pkg="omni_control" type="manual_patterns.py" name="manual_patterns" output="screen"
+  <node pkg="omni_control" type="manual_patterns.py" name="manual_patterns" clear_params="true" output="screen"
         required="true"/>
 </launch>

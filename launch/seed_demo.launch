@@ -30,7 +30,7 @@
   <!-- Every cycle's ground truth in the record: the line distance misses no sample. -->
   <param name="control_loop/ground_truth_rate" value="500.0"/>
 
-  <node pkg="omni_system" type="seed_demo.py" name="seed_demo" output="screen" required="true">
+  <node pkg="omni_system" type="seed_demo.py" name="seed_demo" clear_params="true" output="screen" required="true">
     <param name="start_x" value="0.0"/>
     <param name="start_y" value="1.2"/>
     <param name="start_yaw" value="0.0"/>

@@ -48,7 +48,7 @@
   <rosparam if="$(eval pc == 'both')" param="control_loop/sync_clients">[/sim_camera, /follower]</rosparam>
 
   <!-- Frames (INTERFACES): world -> map identity for clients that use map. -->
-  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
+  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map" clear_params="true"
         args="0 0 0 0 0 0 world map">
     <!-- A static transform needs no time: spare it the simulator's /clock traffic. -->
     <remap from="/clock" to="/clock_unused"/>
@@ -60,7 +60,7 @@
        correction and the follower sees "camera lost" rather than a dead fusion (a fix is a few
        hundred bytes to copy); and split over two PCs the fusion sees the camera PC's stamps
        against the control PC's clock. -->
-  <node pkg="nodelet" type="nodelet" name="control_manager" args="manager" output="screen" required="true"/>
+  <node pkg="nodelet" type="nodelet" name="control_manager" clear_params="true" args="manager" output="screen" required="true"/>
   <!-- world -> odom: camera + odometry fusion. As INTERFACES says, it is identity until the
        first camera fix (one frame, 33 ms, after the start). -->
   <include file="$(find omni_control)/launch/pose_fusion.launch">
@@ -70,8 +70,8 @@
 
   <!-- The simulated camera and the tracker share one nodelet manager: frames are not copied. -->
   <group if="$(eval pc != 'control')">
-  <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="sim_camera" output="screen"
+  <node pkg="nodelet" type="nodelet" name="camera_manager" clear_params="true" args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="sim_camera" clear_params="true" output="screen"
         args="load omni_vision/SimCamera camera_manager">
     <param name="camera_info_url" value="$(arg camera_info_url)"/>
     <param name="true_camera_height" value="$(arg true_camera_height)"/>
@@ -106,7 +106,7 @@
     <arg name="manager" value="control_manager"/>
   </include>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" clear_params="true"
         args="-d $(find omni_description)/rviz/omni.rviz"/>
   </group>
 </launch>

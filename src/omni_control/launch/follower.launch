@@ -8,7 +8,7 @@
   <arg name="goal_y" default=""/>
   <arg name="goal_yaw" default="0.0"/>
   <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone node"/>
-  <node name="follower" output="screen" required="true"
+  <node name="follower" clear_params="true" output="screen" required="true"
         pkg="$(eval 'omni_control' if manager == '' else 'nodelet')"
         type="$(eval 'follower_node' if manager == '' else 'nodelet')"
         args="$(eval '' if manager == '' else 'load omni_control/Follower ' + manager)">

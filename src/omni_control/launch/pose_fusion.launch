@@ -9,7 +9,7 @@
   <arg name="initial_yaw" default="0.0" doc="rad"/>
   <arg name="pose_topic" default="/omni_vision/pose" doc="camera fixes in"/>
 
-  <node name="pose_fusion" output="screen" required="true"
+  <node name="pose_fusion" clear_params="true" output="screen" required="true"
         pkg="$(eval 'omni_control' if manager == '' else 'nodelet')"
         type="$(eval 'pose_fusion_node' if manager == '' else 'nodelet')"
         args="$(eval '' if manager == '' else 'load omni_control/PoseFusion ' + manager)">

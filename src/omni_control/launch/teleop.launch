@@ -7,7 +7,7 @@
   <arg name="config" default="$(find omni_control)/config/teleop.yaml"/>
   <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone node"/>
 
-  <node if="$(arg joy)" pkg="omni_control" type="joy_node" name="joy_node" output="screen">
+  <node if="$(arg joy)" pkg="omni_control" type="joy_node" name="joy_node" clear_params="true" output="screen">
     <param name="dev" value="$(arg joy_dev)"/>
     <param name="deadzone" value="0.05"/>
     <!-- A stick held still sends no events: repeat the state well inside teleop's
@@ -16,7 +16,7 @@
     <param name="coalesce_interval" value="0.001"/>
   </node>
 
-  <node name="teleop" output="screen"
+  <node name="teleop" clear_params="true" output="screen"
         pkg="$(eval 'omni_control' if manager == '' else 'nodelet')"
         type="$(eval 'teleop_node' if manager == '' else 'nodelet')"
         args="$(eval '' if manager == '' else 'load omni_control/Teleop ' + manager)">

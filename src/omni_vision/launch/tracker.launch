@@ -13,9 +13,9 @@
   <param if="$(arg load_description)" name="robot_description"
          textfile="$(find omni_description)/urdf/omni.urdf"/>
 
-  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" clear_params="true" args="manager"
         output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="marker_tracker" output="screen"
+  <node pkg="nodelet" type="nodelet" name="marker_tracker" clear_params="true" output="screen"
         args="load omni_vision/MarkerTracker $(arg manager)">
     <!-- The loader only asks the manager to load the tracker and keeps the bond (on steady
          timers): in simulation, spare it the /clock traffic. The tracker itself runs on the
@@ -24,7 +24,7 @@
     <rosparam command="load" file="$(arg markers)"/>
   </node>
 
-  <node pkg="omni_vision" type="camera_tf_publisher" name="camera_tf" output="screen">
+  <node pkg="omni_vision" type="camera_tf_publisher" name="camera_tf" clear_params="true" output="screen">
     <!-- A static transform needs no time: in simulation, spare it the /clock traffic. -->
     <remap from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg extrinsics)"/>
