@@ -84,6 +84,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)
   target_link_libraries(test_${PROJECT_NAME}_sim ${PROJECT_NAME}_sim gtest_main)
 
+  # The thread guard: death tests, no master needed.
+  catkin_add_gtest(test_guarded_thread test/test_guarded_thread.cpp)
+  target_link_libraries(test_guarded_thread ${catkin_LIBRARIES})
+
   # The ROS layer's inline callback queue, against a live master.
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_inline_callback_queue test/inline_callback_queue.test test/test_inline_callback_queue.cpp)
