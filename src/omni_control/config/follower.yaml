@@ -25,10 +25,17 @@ settle_time: 0.2            # s within both tolerances
 pose_timeout: 0.05          # s: an older pose is stale; stop and hold the goal. The fused pose
                             # comes with every odometry message (50 Hz) while the camera is fresh
                             # (the fusion's own camera_timeout), so 2.5 periods cover a dead fusion
-                            # or a fix a frame late; on a camera loss the two timeouts add up
+                            # or a fix a frame late; on a camera loss the two timeouts add up.
+                            # At most 1 s.
+max_future: 0.05            # s a pose's stamp may be ahead of ROS time; a later one is refused
+                            # (a clock ahead) and counts as no pose
 lost_timeout: 2.0           # s of stale pose before the goal is aborted
 max_tracking_error: 0.1     # m behind the reference before the goal is aborted (blocked)
 settle_timeout: 10.0        # s after the trajectory's end before the goal is aborted
+
+# The control loop's hardware health on /diagnostics: an ERROR (or STALE) aborts the running
+# goal with "hardware fault: <message>", and goals are refused until it is OK again. "" = not watched.
+hardware_status: "control_loop: hardware"
 
 # Goals are accepted inside this polygon of world (x, y) vertices, less the margin.
 # The default is the workspace of shared/INTERFACES.md, which the seed camera sees whole.

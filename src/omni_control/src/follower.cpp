@@ -14,7 +14,9 @@ std::string validate(const FollowerConfig& c) {
   return omni_hw::firstError(
       {validate(c.limits), validate(c.linear, "linear/"), validate(c.angular, "angular/"),
        checkPositive("xy_tolerance", c.xy_tolerance), checkPositive("yaw_tolerance", c.yaw_tolerance),
-       checkPositive("settle_time", c.settle_time), checkPositive("pose_timeout", c.pose_timeout),
+       checkPositive("settle_time", c.settle_time),
+       omni_hw::checkRange("pose_timeout", c.pose_timeout, 0.0, kMaxPoseTimeout),
+       omni_hw::checkRange("max_future", c.max_future, 0.0, 1.0, false),
        checkPositive("lost_timeout", c.lost_timeout), checkPositive("max_tracking_error", c.max_tracking_error),
        checkPositive("settle_timeout", c.settle_timeout),
        omni_hw::checkRange("feedforward_lead", c.feedforward_lead, 0.0, 1.0, false)});
@@ -31,6 +33,36 @@ const char* toString(FollowerState state) {
   }
   return "?";
 }
+
+PoseAge classifyPose(const FollowerConfig& config, double now, bool have_pose, double stamp) {
+  if (!have_pose || !std::isfinite(stamp)) return PoseAge::Missing;
+  if (stamp - now > config.max_future) return PoseAge::Future;
+  if (now - stamp > config.pose_timeout) return PoseAge::Stale;
+  return PoseAge::Fresh;
+}
+
+const char* toString(PoseAge age) {
+  switch (age) {
+    case PoseAge::Fresh: return "fresh";
+    case PoseAge::Missing: return "none";
+    case PoseAge::Stale: return "stale";
+    case PoseAge::Future: return "stamped in the future";
+  }
+  return "?";
+}
+
+HardwareGate::Change HardwareGate::update(int level, const std::string& message) {
+  if (level < kOk || level > kStale) return Change::Refused;
+  const bool fault = level >= kError;
+  const bool was = faulted_;
+  faulted_ = fault;
+  if (fault) message_ = message.empty() ? (level == kStale ? "stale" : "error") : message;
+  if (fault && !was) return Change::FaultBegan;
+  if (!fault && was) return Change::FaultEnded;
+  return Change::None;
+}
+
+std::string HardwareGate::reason() const { return faulted_ ? "hardware fault: " + message_ : ""; }
 
 PoseFollower::PoseFollower(FollowerConfig config) {
   const std::string error = setConfig(config);
@@ -71,6 +103,7 @@ void PoseFollower::cancel() {
 }
 
 void PoseFollower::abort(const std::string& reason) {
+  if (!busy()) return;
   state_ = FollowerState::Aborted;
   abort_reason_ = reason;
 }
@@ -78,8 +111,9 @@ void PoseFollower::abort(const std::string& reason) {
 FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pose, double pose_stamp) {
   FollowerOutput out;
   if (!busy()) return out;
+  // A pose from the future (a clock ahead) is no pose: it would steer on a time not yet here.
   const bool fresh = pose && std::isfinite(pose->x) && std::isfinite(pose->y) && std::isfinite(pose->yaw) &&
-                     now - pose_stamp <= config_.pose_timeout;
+                     classifyPose(config_, now, true, pose_stamp) == PoseAge::Fresh;
   if (!fresh) {
     if (state_ != FollowerState::Holding) {
       state_ = FollowerState::Holding;

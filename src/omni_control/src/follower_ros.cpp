@@ -9,6 +9,7 @@
 #include <visualization_msgs/Marker.h>
 
 #include "omni_control/msg_conversions.hpp"
+#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/ros_params.hpp"
 
 namespace omni_control {
@@ -91,7 +92,8 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   c.xy_tolerance = readRange(pnh_, "xy_tolerance", c.xy_tolerance, 0.0, 0.5);
   c.yaw_tolerance = readRange(pnh_, "yaw_tolerance", c.yaw_tolerance, 0.0, 1.0);
   c.settle_time = readRange(pnh_, "settle_time", c.settle_time, 0.0, 10.0);
-  c.pose_timeout = readRange(pnh_, "pose_timeout", c.pose_timeout, 0.0, 10.0);
+  c.pose_timeout = readRange(pnh_, "pose_timeout", c.pose_timeout, 0.0, kMaxPoseTimeout);
+  c.max_future = readRange(pnh_, "max_future", c.max_future, 0.0, 1.0, false);
   c.lost_timeout = readRange(pnh_, "lost_timeout", c.lost_timeout, 0.0, 600.0);
   c.max_tracking_error = readRange(pnh_, "max_tracking_error", c.max_tracking_error, 0.0, 10.0);
   c.settle_timeout = readRange(pnh_, "settle_timeout", c.settle_timeout, 0.0, 600.0);
@@ -99,8 +101,11 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
   area_ = GoalArea(readWorkspace(pnh_));
   actual_path_.header.frame_id = world_frame_;
-  // A goal given at start (sim.launch's goal_x, goal_y, goal_yaw), in world.
-  if (pnh_.hasParam("goal_x") || pnh_.hasParam("goal_y")) {
+  hardware_status_ = readParam<std::string>(pnh_, "hardware_status", "control_loop: hardware");
+  // A goal given at start (sim.launch's goal_x, goal_y, goal_yaw), in world: both coordinates
+  // or none. Half a goal is ignored rather than completed with a made-up 0.
+  const bool have_x = pnh_.hasParam("goal_x"), have_y = pnh_.hasParam("goal_y");
+  if (have_x && have_y) {
     Pose2D goal;
     goal.x = readRange(pnh_, "goal_x", 0.0, -1e3, 1e3, false);
     goal.y = readRange(pnh_, "goal_y", 0.0, -1e3, 1e3, false);
@@ -108,7 +113,12 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
     const std::string why = area_.check(goal);
     if (!why.empty()) throw ParameterError("parameters '" + pnh_.resolveName("goal_x") + "', 'goal_y': " + why);
     start_goal_ = goal;
+  } else if (have_x || have_y) {
+    ROS_ERROR("follower: parameter '%s' is set without '%s': no goal from parameters (allowed: both or neither)",
+              pnh_.resolveName(have_x ? "goal_x" : "goal_y").c_str(), pnh_.resolveName(have_x ? "goal_y" : "goal_x").c_str());
   }
+  // Read once: a nodelet loaded again into a running manager must not rerun the goal.
+  for (const char* name : {"goal_x", "goal_y", "goal_yaw"}) pnh_.deleteParam(name);
 }
 
 FollowerRos::~FollowerRos() { stop(); }
@@ -134,6 +144,10 @@ void FollowerRos::start() {
   if (!footprint_topic.empty()) footprint_sub_ = nh_.subscribe(footprint_topic, 1, &FollowerRos::onFootprint, this);
   else footprint_status_ = "not used (footprint_topic is empty): the workspace alone applies";
   stop_srv_ = nh_.advertiseService("omni_control/stop", &FollowerRos::onStop, this);
+  // The control loop's hardware health: a fault ends the goal (our own statuses come too,
+  // and are dropped by name).
+  if (!hardware_status_.empty())
+    diagnostics_sub_ = nh_.subscribe("/diagnostics", 20, &FollowerRos::onDiagnostics, this);
 
   action_server_ = std::make_unique<ActionServer>(nh_, "move_base", false);
   action_server_->registerGoalCallback([this](GoalHandle gh) { onActionGoal(gh); });
@@ -169,7 +183,7 @@ void FollowerRos::start() {
     // process with use_sim_time roscpp already receives it, so this adds no connection.
     ros::NodeHandle clock_nh;
     clock_sub_ = omni_hw::subscribeInline(clock_nh, "/clock", 10, &FollowerRos::onClock, this, inline_queue_);
-    lockstep_thread_ = std::thread([this] { runLockstep(); });
+    lockstep_thread_ = omni_hw::guardedThread("follower_step", [this] { runLockstep(); }, [this] { stopRobot(); });
     ROS_INFO("follower: lockstep with the simulator at %.0f Hz", rate_);
   } else {
     timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent& e) { tick(e.current_real); });
@@ -200,6 +214,16 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const double stamp = msg->header.stamp.toSec();
+  // In lockstep roscpp's clock may lag the newest /clock this class has seen.
+  const double now = lockstep_ ? std::max(ros::Time::now().toSec(), sim_clock_) : ros::Time::now().toSec();
+  if (classifyPose(follower_.config(), now, true, stamp) == PoseAge::Future) {
+    // Refused, not stored: the last good pose ages out and pose_timeout stops the robot.
+    ++bad_poses_;
+    ++future_poses_;
+    ROS_WARN_THROTTLE(1.0, "follower: pose refused: stamped %.3f s ahead of ROS time (allowed: max_future %.3f s)",
+                      stamp - now, follower_.config().max_future);
+    return;
+  }
   if (stamp < pose_stamp_ - kTimeEps) {
     // Time went back (a simulator restart): start afresh rather than mix two histories.
     pose_period_ = 0.0;
@@ -222,6 +246,61 @@ void FollowerRos::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
     ++wake_seq_;
   }
   pose_cv_.notify_all();
+}
+
+void FollowerRos::onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
+  for (const auto& status : msg->status) {
+    if (status.name != hardware_status_) continue;
+    std::vector<Finished> ended;
+    HardwareGate::Change change;
+    std::string reason;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      change = hardware_.update(status.level, status.message);
+      if (change == HardwareGate::Change::Refused) {
+        ++bad_diagnostics_;
+      } else if (hardware_.faulted()) {
+        ended = abortForHardware();  // on every ERROR: nothing may run while it lasts
+      }
+      reason = hardware_.reason();
+      if (change != HardwareGate::Change::None) force_diagnostics_ = true;
+    }
+    if (change == HardwareGate::Change::Refused)
+      ROS_WARN_THROTTLE(1.0, "follower: '%s' status refused: level %d is not a diagnostic level (0-3)",
+                        hardware_status_.c_str(), static_cast<int>(status.level));
+    else if (change == HardwareGate::Change::FaultBegan)
+      ROS_ERROR("follower: %s; goals are refused until the hardware is OK", reason.c_str());
+    else if (change == HardwareGate::Change::FaultEnded)
+      ROS_INFO("follower: the hardware is OK again; goals are accepted (an ended goal has to be sent again)");
+    for (const Finished& f : ended) finish(f);
+  }
+}
+
+std::vector<FollowerRos::Finished> FollowerRos::abortForHardware() {
+  std::vector<Finished> ended;
+  const std::string reason = hardware_.reason();
+  if (follower_.busy()) {
+    follower_.abort(reason);
+    ended.push_back({active_handle_, false, false, reason});
+    active_handle_.reset();
+    last_outcome_ = "aborted: " + reason;
+    ++hardware_aborts_;
+    ROS_ERROR("follower: goal aborted: %s", reason.c_str());
+  }
+  if (pending_goal_) {
+    ended.push_back({pending_handle_, false, false, reason});
+    pending_goal_.reset();
+    pending_handle_.reset();
+    last_outcome_ = "aborted: " + reason;
+  }
+  if (start_goal_) {
+    ++goals_refused_;
+    last_refusal_ = reason;
+    start_goal_.reset();
+    ROS_ERROR("follower: goal from parameters dropped: %s", reason.c_str());
+  }
+  mux_.release(follower_input_);  // one zero goes out at the next step
+  return ended;
 }
 
 void FollowerRos::onTeleop(const geometry_msgs::Twist::ConstPtr& msg) {
@@ -285,6 +364,10 @@ std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& g
   // Non-finite values survive the transform, so this check also catches a NaN goal.
   if (!pose) return std::nullopt;
   std::lock_guard<std::mutex> lock(mutex_);
+  if (hardware_.faulted()) {
+    reason = hardware_.reason();
+    return std::nullopt;
+  }
   reason = area_.check(*pose);
   if (!reason.empty()) return std::nullopt;
   const double now = ros::Time::now().toSec();
@@ -440,7 +523,7 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
     ++ticks_;
     if (start_goal_ && poseFresh(now) && !pending_goal_ && !follower_.busy()) {
       // Checked again: the camera's footprint may have come since the parameters were read.
-      const std::string why = area_.check(*start_goal_);
+      const std::string why = hardware_.faulted() ? hardware_.reason() : area_.check(*start_goal_);
       if (!why.empty()) {
         ++goals_refused_;
         last_refusal_ = why;
@@ -458,7 +541,11 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
                pending_goal_->yaw * 180.0 / M_PI);
     }
     if (pending_goal_) {
-      if (poseFresh(now)) {
+      if (hardware_.faulted()) {
+        // Queued just before the fault came.
+        ended.push_back({pending_handle_, false, false, hardware_.reason()});
+        last_outcome_ = "aborted: " + hardware_.reason();
+      } else if (poseFresh(now)) {
         if (active_handle_ && follower_.busy())
           ended.push_back({active_handle_, false, true, "preempted by a newer goal (" + goal_source_ + ")"});
         follower_.start(*pose_, *pending_goal_, now);
@@ -632,6 +719,11 @@ void FollowerRos::runLockstep() {
   }
 }
 
+void FollowerRos::stopRobot() {
+  if (cmd_pub_) cmd_pub_.publish(geometry_msgs::Twist());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // roscpp sends it on its own threads
+}
+
 // ---- outputs ----
 
 void FollowerRos::publishPlannedPath() {
@@ -686,6 +778,8 @@ void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   using diagnostic_msgs::DiagnosticStatus;
   if (state == FollowerState::Holding)
     stat.summary(DiagnosticStatus::WARN, "pose stale: stopped, holding the goal");
+  else if (hardware_.faulted())
+    stat.summary(DiagnosticStatus::WARN, hardware_.reason() + ": goals refused");
   else if (state == FollowerState::Aborted)
     stat.summary(DiagnosticStatus::WARN, "goal aborted: " + follower_.abortReason());
   else
@@ -698,6 +792,10 @@ void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("last refusal", last_refusal_);
   stat.add("camera footprint", footprint_status_);
   stat.add("poses refused", bad_poses_);
+  stat.add("poses refused: from the future", future_poses_);
+  stat.add("hardware", hardware_status_.empty() ? std::string("not watched") : hardware_.status());
+  stat.add("goals aborted by hardware faults", hardware_aborts_);
+  stat.add("hardware statuses refused", bad_diagnostics_);
   stat.add("teleop commands refused", bad_teleop_);
   const auto in_control = mux_.active(now);
   stat.add("in control", in_control ? mux_.inputs()[*in_control].name : std::string("none"));

@@ -261,3 +261,91 @@ TEST(PoseFollower, ConfigIsValidated) {
   EXPECT_FALSE(f.setConfig(c).empty());
   EXPECT_EQ(f.config().linear.kp, FollowerConfig{}.linear.kp);
 }
+
+TEST(PoseFollower, PoseTimeoutIsAtMostOneSecond) {
+  FollowerConfig c;
+  c.pose_timeout = 1.0;
+  EXPECT_EQ(validate(c), "");
+  c.pose_timeout = 1.5;
+  EXPECT_NE(validate(c).find("pose_timeout is 1.5; allowed: a number in (0, 1]"), std::string::npos);
+  c = FollowerConfig{};
+  c.max_future = -0.01;
+  EXPECT_NE(validate(c).find("max_future"), std::string::npos);
+}
+
+TEST(PoseFollower, APoseFromTheFutureIsNoPose) {
+  const FollowerConfig c;  // max_future 0.05 s, pose_timeout 0.2 s
+  EXPECT_EQ(classifyPose(c, 10.0, true, 10.0), PoseAge::Fresh);
+  EXPECT_EQ(classifyPose(c, 10.0, true, 10.04), PoseAge::Fresh);  // clock jitter
+  EXPECT_EQ(classifyPose(c, 10.0, true, 10.06), PoseAge::Future);
+  EXPECT_EQ(classifyPose(c, 10.0, true, 9.7), PoseAge::Stale);
+  EXPECT_EQ(classifyPose(c, 10.0, false, 10.0), PoseAge::Missing);
+  EXPECT_EQ(classifyPose(c, 10.0, true, NAN), PoseAge::Missing);
+
+  // A camera clock 1 s ahead: every pose is refused, so the robot stops and the goal is
+  // aborted after lost_timeout, as for no pose at all.
+  PoseFollower f;
+  const Pose2D p{0.0, 1.2, 0.0};
+  f.start(p, {0.4, 2.0, 0.0}, 0.0);
+  EXPECT_TRUE(f.update(0.0, p, 0.0).active);
+  FollowerOutput out = f.update(0.02, Pose2D{0.01, 1.21, 0.0}, 1.02);
+  EXPECT_EQ(f.state(), FollowerState::Holding);
+  EXPECT_TRUE(out.active);
+  EXPECT_EQ(out.body.vx, 0.0);
+  EXPECT_EQ(out.body.vy, 0.0);
+  EXPECT_EQ(out.body.wz, 0.0);
+  for (double t = 0.04; t < 2.5 && f.busy(); t += 0.02) {
+    out = f.update(t, p, t + 1.0);
+    EXPECT_EQ(out.body.vx, 0.0);
+    EXPECT_EQ(out.body.vy, 0.0);
+  }
+  EXPECT_EQ(f.state(), FollowerState::Aborted);
+  EXPECT_NE(f.abortReason().find("pose lost"), std::string::npos);
+}
+
+TEST(PoseFollower, AbortEndsARunningGoalOnly) {
+  PoseFollower f;
+  f.abort("hardware fault: x");  // idle: nothing to end
+  EXPECT_EQ(f.state(), FollowerState::Idle);
+  EXPECT_EQ(f.abortReason(), "");
+  const Pose2D p{0.0, 1.2, 0.0};
+  f.start(p, {0.4, 2.0, 0.0}, 0.0);
+  f.update(0.0, p, 0.0);
+  f.abort("hardware fault: wheel_1 stalled");
+  EXPECT_EQ(f.state(), FollowerState::Aborted);
+  EXPECT_EQ(f.abortReason(), "hardware fault: wheel_1 stalled");
+  EXPECT_FALSE(f.update(0.02, p, 0.02).active);  // and it stays ended with a good pose
+  EXPECT_EQ(f.state(), FollowerState::Aborted);
+}
+
+// ---- the hardware gate ----
+
+TEST(HardwareGate, AnErrorFaultsUntilOkAndNamesTheMessage) {
+  HardwareGate g;
+  EXPECT_FALSE(g.faulted());
+  EXPECT_EQ(g.reason(), "");
+  EXPECT_EQ(g.update(HardwareGate::kOk, "ok"), HardwareGate::Change::None);
+  EXPECT_EQ(g.update(HardwareGate::kWarn, "slow bus"), HardwareGate::Change::None);
+  EXPECT_FALSE(g.faulted());
+  EXPECT_EQ(g.update(HardwareGate::kError, "driver 2 stalled"), HardwareGate::Change::FaultBegan);
+  EXPECT_TRUE(g.faulted());
+  EXPECT_EQ(g.reason(), "hardware fault: driver 2 stalled");
+  // Still in ERROR: no new fault, the newest message.
+  EXPECT_EQ(g.update(HardwareGate::kError, "driver 2 stalled, driver 3 silent"), HardwareGate::Change::None);
+  EXPECT_EQ(g.reason(), "hardware fault: driver 2 stalled, driver 3 silent");
+  EXPECT_EQ(g.update(HardwareGate::kOk, "ok"), HardwareGate::Change::FaultEnded);
+  EXPECT_FALSE(g.faulted());
+  EXPECT_EQ(g.status(), "ok");
+}
+
+TEST(HardwareGate, StaleIsAFaultAndABadLevelIsRefused) {
+  HardwareGate g;
+  EXPECT_EQ(g.update(HardwareGate::kStale, ""), HardwareGate::Change::FaultBegan);
+  EXPECT_EQ(g.reason(), "hardware fault: stale");
+  EXPECT_EQ(g.update(7, "?"), HardwareGate::Change::Refused);
+  EXPECT_EQ(g.update(-1, "?"), HardwareGate::Change::Refused);
+  EXPECT_TRUE(g.faulted());  // unchanged by the refused ones
+  EXPECT_EQ(g.update(HardwareGate::kWarn, "recovering"), HardwareGate::Change::FaultEnded);
+  EXPECT_EQ(g.update(200, "?"), HardwareGate::Change::Refused);
+  EXPECT_FALSE(g.faulted());
+}

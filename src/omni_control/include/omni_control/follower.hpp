@@ -24,7 +24,8 @@ struct FollowerConfig {
   double xy_tolerance = 0.002;      // m
   double yaw_tolerance = 0.004;     // rad (0.23°)
   double settle_time = 0.2;         // s within both tolerances
-  double pose_timeout = 0.2;        // s: an older pose is stale, so stop and hold
+  double pose_timeout = 0.2;        // s: an older pose is stale, so stop and hold (at most 1 s)
+  double max_future = 0.05;         // s a pose's stamp may be ahead of now; later: refused (clock ahead?)
   double lost_timeout = 2.0;        // s of stale pose before the goal is aborted
   double max_tracking_error = 0.1;  // m from the reference before the goal is aborted
   double settle_timeout = 10.0;     // s after the trajectory's end before the goal is aborted
@@ -34,6 +35,14 @@ struct FollowerConfig {
 };
 // Empty when valid; otherwise a message naming the parameter, its value and what is allowed.
 std::string validate(const FollowerConfig& config);
+
+// Upper bound on pose_timeout: a stale pose must stop the robot within a second.
+constexpr double kMaxPoseTimeout = 1.0;
+
+enum class PoseAge { Fresh, Missing, Stale, Future };
+// Whether a pose stamped `stamp` may steer at `now`; a Future one counts as no pose.
+PoseAge classifyPose(const FollowerConfig& config, double now, bool have_pose, double stamp);
+const char* toString(PoseAge age);
 
 enum class FollowerState { Idle, Tracking, Settling, Holding, Succeeded, Aborted };
 const char* toString(FollowerState state);
@@ -48,6 +57,28 @@ struct FollowerOutput {
   double goal_distance = 0.0;   // |goal − pose| (m)
 };
 
+// The hardware's health as the control loop reports it (a DiagnosticStatus level and
+// message). A fault ends the running goal and refuses new ones until the hardware reports
+// OK or WARN again; an ended goal is never resumed by itself, it has to be sent again.
+class HardwareGate {
+ public:
+  // diagnostic_msgs/DiagnosticStatus levels.
+  static constexpr int kOk = 0, kWarn = 1, kError = 2, kStale = 3;
+  enum class Change { None, FaultBegan, FaultEnded, Refused };
+  // One status. ERROR and STALE (health unknown) are faults. A level outside 0..3 is
+  // Refused and changes nothing.
+  Change update(int level, const std::string& message);
+  bool faulted() const { return faulted_; }
+  // "hardware fault: <message>" while faulted, else "".
+  std::string reason() const;
+  // For diagnostics: "ok", or the reason.
+  std::string status() const { return faulted_ ? reason() : "ok"; }
+
+ private:
+  bool faulted_ = false;
+  std::string message_;
+};
+
 class PoseFollower {
  public:
   explicit PoseFollower(FollowerConfig config = {});
@@ -60,6 +91,8 @@ class PoseFollower {
   void start(const Pose2D& from, const Pose2D& goal, double now);
   // Ends the goal without a result: no more commands.
   void cancel();
+  // Ends a running goal as Aborted with `reason` (e.g. a hardware fault); no-op when idle.
+  void abort(const std::string& reason);
   // One control step at `now`: `pose` measured at `pose_stamp` (nullopt when none yet).
   FollowerOutput update(double now, const std::optional<Pose2D>& pose, double pose_stamp);
 
@@ -77,7 +110,6 @@ class PoseFollower {
   unsigned planCount() const { return plans_; }
 
  private:
-  void abort(const std::string& reason);
   void plan(const Pose2D& from, double now);
 
   FollowerConfig config_;

@@ -13,9 +13,11 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <actionlib/server/action_server.h>
 #include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PolygonStamped.h>
@@ -65,6 +67,9 @@ class FollowerRos {
   void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
   void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
+  void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
+  // Ends the running, queued and start goals with the hardware fault (lock held).
+  std::vector<Finished> abortForHardware();
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
 
@@ -76,9 +81,13 @@ class FollowerRos {
 
   // One control step at `now`; in lockstep, sync_until (>= 0) is sent right after the command.
   void tick(const ros::Time& now, double sync_until = -1.0);
-  // A pose younger than pose_timeout at `now` (lock held).
-  bool poseFresh(double now) const { return pose_ && now - pose_stamp_ <= follower_.config().pose_timeout; }
+  // A pose younger than pose_timeout and not beyond max_future at `now` (lock held).
+  bool poseFresh(double now) const {
+    return classifyPose(follower_.config(), now, pose_.has_value(), pose_stamp_) == PoseAge::Fresh;
+  }
   void runLockstep();
+  // Sends a zero command and gives it time to leave (the step thread failed).
+  void stopRobot();
   void sendSync(double until);
   void publishPlannedPath();
   void publishWorkspace();
@@ -96,6 +105,8 @@ class FollowerRos {
   double sim_clock_ = 0.0;    // the newest /clock (lockstep only)
   std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
   PoseFollower follower_;
+  HardwareGate hardware_;
+  std::string hardware_status_;  // the DiagnosticStatus name watched; "" = none
   GoalArea area_;  // the workspace, cut to the camera's floor footprint once it is known
   std::string footprint_status_ = "none received: the workspace alone applies";
   CommandMux mux_;
@@ -110,7 +121,8 @@ class FollowerRos {
   std::string goal_source_;
   std::string last_outcome_ = "none yet";
   std::string last_refusal_;
-  std::uint64_t goals_accepted_ = 0, goals_refused_ = 0, bad_poses_ = 0, bad_teleop_ = 0;
+  std::uint64_t goals_accepted_ = 0, goals_refused_ = 0, bad_poses_ = 0, future_poses_ = 0, bad_teleop_ = 0;
+  std::uint64_t bad_diagnostics_ = 0, hardware_aborts_ = 0;
   std::uint64_t published_ = 0;
   FollowerOutput last_output_;
   nav_msgs::Path actual_path_;
@@ -118,7 +130,7 @@ class FollowerRos {
   bool force_diagnostics_ = false;
 
   omni_hw::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
-  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_;
+  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_, diagnostics_sub_;
   ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, sync_pub_;
   ros::ServiceServer stop_srv_;
   ros::Timer timer_;
