@@ -43,11 +43,30 @@ std::string validate(const TrackerConfig& c) {
     if (!e.empty()) return e;
   std::ostringstream s;
   if (c.min_area < 1) s << "parameter 'min_area' is " << c.min_area << "; allowed: >= 1";
-  else if (!(c.size_tolerance >= 1.0)) s << "parameter 'size_tolerance' is " << c.size_tolerance << "; allowed: >= 1";
+  else if (!(c.size_tolerance >= 1.0 && std::isfinite(c.size_tolerance))) s << "parameter 'size_tolerance' is " << c.size_tolerance << "; allowed: >= 1";
   else if (!(c.min_fill >= 0.0 && c.min_fill <= 1.0)) s << "parameter 'min_fill' is " << c.min_fill << "; allowed: 0 ... 1";
   else if (!(c.pair_tolerance > 0.0)) s << "parameter 'pair_tolerance' is " << c.pair_tolerance << "; allowed: > 0";
-  else if (!(c.centroid_sigma > 0.0)) s << "parameter 'centroid_sigma' is " << c.centroid_sigma << "; allowed: > 0";
+  else if (!(c.centroid_sigma > 0.0 && std::isfinite(c.centroid_sigma)))
+    s << "parameter 'centroid_sigma' is " << c.centroid_sigma << "; allowed: a finite number > 0";
   return s.str();
+}
+
+double markerSpacing(const MarkerLayout& layout) { return (layout.heading - layout.centre).head<2>().norm(); }
+
+std::string validate(const TrackerConfig& c, const MarkerLayout& layout) {
+  if (std::string e = validate(c); !e.empty()) return e;
+  const double spacing = markerSpacing(layout);
+  if (c.pair_tolerance < spacing) return {};
+  std::ostringstream s;
+  s << "parameter 'pair_tolerance' is " << c.pair_tolerance << "; allowed: > 0 and < the balls' spacing "
+    << spacing << " m (robot_description)";
+  return s.str();
+}
+
+std::string checkFinite(const Detection& d) {
+  if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.yaw)) return "non-finite pose";
+  if (!d.covariance.allFinite()) return "non-finite covariance";
+  return {};
 }
 
 void bgrToHsv(std::uint8_t b, std::uint8_t g, std::uint8_t r, double& hue, double& sat, double& val) {
@@ -97,7 +116,7 @@ MarkerTracker::MarkerTracker(const CameraModel& camera, const MarkerLayout& layo
 }
 
 void MarkerTracker::setConfig(const TrackerConfig& config) {
-  if (const std::string e = validate(config); !e.empty()) throw std::invalid_argument(e);
+  if (const std::string e = validate(config, layout_); !e.empty()) throw std::invalid_argument(e);
   config_ = config;
   buildLookupTable();
   have_last_ = false;
@@ -367,7 +386,9 @@ Detection MarkerTracker::choosePair(const std::vector<Candidate>& blue,
   d.covariance.block<1, 2>(2, 0) = cross.transpose();
   d.centre = best_b->blob;
   d.heading = best_g->blob;
-  d.valid = true;
+  // A degenerate camera geometry (a ray along the plane) gives no number: no pose then.
+  d.reason = checkFinite(d);
+  d.valid = d.reason.empty();
   return d;
 }
 

@@ -47,6 +47,11 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       // image border (room for the ball itself and, in most headings, the heading ball).
       footprint_inset_px_ = omni_hw::readRange(pnh, "footprint_inset_px", footprint_inset_px_, 0.0, 1000.0, false);
       footprint_max_range_ = omni_hw::readRange(pnh, "footprint_max_range", footprint_max_range_, 0.0, 1000.0);
+      // Checked here against the URDF's spacing: dynamic_reconfigure below only clamps to its
+      // static range and would start on a tolerance that pairs anything.
+      config_.pair_tolerance = omni_hw::readParam(pnh, "pair_tolerance", config_.pair_tolerance);
+      if (const std::string e = validate(config_, layout_); !e.empty())
+        throw omni_hw::ParameterError("'" + pnh.resolveName("") + "': " + e);
     } catch (const std::exception& e) {
       NODELET_FATAL("marker tracker not started: %s", e.what());
       throw;
@@ -92,7 +97,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     next.min_fill = c.min_fill;
     next.pair_tolerance = c.pair_tolerance;
     next.use_roi = c.use_roi;
-    const std::string error = validate(next);
+    const std::string error = validate(next, layout_);
     if (!error.empty()) {
       NODELET_WARN("tracker configuration refused: %s", error.c_str());
       return;
@@ -147,7 +152,13 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       return;
     }
     const Detection d = tracker_->process(cv->image);
-    if (d.valid) {
+    const std::string not_finite = d.valid ? checkFinite(d) : std::string();
+    if (!not_finite.empty()) {
+      // The core refuses these already; nothing non-finite may reach the fusion whatever it does.
+      ++refused_;
+      last_reason_ = not_finite;
+      NODELET_WARN_THROTTLE(1.0, "pose not published: %s", not_finite.c_str());
+    } else if (d.valid) {
       ++detections_;
       geometry_msgs::PoseWithCovarianceStamped pose;
       pose.header.stamp = image->header.stamp;  // the capture time, not now
@@ -227,6 +238,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     stat.add("mean processing (ms)", frames_ ? total_ms_ / frames_ : 0.0);
     stat.add("max processing (ms)", max_ms_);
     stat.add("last reason for no pose", last_reason_);
+    stat.add("non-finite poses refused", refused_);
     frames_ = detections_ = 0;
     total_ms_ = max_ms_ = 0.0;
   }
@@ -250,7 +262,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
   image_transport::CameraSubscriber camera_sub_;
   diagnostic_updater::Updater diagnostics_;
   ros::Timer diag_timer_;
-  std::uint64_t frames_ = 0, detections_ = 0;
+  std::uint64_t frames_ = 0, detections_ = 0, refused_ = 0;
   double total_ms_ = 0.0, max_ms_ = 0.0;
   std::string last_reason_;
 };

@@ -150,3 +150,60 @@ TEST(MarkerTracker, LayoutAndViewAreChecked) {
   bad.min_fill = 2.0;
   EXPECT_THROW(MarkerTracker(seedCamera(), MarkerLayout{}, bad), std::invalid_argument);
 }
+
+TEST(TrackerConfig, PairToleranceIsBelowTheBallSpacing) {
+  const MarkerLayout layout;  // 0.12 m apart, as in the URDF
+  EXPECT_NEAR(markerSpacing(layout), 0.12, 1e-12);
+  TrackerConfig c;
+  EXPECT_EQ(validate(c, layout), "");
+  c.pair_tolerance = 0.119;
+  EXPECT_EQ(validate(c, layout), "");
+  c.pair_tolerance = 0.12;
+  const std::string e = validate(c, layout);
+  EXPECT_NE(e.find("parameter 'pair_tolerance' is 0.12; allowed: > 0 and < the balls' spacing 0.12 m"),
+            std::string::npos)
+      << e;
+  c.pair_tolerance = INFINITY;
+  EXPECT_NE(validate(c, layout).find("pair_tolerance"), std::string::npos);
+  // The tracker refuses it at construction and on a live change, keeping its config.
+  c.pair_tolerance = 0.2;
+  EXPECT_THROW(MarkerTracker(seedCamera(), layout, c), std::invalid_argument);
+  MarkerTracker tracker(seedCamera(), layout, TrackerConfig{});
+  EXPECT_THROW(tracker.setConfig(c), std::invalid_argument);
+  EXPECT_EQ(tracker.config().pair_tolerance, TrackerConfig{}.pair_tolerance);
+  // A smaller spacing tightens the bound.
+  MarkerLayout close;
+  close.heading.x() = 0.02;
+  c.pair_tolerance = 0.025;
+  EXPECT_NE(validate(c, close).find("pair_tolerance"), std::string::npos);
+}
+
+TEST(TrackerConfig, NonFiniteValuesAreRefused) {
+  TrackerConfig c;
+  c.centroid_sigma = INFINITY;  // would make every covariance infinite
+  EXPECT_NE(validate(c).find("centroid_sigma"), std::string::npos);
+  c = TrackerConfig{};
+  c.size_tolerance = INFINITY;
+  EXPECT_NE(validate(c).find("size_tolerance"), std::string::npos);
+}
+
+TEST(MarkerTracker, NeverReportsANonFinitePose) {
+  Detection d;
+  d.x = 0.1;
+  d.y = 2.0;
+  EXPECT_EQ(checkFinite(d), "");
+  d.yaw = NAN;
+  EXPECT_EQ(checkFinite(d), "non-finite pose");
+  d.yaw = 0.0;
+  d.covariance(2, 2) = INFINITY;
+  EXPECT_EQ(checkFinite(d), "non-finite covariance");
+  d.covariance(2, 2) = 0.0;
+  d.covariance(0, 1) = NAN;
+  EXPECT_EQ(checkFinite(d), "non-finite covariance");
+  // Every pose the tracker reports passes it.
+  const CameraModel cam = seedCamera();
+  MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+  const Detection found = tracker.process(frame(cam, 0.1, 2.0, 0.3));
+  ASSERT_TRUE(found.valid) << found.reason;
+  EXPECT_EQ(checkFinite(found), "");
+}

@@ -52,6 +52,11 @@ struct MarkerLayout {
   Eigen::Vector3d heading{0.12, 0.0, 0.20}; // green
   double radius = 0.02;
 };
+// The balls' distance on the floor plane (m).
+double markerSpacing(const MarkerLayout& layout);
+// validate(config), and pair_tolerance below the balls' spacing: a tolerance as large as the
+// spacing would pair blue and green blobs of one ball, or at any distance up to twice it.
+std::string validate(const TrackerConfig& config, const MarkerLayout& layout);
 
 struct Blob {
   cv::Point2d centroid;  // sub-pixel, image coordinates
@@ -68,10 +73,15 @@ struct Detection {
   bool used_roi = false;
 };
 
+// Empty when the detection's pose and covariance are all finite; otherwise why not. A pose
+// that fails it is never published.
+std::string checkFinite(const Detection& d);
+
 class MarkerTracker {
  public:
   MarkerTracker(const CameraModel& camera, const MarkerLayout& layout, const TrackerConfig& config);
 
+  // Throws std::invalid_argument for a config that fails validate(config, layout).
   void setConfig(const TrackerConfig& config);
   const TrackerConfig& config() const { return config_; }
   // One frame (BGR8, the camera's size). Keeps the last pose for region-of-interest search.
