@@ -39,6 +39,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <sensor_msgs/image_encodings.h>
 
+#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/ros_params.hpp"
 
 namespace omni_vision {
@@ -165,7 +166,9 @@ class CaptureNodelet : public nodelet::Nodelet {
     NODELET_INFO("capturing from %s, publishing %s (frame '%s')", source_.text.c_str(),
                  nh.resolveName("camera/image_raw").c_str(), frame_id_.c_str());
     running_ = true;
-    thread_ = std::thread(&CaptureNodelet::grabLoop, this);
+    // An exception here ends the process: with no frames the fusion's pose stops and with it
+    // the follower, so nothing is left to do but exit non-zero.
+    thread_ = omni_hw::guardedThread(getName() + "/grab", [this] { grabLoop(); }, nullptr);
   }
 
   void readParameters() {

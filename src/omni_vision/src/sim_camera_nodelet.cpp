@@ -40,6 +40,7 @@
 #include <sensor_msgs/image_encodings.h>
 
 #include "omni_control/urdf_geometry.hpp"
+#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/inline_callback_queue.hpp"
 #include "omni_hw/ros_params.hpp"
 #include "omni_vision/sim_camera_renderer.hpp"
@@ -131,7 +132,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
                  intrinsics_.width, intrinsics_.height, fps_, latency_, clock_offset_, pose_.height,
                  pose_.tilt * 180.0 / M_PI, scene_.markers.size(),
                  settings_.distractors ? ", distractors" : "", getName().c_str());
-    thread_ = std::thread(&SimCameraNodelet::run, this);
+    // An exception here ends the process: with no frames the fusion's pose stops and with it
+    // the follower, so nothing is left to do but exit non-zero.
+    thread_ = omni_hw::guardedThread(getName() + "/render", [this] { run(); }, nullptr);
   }
 
   void readParameters() {
