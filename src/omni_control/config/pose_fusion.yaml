@@ -20,6 +20,6 @@ max_extrapolation: 0.05
 # pose_timeout is the time to notice a lost camera, 0.145 s or 58 mm at 0.4 m/s, which with
 # the base's stop braking keeps a camera loss within 100 mm. Capture stamps a frame when it
 # is read, so the stamp's age is the pipeline's, not the camera's exposure latency.
-camera_timeout: 0.075
+camera_timeout: 0.075       # s, at most 1
 # Share of each fix's innovation taken, in (0, 1]; 1 takes each fix whole.
 correction_gain: 1.0

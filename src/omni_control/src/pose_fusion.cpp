@@ -86,7 +86,7 @@ std::string validate(const PoseFusionConfig& c) {
   using omni_hw::checkRange;
   std::string e = omni_hw::firstError(
       {checkRange("max_future", c.max_future, 0.0, 10.0, false), checkRange("max_age", c.max_age, 0.0, 60.0),
-       checkRange("camera_timeout", c.camera_timeout, 0.0, 60.0),
+       checkRange("camera_timeout", c.camera_timeout, 0.0, kMaxCameraTimeout),
        checkRange("correction_gain", c.correction_gain, 0.0, 1.0),
        checkRange("history_length", c.history_length, 0.0, 600.0),
        checkRange("max_extrapolation", c.max_extrapolation, 0.0, 10.0, false),

@@ -103,7 +103,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     const PoseFusionConfig d;
     config_.max_future = readRange(pnh, "max_future", d.max_future, 0.0, 10.0, false);
     config_.max_age = readRange(pnh, "max_age", d.max_age, 0.0, 60.0);
-    config_.camera_timeout = readRange(pnh, "camera_timeout", d.camera_timeout, 0.0, 60.0);
+    config_.camera_timeout = readRange(pnh, "camera_timeout", d.camera_timeout, 0.0, kMaxCameraTimeout);
     config_.correction_gain = readRange(pnh, "correction_gain", d.correction_gain, 0.0, 1.0);
     // The history must reach back as far as a fix may: at least max_age.
     config_.history_length = readRange(pnh, "history_length", std::max(d.history_length, config_.max_age),

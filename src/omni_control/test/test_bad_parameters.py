@@ -10,6 +10,7 @@ import rostest
 
 NODE = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 FOLLOWER = roslib.packages.find_node('omni_control', 'follower_node')[0]
+FUSION = roslib.packages.find_node('omni_control', 'pose_fusion_node')[0]
 
 
 def run_with(name, *args, node=NODE):
@@ -113,6 +114,20 @@ class BadParameters(unittest.TestCase):
         self.assertNotEqual(code, 0)
         self.assertIn('goal_x', out)
         self.assertIn('outside the workspace', out)
+
+    def test_follower_pose_timeout_above_one_second(self):
+        code, out = run_with('f_pose_timeout', '_pose_timeout:=2.0', node=FOLLOWER)
+        self.assertNotEqual(code, 0)
+        self.assertIn('pose_timeout', out)
+        self.assertIn('is 2', out)
+        self.assertIn('(0, 1]', out)
+
+    def test_fusion_camera_timeout_above_one_second(self):
+        code, out = run_with('fu_camera_timeout', '_camera_timeout:=1.5', node=FUSION)
+        self.assertNotEqual(code, 0)
+        self.assertIn('camera_timeout', out)
+        self.assertIn('is 1.5', out)
+        self.assertIn('(0, 1]', out)
 
 
 if __name__ == '__main__':

@@ -260,6 +260,11 @@ TEST(PoseFusion, ConfigValidationAndReset) {
   c.max_future = -0.1;
   EXPECT_NE(validate(c).find("max_future"), std::string::npos);
   c = PoseFusionConfig{};
+  c.camera_timeout = 1.0;
+  EXPECT_EQ(validate(c), "");
+  c.camera_timeout = 2.0;  // wheels alone for 2 s: refused
+  EXPECT_NE(validate(c).find("camera_timeout is 2; allowed: a number in (0, 1]"), std::string::npos) << validate(c);
+  c = PoseFusionConfig{};
   c.max_age = 3.0;  // beyond the 2 s history
   EXPECT_NE(validate(c).find("history_length"), std::string::npos);
   c = PoseFusionConfig{};

@@ -73,10 +73,13 @@ enum class FixResult {
 constexpr std::size_t kFixResultCount = 6;
 const char* toString(FixResult result);
 
+// Upper bound on camera_timeout: dead reckoning on the wheels alone for longer is not allowed.
+constexpr double kMaxCameraTimeout = 1.0;
+
 struct PoseFusionConfig {
   double max_future = 0.05;         // s a stamp may be ahead of now (clock jitter)
   double max_age = 1.0;             // s a stamp may be behind now
-  double camera_timeout = 0.2;      // s after its stamp a fix is no longer fresh
+  double camera_timeout = 0.2;      // s after its stamp a fix is no longer fresh (at most 1 s)
   double correction_gain = 1.0;     // (0, 1]: share of each fix's innovation taken
   double history_length = 2.0;      // s of odometry kept; >= max_age
   double max_extrapolation = 0.05;  // s odometry may be extrapolated past its newest sample
