@@ -14,6 +14,7 @@
 
 #include <sensor_msgs/Joy.h>
 
+#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/ros_params.hpp"
 
 namespace omni_control {
@@ -60,7 +61,8 @@ JoyDriver::~JoyDriver() { stop(); }
 
 void JoyDriver::start() {
   if (running_.exchange(true)) return;
-  thread_ = std::thread(&JoyDriver::run, this);
+  // An exception here ends the process: /joy goes quiet and teleop's timeout stops the robot.
+  thread_ = omni_hw::guardedThread("joy_reader", [this] { run(); }, nullptr);
 }
 
 void JoyDriver::stop() {
