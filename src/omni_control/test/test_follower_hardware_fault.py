@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""rostest: a hardware fault ends the running goal, and nothing moves until a new goal.
+
+The follower runs a /move_base goal on the Bullet base (its pose: the ground truth, relayed by
+the test). A DiagnosticStatus "test_hw: hardware" at ERROR (the control loop's status, as the
+follower is told to watch in follower_hardware_fault.test) must:
+- abort the goal with "hardware fault: <message>" and stop the robot;
+- refuse new goals with the same reason while the hardware stays in ERROR;
+- not resume the old goal when the hardware is OK again; a goal sent then is accepted.
+A status with a level that is no diagnostic level is refused and changes nothing.
+"""
+import math
+import os
+import sys
+import threading
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import Twist
+from move_base_msgs.msg import MoveBaseAction
+from nav_msgs.msg import Odometry
+
+sys.path.insert(0, os.path.dirname(__file__))
+from sim_client import make_goal  # noqa: E402
+
+STATUS = 'test_hw: hardware'
+NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
+
+
+class FollowerHardwareFault(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.lock = threading.Lock()
+        cls.truth = None
+        cls.commands = []
+        cls.pose_pub = rospy.Publisher('/test/pose', Odometry, queue_size=50, tcp_nodelay=True)
+        cls.diag_pub = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=10)
+        rospy.Subscriber('/sim/ground_truth', Odometry, cls.on_truth, queue_size=50, tcp_nodelay=True)
+        rospy.Subscriber('/cmd_vel', Twist, cls.on_cmd, queue_size=100)
+        cls.client = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
+        assert cls.client.wait_for_server(rospy.Duration(30))
+        while cls.truth is None:
+            time.sleep(0.05)
+
+    @classmethod
+    def on_truth(cls, msg):
+        with cls.lock:
+            cls.truth = msg
+        if round(msg.header.stamp.to_sec() * 500) % 10 == 0:  # 50 Hz, as the fusion would
+            cls.pose_pub.publish(msg)
+
+    @classmethod
+    def on_cmd(cls, msg):
+        with cls.lock:
+            cls.commands.append((rospy.Time.now().to_sec(), msg.linear.x, msg.linear.y, msg.angular.z))
+
+    def position(self):
+        with self.lock:
+            p = self.truth.pose.pose.position
+            return p.x, p.y
+
+    def speed(self):
+        with self.lock:
+            v = self.truth.twist.twist
+            return math.hypot(v.linear.x, v.linear.y)
+
+    def hardware(self, level, message, repeat=3):
+        msg = DiagnosticArray()
+        msg.header.stamp = rospy.Time.now()
+        msg.status = [DiagnosticStatus(level=level, name=STATUS, message=message, hardware_id='omni_base/test')]
+        for _ in range(repeat):
+            self.diag_pub.publish(msg)
+            time.sleep(0.05)
+
+    def wait_state(self, states, wall_timeout):
+        end = time.monotonic() + wall_timeout
+        while self.client.get_state() not in states and time.monotonic() < end:
+            time.sleep(0.01)
+        return self.client.get_state()
+
+    def wait_for(self, predicate, wall_timeout):
+        end = time.monotonic() + wall_timeout
+        while not predicate() and time.monotonic() < end:
+            time.sleep(0.01)
+        return predicate()
+
+    def test_fault_aborts_and_refuses_until_ok(self):
+        self.assertTrue(self.wait_for(lambda: self.diag_pub.get_num_connections() > 0, 10.0))
+        self.hardware(DiagnosticStatus.OK, 'ok')
+        # A goal runs.
+        self.client.send_goal(make_goal(0.3, 1.8))
+        self.assertEqual(self.wait_state([GoalStatus.ACTIVE, GoalStatus.REJECTED], 10.0), GoalStatus.ACTIVE,
+                         self.client.get_goal_status_text())
+        self.assertTrue(self.wait_for(lambda: self.speed() > 0.05, 10.0), 'the goal did not move the robot')
+
+        # A bad level changes nothing.
+        self.hardware(7, 'garbage')
+        time.sleep(0.2)
+        self.assertEqual(self.client.get_state(), GoalStatus.ACTIVE)
+
+        # ERROR: the goal ends with the reason, the robot stops.
+        self.hardware(DiagnosticStatus.ERROR, 'wheel_1_joint stalled')
+        state = self.wait_state([GoalStatus.ABORTED, GoalStatus.SUCCEEDED], 5.0)
+        self.assertEqual(state, GoalStatus.ABORTED, NAMES.get(state))
+        text = self.client.get_goal_status_text()
+        print(f'ABORTED: {text}', flush=True)
+        self.assertTrue(text.startswith('hardware fault: wheel_1_joint stalled'), text)
+        self.assertTrue(self.wait_for(lambda: self.speed() < 1e-3, 5.0), 'the robot did not stop')
+        with self.lock:
+            last = self.commands[-1]
+        self.assertEqual(last[1:], (0.0, 0.0, 0.0), f'last /cmd_vel is not a zero: {last}')
+
+        # Still in ERROR: a new goal is refused with the reason.
+        self.hardware(DiagnosticStatus.ERROR, 'wheel_1_joint stalled')
+        self.client.send_goal(make_goal(0.0, 2.0))
+        state = self.wait_state([GoalStatus.REJECTED, GoalStatus.ACTIVE], 5.0)
+        self.assertEqual(state, GoalStatus.REJECTED, NAMES.get(state))
+        self.assertIn('hardware fault: wheel_1_joint stalled', self.client.get_goal_status_text())
+        print(f'REJECTED: {self.client.get_goal_status_text()}', flush=True)
+
+        # OK again: the old goal does not resume by itself.
+        self.hardware(DiagnosticStatus.OK, 'ok')
+        stopped_at = self.position()
+        rospy.sleep(1.0)  # simulated
+        x, y = self.position()
+        self.assertLess(math.hypot(x - stopped_at[0], y - stopped_at[1]), 5e-4, 'the robot moved on by itself')
+        # A goal sent again is accepted.
+        self.client.send_goal(make_goal(0.0, 2.0))
+        state = self.wait_state([GoalStatus.ACTIVE, GoalStatus.REJECTED], 5.0)
+        self.assertEqual(state, GoalStatus.ACTIVE, self.client.get_goal_status_text())
+        self.client.cancel_goal()
+        self.wait_state([GoalStatus.PREEMPTED, GoalStatus.ABORTED], 5.0)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_follower_hardware_fault')
+    rostest.rosrun('omni_control', 'test_follower_hardware_fault', FollowerHardwareFault)
