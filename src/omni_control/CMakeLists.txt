@@ -34,7 +34,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfd
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_validation.cpp
   src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/pid.cpp src/pose_fusion.cpp
-  src/teleop.cpp src/trajectory.cpp src/urdf_geometry.cpp)
+  src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp src/urdf_geometry.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
 
 # Thin ROS layer and its nodelet / node shells.
@@ -85,7 +85,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_validation.cpp
-    test/test_pose_fusion.cpp)
+    test/test_pose_fusion.cpp test/test_safety_clock.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
@@ -111,6 +111,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pose_fusion_no_camera.test)
   add_rostest(test/cunet_robot.test)
   add_rostest(test/cunet_robot.test ARGS mode:=lossy drop_fraction:=0.1)
+  # Stalled clock, simulated time refused, one deaf driver, replayed frames, shutdown.
+  add_rostest(test/cunet_safety.test)
   # The paper's two-PC split (two roslaunch processes, ROS_IP 127.0.0.1 / 127.0.0.2): the camera
   # PC's clock in step, 20 ms ahead (accepted, costs speed x offset), 0.2 s ahead (refused).
   add_rostest(test/two_pc_split.test)

@@ -39,7 +39,8 @@ std::string validate(const BaseControllerConfig& c) {
                               checkStop("angular/stop_deceleration", c.angular_stop_deceleration,
                                         c.angular.max_deceleration, "angular/max_deceleration"),
                               omni_hw::checkPositive("max_wheel_speed", c.max_wheel_speed),
-                              omni_hw::checkPositive("cmd_vel_timeout", c.cmd_timeout),
+                              // A robot that keeps its last twist for more than a second is out of anyone's hands.
+                              omni_hw::checkRange("cmd_vel_timeout", c.cmd_timeout, 0.0, kMaxCmdTimeout),
                               omni_hw::checkAtLeast("sanity_factor", c.sanity_factor, 1.0)});
 }
 

@@ -10,6 +10,7 @@
 
 #include "omni_hw/ros_params.hpp"
 #include "omni_control/urdf_geometry.hpp"
+#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/hardware_factory.hpp"
 
 namespace omni_control {
@@ -51,7 +52,7 @@ BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
   c.linear_stop_deceleration = readRange(pnh, "linear/stop_deceleration", d.linear_stop_deceleration, 0.0, 1000.0);
   c.angular_stop_deceleration = readRange(pnh, "angular/stop_deceleration", d.angular_stop_deceleration, 0.0, 1000.0);
   c.max_wheel_speed = readRange(pnh, "max_wheel_speed", d.max_wheel_speed, 0.0, 1000.0);
-  c.cmd_timeout = readRange(pnh, "cmd_vel_timeout", d.cmd_timeout, 0.0, 10.0);
+  c.cmd_timeout = readRange(pnh, "cmd_vel_timeout", d.cmd_timeout, 0.0, kMaxCmdTimeout);
   c.sanity_factor = readRange(pnh, "sanity_factor", d.sanity_factor, 1.0, 1000.0, false);
   return c;
 }
@@ -97,7 +98,13 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
   odometry_ = std::make_unique<WheelOdometry>(kinematics);
 
   const std::string hardware = readParam<std::string>(pnh_, "hardware", "loopback");
+  hardware_ = hardware;
   hw_ = omni_hw::createRobotHW(hardware, joint_names, sim_model, nh_, pnh_);
+  bool use_sim_time = false;
+  ros::param::get("/use_sim_time", use_sim_time);
+  if (const std::string e = checkClockSetting(hardware, hw_->simulated(), use_sim_time, "/use_sim_time"); !e.empty())
+    throw ParameterError(e);
+  safety_ = std::make_unique<SafetyClock>(hw_->simulated(), &omni_hw::monotonicNow);
   if (hw_->simulated()) {
     // The simulator owns time: everything else runs with use_sim_time on its /clock.
     sim_speed_ = readRange(pnh_, "sim_speed", 1.0, 0.0, 1000.0, false);
@@ -130,26 +137,54 @@ ControlLoop::~ControlLoop() { stop(); }
 
 void ControlLoop::start() {
   if (running_.exchange(true)) return;
-  thread_ = std::thread(hw_->simulated() ? &ControlLoop::runSimulated : &ControlLoop::run, this);
+  // A loop that dies must not leave the wheels on their last command.
+  thread_ = omni_hw::guardedThread(
+      "control_loop", [this] { hw_->simulated() ? runSimulated() : run(); },
+      [this] {
+        running_ = false;
+        commandZero();
+      });
 }
 
 void ControlLoop::stop() {
-  running_ = false;
+  const bool was_running = running_.exchange(false);
   if (thread_.joinable()) thread_.join();
+  if (was_running) commandZero();
+}
+
+void ControlLoop::commandZero() {
+  if (hw_->simulated()) return;  // the simulation stops with its clock
+  std::lock_guard<std::mutex> lock(hw_mutex_);
+  {
+    std::lock_guard<std::mutex> controller_lock(controller_mutex_);
+    controller_->halt();
+  }
+  for (auto& joint : joints_) joint.setCommand(0.0);
+  // Several cycles, so that a frame lost on the bus does not leave a driver on its last
+  // command until its watchdog: each driver's last accepted command is zero.
+  const double period = 1.0 / loop_rate_;
+  for (int i = 0; i < 10; ++i) {
+    const double t = omni_hw::monotonicNow();
+    hw_->read(t, period);
+    hw_->write(t, period);
+    std::this_thread::sleep_for(std::chrono::duration<double>(period));
+  }
+  ROS_INFO("control loop: stopped, every wheel commanded to zero");
 }
 
 void ControlLoop::run() {
+  // Real hardware: the pacer, the command timeout, dt and the bus heartbeats all run on the
+  // monotonic clock; ROS time only stamps what is published.
   omni_hw::MonotonicRate rate(loop_rate_);
-  ros::Time last = ros::Time::now();
   while (running_ && ros::ok()) {
     const double wall_period = rate.sleep();
     const double busy_start = omni_hw::monotonicNow();
-    const ros::Time now = ros::Time::now();
-    // ROS time drives the controller; a clock that stands still or jumps back gives a
-    // zero period, and a stall is capped so that nothing integrates a huge step.
-    const double period = std::clamp((now - last).toSec(), 0.0, 10.0 / loop_rate_);
-    last = now;
-    cycle(now, period);
+    // A stall (a suspended process) is capped so that nothing integrates a huge step.
+    const double period = std::clamp(wall_period, 0.0, 10.0 / loop_rate_);
+    {
+      std::lock_guard<std::mutex> lock(hw_mutex_);
+      cycle(ros::Time::now(), busy_start, period);
+    }
     timing_.addCycle(wall_period, omni_hw::monotonicNow() - busy_start);
   }
 }
@@ -187,7 +222,7 @@ void ControlLoop::runSimulated() {
     waitForSyncClients(t);
     const double busy_start = omni_hw::monotonicNow();
     const ros::Time now(t);
-    cycle(now, period);
+    cycle(now, t, period);
     // /clock goes out at clock_rate, and always just before a lockstep client would hold the
     // loop, with the simulation's state, so that every client sees the time it asked for.
     const bool hold_next = clientWouldHold(t + period);
@@ -288,8 +323,8 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
   CommandResult result;
   {
     std::lock_guard<std::mutex> lock(controller_mutex_);
-    // Stamped with the loop's own time, which in simulation is the simulator's clock.
-    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, now_.load());
+    // Aged on the safety clock: the monotonic clock on real hardware, the simulator's in simulation.
+    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, safety_->now());
   }
   if (hw_->simulated()) {
     {
@@ -308,9 +343,9 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
   }
 }
 
-void ControlLoop::cycle(const ros::Time& now, double period) {
-  const double t = now.toSec();
-  now_ = t;
+void ControlLoop::cycle(const ros::Time& now, double safety_time, double period) {
+  const double t = safety_time;
+  safety_->step(t);
   hw_->read(t, period);
 
   const std::size_t n = joints_.size();
@@ -337,13 +372,14 @@ void ControlLoop::cycle(const ros::Time& now, double period) {
   for (std::size_t i = 0; i < n; ++i) joints_[i].setCommand(commands(i));
   hw_->write(t, period);
 
-  if ((now - last_joint_states_).toSec() >= joint_states_period_ || now < last_joint_states_) {
+  // Scheduled on the safety clock, which never steps; stamped with ROS time.
+  if (t - last_joint_states_ >= joint_states_period_ - 1e-9 || t < last_joint_states_) {
     publishJointStates(now);
-    last_joint_states_ = now;
+    last_joint_states_ = t;
   }
-  if ((now - last_odom_).toSec() >= odom_period_ || now < last_odom_) {
+  if (t - last_odom_ >= odom_period_ - 1e-9 || t < last_odom_) {
     publishOdometry(now);
-    last_odom_ = now;
+    last_odom_ = t;
   }
   if (force_diagnostics_.exchange(false))
     diagnostics_.force_update();
@@ -418,7 +454,7 @@ void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat
 
 void ControlLoop::diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(controller_mutex_);
-  const bool fresh = controller_->commandFresh(now_.load());
+  const bool fresh = controller_->commandFresh(safety_->now());
   const double inconsistency = odometry_->inconsistency();
   if (last_refusal_ != CommandResult::Accepted) {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,

@@ -1,10 +1,15 @@
 // Standalone control-loop node: the same ControlLoop as the nodelet, in its own process.
+#include <csignal>
+
 #include <ros/ros.h>
 
 #include "omni_control/control_loop.hpp"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "control_loop");
+  // roslaunch escalates to SIGTERM, and so may a process supervisor: end the loop as on SIGINT
+  // (roscpp's own handler), so that the wheels are commanded to zero on the way out.
+  std::signal(SIGTERM, [](int) { ros::requestShutdown(); });
   ros::NodeHandle nh, pnh("~");
   try {
     omni_control::ControlLoop loop(nh, pnh);

@@ -19,6 +19,9 @@ struct AxisLimits {
 // Empty when every limit is a finite number > 0; otherwise names `prefix`/field.
 std::string validate(const AxisLimits& limits, const std::string& prefix);
 
+// The longest command timeout a safety review accepts (s).
+constexpr double kMaxCmdTimeout = 1.0;
+
 struct BaseControllerConfig {
   AxisLimits linear{0.4, 0.8, 1.2};  // INTERFACES defaults, per linear axis
   // INTERFACES gives no angular deceleration; 1.5× the acceleration, as for linear.

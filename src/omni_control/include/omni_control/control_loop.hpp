@@ -18,6 +18,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
+#include "omni_control/safety_clock.hpp"
 #include "omni_hw/inline_callback_queue.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/robot_hw.hpp"
@@ -32,14 +33,18 @@ class ControlLoop {
 
   // Starts the loop thread, paced on the monotonic clock.
   void start();
+  // Stops the loop thread; on real hardware then commands every wheel to zero, so that the
+  // drivers are stopped by command rather than by their watchdog.
   void stop();
-  // One cycle at ROS time `now` with `period` seconds since the last one. This is the
-  // seam a simulator uses to step the loop on simulated time.
-  void cycle(const ros::Time& now, double period);
+  // One cycle stamped `stamp` (ROS time), at `safety_time` on the safety clock (the monotonic
+  // clock on real hardware, simulated time in simulation), `period` seconds after the last.
+  void cycle(const ros::Time& stamp, double safety_time, double period);
 
  private:
   void run();           // paced on the monotonic clock, stamped with ROS time
   void runSimulated();  // steps simulated time, publishes /clock, paced by sim_speed
+  // Real hardware: zero to every wheel for a few cycles (shutdown, a failed loop thread).
+  void commandZero();
   void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
   void onSync(const omni_hw::SimSync& msg);
   // Inputs the lockstep clients with this caller id have published (sync_mutex_ held).
@@ -55,6 +60,8 @@ class ControlLoop {
 
   ros::NodeHandle nh_, pnh_;
   std::unique_ptr<omni_hw::RobotHW> hw_;
+  std::string hardware_;
+  std::unique_ptr<SafetyClock> safety_;
   std::vector<omni_hw::VelocityJointHandle> joints_;
   std::unique_ptr<BaseController> controller_;
   std::unique_ptr<WheelOdometry> odometry_;
@@ -77,11 +84,10 @@ class ControlLoop {
   diagnostic_updater::Updater diagnostics_;
 
   omni_hw::LoopTimingStats timing_;
-  ros::Time last_joint_states_, last_odom_;
+  double last_joint_states_ = 0.0, last_odom_ = 0.0;  // on the safety clock
   std::atomic<bool> force_diagnostics_{false};
   omni_hw::HardwareHealth::Level last_health_ = omni_hw::HardwareHealth::Level::Ok;
   CommandResult last_refusal_ = CommandResult::Accepted;
-  std::atomic<double> now_{0.0};  // the loop's current time, for stamping commands
   double sim_speed_ = 1.0;
   double real_time_factor_ = 0.0;
   double lockstep_wait_ = 0.0;        // s of wall time waited for clients since the last report
@@ -105,6 +111,7 @@ class ControlLoop {
   double sync_timeout_ = 2.0;
   std::int64_t clock_divider_ = 1;  // loop cycles per /clock message
   std::atomic<bool> running_{false};
+  std::mutex hw_mutex_;  // the loop thread against the final zero command
   std::thread thread_;
 };
 
