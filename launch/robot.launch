@@ -12,6 +12,10 @@
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
   <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml" doc="transport, ports and memory map"/>
+  <arg name="cunet_key" default="" doc="the bus key file (32 bytes, mode 0600; rosrun omni_hw cunet_keygen FILE); empty: cunet.yaml's key_file"/>
+  <arg name="cunet_pc_port" default="" doc="UDP port of the PC station; empty: cunet.yaml's"/>
+  <arg name="cunet_drivers_port" default="" doc="UDP port of the driver stations; empty: cunet.yaml's"/>
+  <arg name="cunet_shm_name" default="" doc="shared-memory segment (transport shm); empty: cunet.yaml's"/>
   <!-- The paper's two-PC split (README "Two PCs"), as in sim.launch: `pc:=control` on the PC
        on the CUnet, `pc:=vision` on the camera's, against one master, clocks kept in step by
        chrony. The groups below are not indented, to keep this file's history readable. -->
@@ -19,12 +23,21 @@
        doc="both: everything here | vision: the camera side (capture, tracker, camera tf) | control: the rest (CUnet base; fusion, follower and teleop in their manager)"/>
   <arg name="pc_allowed_both_vision_control" value="$(eval {'both': 0, 'vision': 0, 'control': 0}[pc])"/>
 
+  <!-- The robot runs on wall time: a /use_sim_time left true on a long-running master (a bag
+       played with clock, a simulation) is reset here, and the control loop refuses real
+       hardware under simulated time. -->
+  <param name="/use_sim_time" value="false"/>
+
   <group if="$(eval pc != 'vision')">
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="cunet_config" value="$(arg cunet_config)"/>
+    <arg name="cunet_key" value="$(arg cunet_key)"/>
+    <arg name="cunet_pc_port" value="$(arg cunet_pc_port)"/>
+    <arg name="cunet_drivers_port" value="$(arg cunet_drivers_port)"/>
+    <arg name="cunet_shm_name" value="$(arg cunet_shm_name)"/>
   </include>
-  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map"
+  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map" clear_params="true"
         args="0 0 0 0 0 0 world map"/>
   </group>
 
@@ -33,8 +46,8 @@
        control side's manager, as in sim.launch. -->
   <group if="$(arg vision)">
     <group if="$(eval pc != 'control')">
-    <node pkg="nodelet" type="nodelet" name="camera_manager" args="manager" output="screen"/>
-    <node pkg="nodelet" type="nodelet" name="capture" output="screen"
+    <node pkg="nodelet" type="nodelet" name="camera_manager" clear_params="true" args="manager" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="capture" clear_params="true" output="screen"
           args="load omni_vision/Capture camera_manager">
       <param name="video_device" value="$(arg video_device)"/>
       <param name="camera_info_url" value="$(arg camera_info_url)"/>
@@ -48,7 +61,7 @@
     </include>
     </group>
     <group if="$(eval pc != 'vision')">
-    <node pkg="nodelet" type="nodelet" name="control_manager" args="manager" output="screen" required="true"/>
+    <node pkg="nodelet" type="nodelet" name="control_manager" clear_params="true" args="manager" output="screen" required="true"/>
     <include file="$(find omni_control)/launch/pose_fusion.launch">
       <arg name="manager" value="control_manager"/>
     </include>
@@ -64,7 +77,7 @@
   </group>
   <!-- The base alone: world -> odom stays identity, and teleop drives /cmd_vel directly. -->
   <group unless="$(eval vision or pc == 'vision')">
-    <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom"
+    <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom" clear_params="true"
           args="0 0 0 0 0 0 world odom"/>
     <include file="$(find omni_control)/launch/teleop.launch">
       <arg name="joy" value="$(arg joy)"/>

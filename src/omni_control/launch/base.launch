@@ -11,10 +11,16 @@
   <arg name="sim_speed" default="1.0"/>
   <!-- Real hardware only (hardware:=cunet). -->
   <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml"/>
+  <!-- Overrides of cunet_config's values; empty: the file's. -->
+  <arg name="cunet_key" default=""/>
+  <arg name="cunet_pc_port" default=""/>
+  <arg name="cunet_drivers_port" default=""/>
+  <arg name="cunet_shm_name" default=""/>
 
   <param name="robot_description" textfile="$(find omni_description)/urdf/omni.urdf"/>
 
-  <node pkg="omni_control" type="control_loop_node" name="control_loop" output="screen" required="true">
+  <node pkg="omni_control" type="control_loop_node" name="control_loop" output="screen" required="true"
+        clear_params="true">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" file="$(find omni_hw)/config/motor.yaml"/>
     <param name="hardware" value="$(arg hardware)"/>
@@ -30,9 +36,13 @@
 
   <group if="$(eval hardware == 'cunet')" ns="control_loop">
     <rosparam command="load" file="$(arg cunet_config)"/>
+    <param if="$(eval cunet_key != '')" name="cunet/key_file" value="$(arg cunet_key)"/>
+    <param if="$(eval cunet_pc_port != '')" name="cunet/udp/pc_port" value="$(arg cunet_pc_port)" type="int"/>
+    <param if="$(eval cunet_drivers_port != '')" name="cunet/udp/drivers_port" value="$(arg cunet_drivers_port)" type="int"/>
+    <param if="$(eval cunet_shm_name != '')" name="cunet/shm/name" value="$(arg cunet_shm_name)" type="str"/>
   </group>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true">
     <!-- It stamps tf with the joint states' stamps and needs no clock of its own: in
          simulation, spare it the /clock traffic. -->
     <remap from="/clock" to="/clock_unused"/>

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """robot.launch vision:=false against driver_sim.launch: the real robot's stack on the CUnet
-hardware interface, with the four simulated driver stations behind UDP loopback.
+hardware interface, with the four simulated driver stations behind UDP loopback, each a
+roslaunch of its own on free ports with a key made for the run (cunet_harness).
 
 - /cmd_vel gives the IK wheel speeds (from the URDF), read back from the drivers on
   /joint_states, within 5 %;
@@ -13,22 +14,19 @@ and the hardware must never report ERROR.
 import math
 import os
 import signal
-import subprocess
 import threading
 import time
 import unittest
 import xml.etree.ElementTree as ET
-import xmlrpc.client
 
-import rosgraph
-import rosnode
-import roslib.packages
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist
 from omni_hw.srv import SetDriverFault
 from sensor_msgs.msg import JointState
+
+from cunet_harness import CunetBench, node_pid
 
 HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
@@ -75,16 +73,13 @@ class CunetRobotTest(unittest.TestCase):
         rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=100)
         self.stop = False
         threading.Thread(target=self.publish_loop, daemon=True).start()
-        self.restarted = None
+        self.bench = CunetBench(rospy.get_param('~robot_launch'), rospy.get_param('~driver_sim_launch'))
+        self.bench.start_drivers(drop_fraction=rospy.get_param('~drop_fraction', 0.0))
+        self.bench.start_robot()
 
     def tearDown(self):
         self.stop = True
-        if self.restarted is not None:
-            self.restarted.send_signal(signal.SIGINT)
-            try:
-                self.restarted.wait(5)
-            except subprocess.TimeoutExpired:
-                self.restarted.kill()
+        self.bench.close()
 
     def on_joints(self, msg):
         with self.lock:
@@ -147,9 +142,8 @@ class CunetRobotTest(unittest.TestCase):
                             '%s: %s turns at %.3f rad/s, IK says %.3f' % (label, name, got, want))
 
     def driver_pid(self):
-        uri = rosnode.get_api_uri(rosgraph.Master('/test_cunet_robot'), '/driver_sim')
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/test_cunet_robot')
-        self.assertEqual(code, 1)
+        pid = node_pid('/test_cunet_robot', '/driver_sim')
+        self.assertIsNotNone(pid, 'the driver simulator is registered')
         return pid
 
     def test_cunet_robot(self):
@@ -207,10 +201,10 @@ class CunetRobotTest(unittest.TestCase):
         # Restart them; the command stops at the same moment, so any motion after the
         # restart would come from a stale command.
         time.sleep(1.0)
-        exe = roslib.packages.find_node('omni_hw', 'cunet_driver_sim')[0]
         self.command = None
         t_restart = time.monotonic()
-        self.restarted = subprocess.Popen([exe, '__name:=driver_sim'])
+        self.bench.drivers.stop()
+        self.bench.start_drivers()
         t_ok = self.wait_for(
             lambda: self.hw_level_since(t_restart, DiagnosticStatus.OK), 5.0,
             'the ERROR to clear after restarting the drivers')
