@@ -5,13 +5,15 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs message_generation nav_msgs roscpp std_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs message_generation nav_msgs roscpp sensor_msgs std_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED)  # header-only: boost::crc for the CUnet checks
 # Bullet through its own pkg-config file: the float64 build, whose flags carry
 # BT_USE_DOUBLE_PRECISION, so that the headers always match the libraries.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED bullet-float64)
+# libsodium: the CUnet blocks' HMAC-SHA-256 tags, nonces and the key's locked memory.
+pkg_check_modules(SODIUM REQUIRED libsodium)
 
 add_message_files(FILES SimSync.msg)
 add_service_files(FILES SetDriverFault.srv SetWheelFault.srv)
@@ -20,7 +22,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
-  CATKIN_DEPENDS diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp std_msgs
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
   DEPENDS Boost EIGEN3
 )
 
@@ -30,11 +32,13 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLE
 # ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model,
 # and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
 # interface and the simulated driver stations.
+set(CUNET_LINK_SOURCES src/udp_link.cpp src/shm_link.cpp src/in_process_bus.cpp src/faulty_link.cpp)
 add_library(${PROJECT_NAME}_core
-  src/cunet_bus.cpp src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_link.cpp src/cunet_memory.cpp
-  src/cunet_robot_hw.cpp src/driver_station.cpp src/loop_timing.cpp src/motor_model.cpp
-  src/motor_protocol.cpp src/robot_hw.cpp)
-target_link_libraries(${PROJECT_NAME}_core rt)
+  src/cunet_bus.cpp src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_key.cpp ${CUNET_LINK_SOURCES}
+  src/cunet_memory.cpp src/cunet_robot_hw.cpp src/driver_station.cpp src/loop_timing.cpp src/motor_model.cpp
+  src/motor_protocol.cpp src/robot_hw.cpp src/secure_session.cpp)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${SODIUM_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core rt ${SODIUM_LDFLAGS})
 
 # ROS-free Bullet simulation of the base, and the RobotHW over it.
 add_library(${PROJECT_NAME}_sim src/omni_physics.cpp src/sim_robot_hw.cpp)
@@ -55,30 +59,42 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS cunet_driver_sim RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# rosrun omni_hw cunet_keygen FILE: a new bus key (ROS-free).
+add_executable(cunet_keygen src/cunet_keygen.cpp)
+target_link_libraries(cunet_keygen ${PROJECT_NAME}_core)
+
+install(TARGETS cunet_driver_sim cunet_keygen RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# libFuzzer target for the CUnet frame decoder (`make fuzz` configures a clang build with
-# this option; see tools/fuzz.sh). Off by default: it needs clang and its fuzzer runtime.
-option(${PROJECT_NAME}_FUZZ "Build the libFuzzer target fuzz_cunet_frame (clang only)" OFF)
+# libFuzzer targets for the CUnet frame decoder and the authenticated blocks (`make fuzz`
+# configures a clang build with this option; see tools/fuzz.sh). Off by default: they need
+# clang and its fuzzer runtime.
+option(${PROJECT_NAME}_FUZZ "Build the libFuzzer targets fuzz_cunet_frame, fuzz_cunet_blocks (clang only)" OFF)
 if(${PROJECT_NAME}_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "${PROJECT_NAME}_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
   add_executable(fuzz_cunet_frame
-    src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_link.cpp src/cunet_memory.cpp src/motor_protocol.cpp
+    src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_memory.cpp src/motor_protocol.cpp
     test/fuzz_cunet_frame.cpp)
-  target_compile_options(fuzz_cunet_frame PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
-  target_link_libraries(fuzz_cunet_frame -fsanitize=fuzzer,address,undefined rt)
-  install(TARGETS fuzz_cunet_frame RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(fuzz_cunet_blocks
+    src/cunet_bus.cpp src/cunet_key.cpp src/cunet_memory.cpp src/motor_protocol.cpp src/secure_session.cpp
+    test/fuzz_cunet_blocks.cpp)
+  foreach(fuzzer fuzz_cunet_frame fuzz_cunet_blocks)
+    target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+    target_include_directories(${fuzzer} SYSTEM PRIVATE ${SODIUM_INCLUDE_DIRS})
+    target_link_libraries(${fuzzer} -fsanitize=fuzzer,address,undefined rt ${SODIUM_LDFLAGS})
+  endforeach()
+  install(TARGETS fuzz_cunet_frame fuzz_cunet_blocks RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core
     test/test_loop_timing.cpp test/test_motor_model.cpp test/test_robot_hw.cpp
-    test/test_cunet.cpp test/test_cunet_robot_hw.cpp)
+    test/test_cunet.cpp test/test_cunet_robot_hw.cpp test/test_secure_session.cpp test/test_cunet_key.cpp
+    test/test_shm_link.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
 
   catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)

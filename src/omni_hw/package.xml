@@ -22,6 +22,8 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>libsodium-dev</depend>
   <depend>eigen</depend>
   <depend>bullet</depend>
   <build_depend>pkg-config</build_depend>

@@ -3,15 +3,23 @@
 #include <cmath>
 
 #include "omni_hw/motor_protocol.hpp"
+#include "omni_hw/secure_session.hpp"
 #include "omni_hw/validation.hpp"
 
 namespace omni_hw {
 
+std::size_t CunetBusConfig::pcBlocks() const { return drivers.size() + cunet::kAuthBlocks; }
+
+std::size_t CunetBusConfig::driverBlocks() { return motor_protocol::kStatusBlocks + cunet::kAuthBlocks; }
+
+std::uint8_t CunetBusConfig::driverNonceBlock(std::size_t driver) const {
+  return static_cast<std::uint8_t>(drivers.at(driver).first_block + motor_protocol::kStatusBlocks);
+}
+
 std::vector<cunet::StationConfig> CunetBusConfig::stations() const {
   std::vector<cunet::StationConfig> s;
-  s.push_back({pc_address, pc_first_block, static_cast<std::uint8_t>(drivers.size())});
-  for (const auto& d : drivers)
-    s.push_back({d.address, d.first_block, static_cast<std::uint8_t>(motor_protocol::kStatusBlocks)});
+  s.push_back({pc_address, pc_first_block, static_cast<std::uint8_t>(pcBlocks())});
+  for (const auto& d : drivers) s.push_back({d.address, d.first_block, static_cast<std::uint8_t>(driverBlocks())});
   return s;
 }
 
@@ -32,9 +40,14 @@ std::string CunetBusConfig::describe(std::size_t driver) const {
 
 std::string validate(const CunetBusConfig& config) {
   if (config.drivers.empty()) return "cunet: no drivers configured; allowed: one per wheel joint";
-  if (std::size_t(config.pc_first_block) + config.drivers.size() > cunet::kBlockCount)
+  if (std::size_t(config.pc_first_block) + config.pcBlocks() > cunet::kBlockCount)
     return "cunet pc/first_block is " + std::to_string(config.pc_first_block) + "; allowed: room for " +
-           std::to_string(config.drivers.size()) + " command blocks within blocks 0..63";
+           std::to_string(config.drivers.size()) + " command blocks and the 4-block auth trailer within blocks 0..63";
+  for (const auto& d : config.drivers)
+    if (std::size_t(d.first_block) + CunetBusConfig::driverBlocks() > cunet::kBlockCount)
+      return "cunet drivers/" + d.joint + "/first_block is " + std::to_string(d.first_block) +
+             "; allowed: 0.." + std::to_string(cunet::kBlockCount - CunetBusConfig::driverBlocks()) +
+             " (2 status blocks and the 4-block auth trailer)";
   if (std::string e = cunet::validate(config.stations()); !e.empty()) return "cunet: " + e;
   for (const auto& d : config.drivers) {
     const std::string p = "cunet joints/" + d.joint + "/";
@@ -47,7 +60,7 @@ std::string validate(const CunetBusConfig& config) {
   }
   if (config.lost_after_cycles < 1 || config.lost_after_cycles > 100000)
     return "cunet lost_after_cycles is " + std::to_string(config.lost_after_cycles) + "; allowed: 1..100000";
-  return checkRange("cunet heartbeat_timeout", config.heartbeat_timeout, 0.0, 10.0);
+  return checkRange("cunet heartbeat_timeout", config.heartbeat_timeout, 0.0, CunetBusConfig::kMaxHeartbeatTimeout);
 }
 
 }  // namespace omni_hw

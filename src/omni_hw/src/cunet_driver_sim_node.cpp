@@ -1,7 +1,8 @@
 // cunet_driver_sim: the four motor-driver stations on the CUnet shim, for running
 // robot.launch with no robot. Each runs the motor and driver model of the Bullet fake
 // hardware (motor.yaml: the same component, the same values) at the driver's own rate on
-// the monotonic clock. Faults are injected through ~set_fault (omni_hw/SetDriverFault).
+// the monotonic clock. Faults are injected through ~set_fault (omni_hw/SetDriverFault); the
+// motors' true wheel angles and speeds go out on ~joint_states at 50 Hz.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -12,9 +13,11 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <omni_hw/SetDriverFault.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 
 #include "omni_hw/cunet_params.hpp"
 #include "omni_hw/driver_station.hpp"
+#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/hardware_factory.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/ros_params.hpp"
@@ -34,22 +37,29 @@ class DriverSimNode {
     if (const std::string e = validate(station); !e.empty()) throw ParameterError(e);
     const DriverParams driver = readDriverParams(pnh);
     rate_ = driver.rate;
-    sim_ = std::make_unique<DriverSimulator>(bus_, readMotorParams(pnh), driver, station,
-                                             openCunetLink(pnh, bus_, CunetRole::Drivers),
-                                             static_cast<std::uint32_t>(readParam(pnh, "driver_sim/seed", 1)));
-    try {
-      sim_->faults().setDropFraction(readRange(pnh, "driver_sim/drop_fraction", 0.0, 0.0, 1.0, false));
-      sim_->faults().setCorruptFraction(readRange(pnh, "driver_sim/corrupt_fraction", 0.0, 0.0, 1.0, false));
-    } catch (const std::invalid_argument& e) {
-      throw ParameterError(e.what());
-    }
+    const double drop = readRange(pnh, "driver_sim/drop_fraction", 0.0, 0.0, 1.0, false);
+    const double corrupt = readRange(pnh, "driver_sim/corrupt_fraction", 0.0, 0.0, 1.0, false);
+    const auto seed = static_cast<std::uint32_t>(readParam(pnh, "driver_sim/seed", 1));
+    const MotorParams motor = readMotorParams(pnh);
+    auto link = openCunetLink(pnh, bus_, CunetRole::Drivers);
+    auto key = readCunetKey(pnh, readParam(pnh, "driver_sim/generate_key", false));
+    sim_ = std::make_unique<DriverSimulator>(bus_, motor, driver, station, std::move(link), key, seed);
+    sim_->faults().setDropFraction(drop);
+    sim_->faults().setCorruptFraction(corrupt);
+    refused_.assign(bus_.drivers.size(), 0);
+    replayed_.assign(bus_.drivers.size(), 0);
+    for (const auto& d : bus_.drivers) joint_state_.name.push_back(d.joint);
+    joint_state_.position.resize(bus_.drivers.size());
+    joint_state_.velocity.resize(bus_.drivers.size());
+    joint_state_.effort.resize(bus_.drivers.size());
+    joint_pub_ = pnh.advertise<sensor_msgs::JointState>("joint_states", 10);
     updater_.setHardwareID("cunet_driver_sim");
     for (std::size_t i = 0; i < bus_.drivers.size(); ++i)
       updater_.add(bus_.describe(i), [this, i](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(i, s); });
     fault_srv_ = pnh.advertiseService("set_fault", &DriverSimNode::onFault, this);
     ROS_INFO("CUnet driver simulator: %zu stations at %.0f Hz on %s", bus_.drivers.size(), rate_,
              sim_->endpoint().link().describe().c_str());
-    thread_ = std::thread(&DriverSimNode::run, this);
+    thread_ = guardedThread("driver_sim", [this] { run(); }, [] {});
   }
 
   ~DriverSimNode() {
@@ -61,6 +71,7 @@ class DriverSimNode {
   struct Snapshot {
     std::uint8_t faults = 0;
     bool dropped = false;
+    bool deaf = false;
     double speed = 0.0, target = 0.0;
   };
 
@@ -69,12 +80,16 @@ class DriverSimNode {
     const auto start = std::chrono::steady_clock::now();
     double last = 0.0;
     std::vector<std::uint8_t> last_faults(bus_.drivers.size(), 0);
+    constexpr double kJointStatePeriod = 0.02;  // 50 Hz
+    double next_joint_state = 0.0;
     while (running_ && ros::ok()) {
       // Driver time is the monotonic clock; a late cycle integrates the real gap (capped so
       // that the plant's fixed substeps stay stable).
       const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double dt = std::min(now - last, 5.0 / rate_);
       last = now;
+      const bool publish = now >= next_joint_state;
+      if (publish) next_joint_state = std::max(next_joint_state + kJointStatePeriod, now);
       {
         std::lock_guard<std::mutex> lock(mutex_);
         applyPending();
@@ -83,13 +98,27 @@ class DriverSimNode {
         snapshot_.resize(sim_->size());
         for (std::size_t i = 0; i < sim_->size(); ++i) {
           auto& st = sim_->station(i);
-          snapshot_[i] = {st.faults(), sim_->dropped(i), st.wheelSpeed(), st.driver().target()};
+          snapshot_[i] = {st.faults(), sim_->dropped(i), sim_->deaf(i), st.wheelSpeed(), st.driver().target()};
+          if (publish) {
+            // The simulated motor's truth, at the wheel, in the driver's own direction.
+            joint_state_.position[i] = st.wheelAngle();
+            joint_state_.velocity[i] = st.wheelSpeed();
+            joint_state_.effort[i] = motorWheelTorque(st.driver().motor(), st.driver().voltage(), st.wheelSpeed());
+          }
           if (st.faults() != last_faults[i]) changed = true;
           last_faults[i] = st.faults();
         }
         frames_accepted_ = sim_->endpoint().count(cunet::Verdict::Accepted);
         frames_rejected_ = sim_->endpoint().rejected();
+        for (std::size_t i = 0; i < sim_->size(); ++i) {
+          refused_[i] = sim_->commandCount(i, cunet::SecureSession::Result::BadTag);
+          replayed_[i] = sim_->commandCount(i, cunet::SecureSession::Result::Replayed);
+        }
         if (changed) force_ = true;
+      }
+      if (publish) {  // outside the lock: publishing may take a while
+        joint_state_.header.stamp = ros::Time::now();
+        joint_pub_.publish(joint_state_);
       }
       if (force_.exchange(false))
         updater_.force_update();
@@ -105,10 +134,12 @@ class DriverSimNode {
       if (!f.joint.empty()) {
         const std::size_t i = indexOf(f.joint);
         sim_->setDropped(i, f.dropped);
+        sim_->setDeaf(i, f.deaf);
         sim_->station(i).driver().setStalled(f.stalled);
         if (f.encoder_glitch != 0) sim_->station(i).driver().injectEncoderGlitch(f.encoder_glitch);
-        ROS_WARN("driver_sim: %s%s%s%s", bus_.describe(i).c_str(), f.dropped ? " dropped" : " on the bus",
-                 f.stalled ? ", stalled" : "", f.encoder_glitch ? ", encoder glitch" : "");
+        ROS_WARN("driver_sim: %s%s%s%s%s", bus_.describe(i).c_str(), f.dropped ? " dropped" : " on the bus",
+                 f.deaf ? ", deaf to the PC" : "", f.stalled ? ", stalled" : "",
+                 f.encoder_glitch ? ", encoder glitch" : "");
       }
       if (f.drop_fraction >= 0.0) sim_->faults().setDropFraction(f.drop_fraction);
       if (f.corrupt_fraction >= 0.0) sim_->faults().setCorruptFraction(f.corrupt_fraction);
@@ -150,12 +181,14 @@ class DriverSimNode {
     using diagnostic_msgs::DiagnosticStatus;
     if (snap.dropped)
       s.summary(DiagnosticStatus::ERROR, "dropped from the bus (fault injection)");
+    else if (snap.deaf)
+      s.summary(DiagnosticStatus::ERROR, "deaf to the PC (fault injection)");
     else if (snap.faults & motor_protocol::kFaultStall)
       s.summary(DiagnosticStatus::ERROR, "motor stalled: output off until commanded zero");
     else if (snap.faults & motor_protocol::kFaultWatchdog)
       s.summary(DiagnosticStatus::WARN, "PC heartbeat stale: motor stopped");
     else if (snap.faults & motor_protocol::kFaultBadCommand)
-      s.summary(DiagnosticStatus::WARN, "command block failed its check");
+      s.summary(DiagnosticStatus::WARN, "command failed its check or tag: ignored");
     else
       s.summary(DiagnosticStatus::OK, "driving");
     s.add("wheel speed (rad/s)", snap.speed);
@@ -163,6 +196,8 @@ class DriverSimNode {
     s.add("fault bits", static_cast<int>(snap.faults));
     s.add("frames accepted", frames_accepted_);
     s.add("frames rejected", frames_rejected_);
+    s.add("commands refused: bad tag", i < refused_.size() ? refused_[i] : 0);
+    s.add("commands refused: replayed", i < replayed_.size() ? replayed_[i] : 0);
     s.add("frames dropped by fault injection", sim_->faults().dropped());
     s.add("frames corrupted by fault injection", sim_->faults().corrupted());
   }
@@ -176,6 +211,9 @@ class DriverSimNode {
   std::vector<omni_hw::SetDriverFault::Request> pending_;
   std::vector<Snapshot> snapshot_;
   std::uint64_t frames_accepted_ = 0, frames_rejected_ = 0;
+  std::vector<std::uint64_t> refused_, replayed_;  // commands, per driver
+  ros::Publisher joint_pub_;
+  sensor_msgs::JointState joint_state_;  // only the loop thread touches it
   std::atomic<bool> force_{false};
   std::atomic<bool> running_{true};
   std::thread thread_;
@@ -191,6 +229,9 @@ int main(int argc, char** argv) {
     omni_hw::DriverSimNode node(nh, pnh);
     ros::spin();
   } catch (const omni_hw::ParameterError& e) {
+    ROS_FATAL("cunet_driver_sim: %s", e.what());
+    return 1;
+  } catch (const std::exception& e) {
     ROS_FATAL("cunet_driver_sim: %s", e.what());
     return 1;
   }

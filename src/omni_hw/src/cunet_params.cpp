@@ -1,8 +1,14 @@
 #include "omni_hw/cunet_params.hpp"
 
+#include <sys/stat.h>
+
+#include <cerrno>
+
 #include <ros/console.h>
 
 #include "omni_hw/ros_params.hpp"
+#include "omni_hw/shm_link.hpp"
+#include "omni_hw/udp_link.hpp"
 
 namespace omni_hw {
 namespace {
@@ -23,7 +29,8 @@ CunetBusConfig readCunetBusConfig(const ros::NodeHandle& nh) {
   bus.pc_first_block = static_cast<std::uint8_t>(readInt(nh, "cunet/pc/first_block", bus.pc_first_block, 0, 63));
   bus.lost_after_cycles =
       static_cast<unsigned>(readInt(nh, "cunet/lost_after_cycles", static_cast<int>(bus.lost_after_cycles), 1, 100000));
-  bus.heartbeat_timeout = readRange(nh, "cunet/heartbeat_timeout", bus.heartbeat_timeout, 0.0, 10.0);
+  bus.heartbeat_timeout =
+      readRange(nh, "cunet/heartbeat_timeout", bus.heartbeat_timeout, 0.0, CunetBusConfig::kMaxHeartbeatTimeout);
   const auto joints = readParam(nh, "cunet/joints", std::vector<std::string>{});
   if (joints.empty())
     throw ParameterError("parameter '" + nh.resolveName("cunet/joints") +
@@ -36,7 +43,8 @@ CunetBusConfig readCunetBusConfig(const ros::NodeHandle& nh) {
     CunetDriverConfig d;
     d.joint = joint;
     d.address = static_cast<std::uint8_t>(readInt(nh, p + "address", 0, 1, 63));
-    d.first_block = static_cast<std::uint8_t>(readInt(nh, p + "first_block", 0, 0, 62));
+    d.first_block = static_cast<std::uint8_t>(
+        readInt(nh, p + "first_block", 0, 0, static_cast<int>(cunet::kBlockCount - CunetBusConfig::driverBlocks())));
     d.encoder_cpr = readRange(nh, p + "encoder_cpr", d.encoder_cpr, 0.0, 1e7);
     d.pulley_ratio = readRange(nh, p + "pulley_ratio", d.pulley_ratio, 0.0, 1000.0);
     d.direction = readInt(nh, p + "direction", 1, -1, 1);
@@ -62,9 +70,15 @@ std::unique_ptr<cunet::Link> openCunetLink(const ros::NodeHandle& nh, const Cune
       c.port = role == CunetRole::Pc ? pc_port : drivers_port;
       c.peers = {role == CunetRole::Pc ? drivers_host + ":" + std::to_string(drivers_port)
                                        : pc_host + ":" + std::to_string(pc_port)};
-      if (bind.rfind("127.", 0) != 0)
-        ROS_WARN("CUnet UDP bound to %s, not loopback: anyone who can reach this port and spoof the peer's "
-                 "address can command the motors", bind.c_str());
+      if (!cunet::isLoopbackAddress(bind)) {
+        if (!readParam(nh, "cunet/udp/allow_network", false))
+          throw ParameterError("parameter '" + nh.resolveName("cunet/udp/bind_address") + "' is '" + bind +
+                               "', not loopback; binding the motor bus to a network needs '" +
+                               nh.resolveName("cunet/udp/allow_network") +
+                               "': true; allowed otherwise: 127.0.0.0/8 or ::1");
+        ROS_WARN("CUnet UDP bound to %s, not loopback (cunet/udp/allow_network): the blocks are authenticated "
+                 "with the bus key, but anyone on that network can flood the port", bind.c_str());
+      }
       return std::make_unique<cunet::UdpLink>(c);
     }
     if (transport == "shm") {
@@ -86,6 +100,21 @@ std::unique_ptr<cunet::Link> openCunetLink(const ros::NodeHandle& nh, const Cune
                          "omni_hw::cunet::Link over the board's driver (see omni_hw/doc/cunet.md); allowed now: udp, shm");
   throw ParameterError("parameter '" + nh.resolveName("cunet/transport") + "' is '" + transport +
                        "'; allowed: udp, shm, board");
+}
+
+std::shared_ptr<const cunet::Key> readCunetKey(const ros::NodeHandle& nh, bool generate) {
+  const std::string param = nh.resolveName("cunet/key_file");
+  try {
+    const std::string path = cunet::expandHome(readParam<std::string>(nh, "cunet/key_file", "~/.ros/omni_cunet.key"));
+    struct stat st {};
+    if (generate && ::lstat(path.c_str(), &st) != 0 && errno == ENOENT) {
+      cunet::createKeyFile(path);
+      ROS_INFO("CUnet: created a new bus key file %s (mode 0600)", path.c_str());
+    }
+    return std::make_shared<const cunet::Key>(cunet::loadKeyFile(path));
+  } catch (const cunet::KeyFileError& e) {
+    throw ParameterError(std::string(e.what()) + " (parameter '" + param + "')");
+  }
 }
 
 }  // namespace omni_hw

@@ -1,5 +1,6 @@
 #include "omni_hw/cunet_robot_hw.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -22,9 +23,17 @@ constexpr double kGlitchWarnFor = 1.0;  // s the warning stays up after a glitch
 // told zero, and the stop must stay visible on /diagnostics and on the floor for a while.
 constexpr double kStallHold = 1.0;
 // A driver's condition, the bits health_ is built from.
+// A driver that reports the PC's heartbeat stale or a refused command is no longer following
+// the PC: the other wheels must not drive on without it.
 constexpr std::uint8_t kLost = 0x80, kStalled = 0x01, kPcHeartbeatStale = 0x02, kBadCommand = 0x04,
-                       kGlitch = 0x08, kStopsAll = kLost | kStalled;
+                       kGlitch = 0x08, kStopsAll = kLost | kStalled | kPcHeartbeatStale | kBadCommand;
 constexpr std::uint8_t kNotYetBuilt = 0xff;
+
+std::vector<std::uint8_t> driverAddresses(const CunetBusConfig& bus) {
+  std::vector<std::uint8_t> a;
+  for (const auto& d : bus.drivers) a.push_back(d.address);
+  return a;
+}
 
 }  // namespace
 
@@ -37,11 +46,17 @@ const char* toString(CunetRobotHW::DriverLink link) {
   return "?";
 }
 
-CunetRobotHW::CunetRobotHW(const CunetBusConfig& bus, MotorParams motor, std::unique_ptr<cunet::Link> link)
-    : RobotHW(jointsOf(bus)), bus_(bus), motor_(motor), endpoint_(bus.pcEndpoint(), std::move(link)) {
+CunetRobotHW::CunetRobotHW(const CunetBusConfig& bus, MotorParams motor, std::unique_ptr<cunet::Link> link,
+                           std::shared_ptr<const cunet::Key> key, cunet::SecureSession::Options auth)
+    : RobotHW(jointsOf(bus)),
+      bus_(bus),
+      motor_(motor),
+      endpoint_(bus.pcEndpoint(), std::move(link)),
+      session_(std::move(key), bus.pc_address, driverAddresses(bus), auth) {
+  verified_nonces_.resize(bus.drivers.size());
+  owned_.resize(bus.pcBlocks() * cunet::kBlockSize);
   for (std::size_t i = 0; i < bus.drivers.size(); ++i)
-    drivers_.push_back(Driver{DriverLink::NeverHeard, motor_protocol::HeartbeatWatchdog(bus.heartbeat_timeout),
-                              {}, false, 0, 0, -1e9, -1e9, -1, {}});
+    drivers_.emplace_back(bus.heartbeat_timeout);
   heartbeat_sent_at_.assign(256, -1.0);
   for (std::size_t i = 0; i < bus.drivers.size(); ++i) names_.push_back(bus.describe(i));
   conditions_.assign(bus.drivers.size(), kNotYetBuilt);
@@ -49,20 +64,39 @@ CunetRobotHW::CunetRobotHW(const CunetBusConfig& bus, MotorParams motor, std::un
 }
 
 void CunetRobotHW::read(double time, double period) {
+  using Result = cunet::SecureSession::Result;
   if (period > 0.0) last_period_ = period;
   endpoint_.receive();
   const auto& participation = endpoint_.participation();
+  const std::size_t owned_size = CunetBusConfig::driverBlocks() * cunet::kBlockSize;
   for (std::size_t i = 0; i < drivers_.size(); ++i) {
     Driver& d = drivers_[i];
     const CunetDriverConfig& c = bus_.drivers[i];
-    motor_protocol::Status s;
     const bool participating = participation.participating(c.address);
-    const bool valid = participating && motor_protocol::decodeStatus(endpoint_.memory().bytes(c.first_block), s);
-    if (valid) d.heartbeat.observe(s.heartbeat, time);
-    const bool alive = valid && !d.heartbeat.stale(time);
+    // Verified where it is read: the driver's whole range in memory, tag over my nonce.
+    const std::uint8_t* owned = endpoint_.memory().bytes(c.first_block);
+    const cunet::Nonce mine = session_.nonce();
+    const Result r = participating ? session_.verify(c.address, owned, owned_size, &mine, 1, 0) : Result::NotNew;
+    motor_protocol::Status s;
+    if (r == Result::Fresh) {
+      d.refused = Result::Fresh;
+      verified_nonces_[i] = cunet::trailerNonce(owned, owned_size);
+      d.bad_check = !motor_protocol::decodeStatus(owned, s);
+      if (!d.bad_check) {
+        d.trusted = true;
+        d.heartbeat.observe(s.heartbeat, time);
+      }
+    } else if (r != Result::NotNew) {
+      d.refused = r;  // as if not heard: the heartbeat is not refreshed, the last trusted state stays
+    }
+    const bool alive = participating && d.trusted && !d.bad_check && !d.heartbeat.stale(time);
 
     if (!alive) {
-      if (d.link == DriverLink::Ok) d.link = DriverLink::Lost;
+      if (d.link == DriverLink::Ok) {
+        d.link = DriverLink::Lost;
+        // A new nonce: status recorded before this moment can never again pass for this driver.
+        session_.renew();
+      }
       d.tracking = false;  // a driver that comes back may have restarted its count
       velocity_[i] = 0.0;
       effort_[i] = 0.0;
@@ -71,14 +105,18 @@ void CunetRobotHW::read(double time, double period) {
         why << "never heard on the bus";
       else if (!participating)
         why << "not participating (" << participation.missedCycles(c.address) << " cycles silent)";
-      else if (!valid)
+      else if (d.bad_check)
         why << "status block fails its check";
+      else if (!d.trusted)
+        why << "no authentic status yet";
       else
         why << "heartbeat stale for " << d.heartbeat.age(time) << " s";
+      if (participating && d.refused != Result::Fresh) why << " (status refused: " << cunet::toString(d.refused) << ")";
       d.problem = why.str();
       continue;
     }
     d.link = DriverLink::Ok;
+    if (r != Result::Fresh) continue;  // nothing new: keep the last trusted state
     d.status = s;
     if (s.faults & motor_protocol::kFaultStall) d.stall_time = time;
     d.problem.clear();
@@ -137,8 +175,8 @@ void CunetRobotHW::updateHealth(double time) {
     const std::uint8_t c = conditions_[i];
     if (c & kLost) add(errors, who + " " + toString(drivers_[i].link) + ": " + drivers_[i].problem);
     if (c & kStalled) add(errors, who + " motor stalled (driver output off; an error for 1 s after the report)");
-    if (c & kPcHeartbeatStale) add(warnings, who + " reports the PC heartbeat stale");
-    if (c & kBadCommand) add(warnings, who + " refused a command block (check)");
+    if (c & kPcHeartbeatStale) add(errors, who + " reports fault 0x02: PC heartbeat stale (every wheel stopped)");
+    if (c & kBadCommand) add(errors, who + " reports fault 0x04: bad command refused (every wheel stopped)");
     if (c & kGlitch) add(warnings, who + " encoder glitch ignored");
   }
   HardwareHealth h;
@@ -164,7 +202,11 @@ DiagnosticValues CunetRobotHW::diagnosticValues() const {
     v.emplace_back(p + " encoder glitches", std::to_string(d.glitches));
     v.emplace_back(p + " echo latency (cycles)", std::to_string(d.echo_cycles));
     v.emplace_back(p + " times lost", std::to_string(endpoint_.participation().losses(bus_.drivers[i].address)));
+    for (auto r : {cunet::SecureSession::Result::BadTag, cunet::SecureSession::Result::Replayed,
+                   cunet::SecureSession::Result::OldNonce})
+      v.emplace_back(p + " status refused: " + cunet::toString(r), std::to_string(statusCount(i, r)));
   }
+  v.emplace_back("PC nonce renewals", std::to_string(session_.renewals()));
   v.emplace_back("frames accepted", std::to_string(endpoint_.count(cunet::Verdict::Accepted)));
   for (std::size_t k = 1; k < static_cast<std::size_t>(cunet::Verdict::kCount); ++k) {
     const auto verdict = static_cast<cunet::Verdict>(k);
@@ -189,8 +231,11 @@ void CunetRobotHW::write(double, double) {
     c.enable = true;  // enabled at zero: the drivers hold the wheels actively
     c.heartbeat = heartbeat_;
     const cunet::Block b = motor_protocol::encodeCommand(c);
-    endpoint_.write(bus_.pc_address, bus_.commandBlock(i), b.data(), 1);
+    std::copy(b.begin(), b.end(), owned_.begin() + static_cast<long>(i * cunet::kBlockSize));
   }
+  // One write of the whole range: the commands and their trailer are one update.
+  session_.seal(owned_.data(), owned_.size(), verified_nonces_.data(), verified_nonces_.size());
+  endpoint_.write(bus_.pc_address, bus_.pc_first_block, owned_.data(), bus_.pcBlocks());
   heartbeat_sent_at_[heartbeat_] = static_cast<double>(cycles_);
   endpoint_.sendAll();
   ++heartbeat_;

@@ -1,5 +1,6 @@
 #include "omni_hw/driver_station.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -16,25 +17,29 @@ std::string validate(const DriverStationParams& p) {
 }
 
 DriverStation::DriverStation(MotorParams motor, DriverParams driver, DriverStationParams params,
-                             double watchdog_timeout)
-    : driver_(motor, driver), params_(params), pc_watchdog_(watchdog_timeout) {
+                             double watchdog_timeout, cunet::SecureSession session)
+    : driver_(motor, driver), params_(params), pc_watchdog_(watchdog_timeout), session_(std::move(session)) {
   if (const std::string e = validate(params); !e.empty()) throw std::invalid_argument(e);
   inertia_ = params.load_inertia + reflectedInertia(motor);
   if (!(inertia_ > 0.0)) throw std::invalid_argument("driver_sim: the wheel has no inertia");
 }
 
-motor_protocol::Status DriverStation::step(double now, double dt, const cunet::Block& block) {
+motor_protocol::Status DriverStation::step(double now, double dt, const CommandInput& input) {
   using namespace motor_protocol;
   faults_ = 0;
   Command fresh;
-  if (decodeCommand(block, fresh)) {
+  if (input.kind == CommandInput::Kind::Refused ||
+      (input.kind == CommandInput::Kind::Fresh && !decodeCommand(input.block, fresh))) {
+    faults_ |= kFaultBadCommand;  // ignored: the last valid command holds until the watchdog
+  } else if (input.kind == CommandInput::Kind::Fresh) {
     command_ = fresh;
     pc_watchdog_.observe(fresh.heartbeat, now);
-  } else {
-    faults_ |= kFaultBadCommand;  // ignored: the last valid command holds until the watchdog
   }
   const bool tripped = pc_watchdog_.stale(now);
   if (tripped) faults_ |= kFaultWatchdog;
+  // The PC is lost: a new nonce, so that nothing the PC (or anyone) sent before counts again.
+  if (tripped && !tripped_) session_.renew();
+  tripped_ = tripped;
 
   // Stall protection: turned off after being held still while commanded to turn; re-armed
   // once the PC commands zero (it does so as soon as it sees the fault).
@@ -75,14 +80,21 @@ motor_protocol::Status DriverStation::step(double now, double dt, const cunet::B
 }
 
 DriverSimulator::DriverSimulator(const CunetBusConfig& bus, MotorParams motor, DriverParams driver,
-                                 DriverStationParams params, std::unique_ptr<cunet::Link> link, std::uint32_t seed)
+                                 DriverStationParams params, std::unique_ptr<cunet::Link> link,
+                                 std::shared_ptr<const cunet::Key> key, std::uint32_t seed,
+                                 cunet::SecureSession::Options auth)
     : bus_(bus),
       faulty_(new cunet::FaultyLink(std::move(link), seed)),
       endpoint_(bus.driverEndpoint(), std::unique_ptr<cunet::Link>(faulty_)) {
   if (const std::string e = validate(bus); !e.empty()) throw std::invalid_argument(e);
   for (std::size_t i = 0; i < bus.drivers.size(); ++i)
-    stations_.emplace_back(motor, driver, params, bus.heartbeat_timeout);
+    stations_.emplace_back(motor, driver, params, bus.heartbeat_timeout,
+                           cunet::SecureSession(key, bus.drivers[i].address, {bus.pc_address}, auth));
   dropped_.assign(bus.drivers.size(), false);
+  deaf_.assign(bus.drivers.size(), false);
+  nonces_.resize(bus.drivers.size());
+  pc_nonce_.resize(bus.drivers.size());
+  owned_.resize(CunetBusConfig::driverBlocks() * cunet::kBlockSize);
 }
 
 std::size_t DriverSimulator::indexOf(std::uint8_t address) const {
@@ -92,12 +104,34 @@ std::size_t DriverSimulator::indexOf(std::uint8_t address) const {
 }
 
 void DriverSimulator::cycle(double now, double dt) {
+  using Result = cunet::SecureSession::Result;
   endpoint_.receive();
+  const cunet::GlobalMemory& memory = endpoint_.memory();
+  const std::uint8_t* pc = memory.bytes(bus_.pc_first_block);
+  const std::size_t pc_size = bus_.pcBlocks() * cunet::kBlockSize;
   for (std::size_t i = 0; i < stations_.size(); ++i) {
-    const auto status = stations_[i].step(now, dt, endpoint_.memory().block(bus_.commandBlock(i)));
+    // The PC's tag covers every driver's nonce: this driver's own, the others' as in memory.
+    for (std::size_t j = 0; j < stations_.size(); ++j)
+      std::copy_n(memory.bytes(bus_.driverNonceBlock(j)), cunet::kNonceSize, nonces_[j].begin());
+    CommandInput input;
+    if (!deaf_[i]) {
+      std::copy_n(memory.bytes(bus_.pcNonceBlock()), cunet::kNonceSize, pc_nonce_[i].begin());
+      switch (stations_[i].session().verify(bus_.pc_address, pc, pc_size, nonces_.data(), nonces_.size(), i)) {
+        case Result::Fresh:
+          input.kind = CommandInput::Kind::Fresh;
+          input.block = memory.block(bus_.commandBlock(i));
+          break;
+        case Result::NotNew: input.kind = CommandInput::Kind::NotNew; break;
+        case Result::BadTag: input.kind = CommandInput::Kind::Refused; break;
+        default: input.kind = CommandInput::Kind::Ignored; break;
+      }
+    }
+    const auto status = stations_[i].step(now, dt, input);
     const auto bytes = motor_protocol::encodeStatus(status);
+    std::copy(bytes.begin(), bytes.end(), owned_.begin());
+    stations_[i].session().seal(owned_.data(), owned_.size(), &pc_nonce_[i], 1);
     const auto& d = bus_.drivers[i];
-    endpoint_.write(d.address, d.first_block, bytes.data(), motor_protocol::kStatusBlocks);
+    endpoint_.write(d.address, d.first_block, owned_.data(), CunetBusConfig::driverBlocks());
     if (!dropped_[i]) endpoint_.send(d.address);
   }
   endpoint_.nextCycle();

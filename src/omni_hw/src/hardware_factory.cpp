@@ -147,7 +147,8 @@ std::unique_ptr<RobotHW> createCunet(const std::vector<std::string>& joints, ros
     throw ParameterError("parameter '" + pnh.resolveName("cunet/joints") + "' is [" + got +
                          "]; allowed: the control loop's joints in the same order, [" + want + "]");
   }
-  auto hw = std::make_unique<CunetRobotHW>(bus, readMotorParams(pnh), openCunetLink(pnh, bus, CunetRole::Pc));
+  auto link = openCunetLink(pnh, bus, CunetRole::Pc);
+  auto hw = std::make_unique<CunetRobotHW>(bus, readMotorParams(pnh), std::move(link), readCunetKey(pnh));
   ROS_INFO("CUnet hardware: PC station %d, %zu drivers, %s", bus.pc_address, bus.drivers.size(),
            hw->endpoint().link().describe().c_str());
   return hw;

@@ -16,6 +16,8 @@
 
 #include "omni_hw/cunet_endpoint.hpp"
 #include "omni_hw/driver_station.hpp"
+#include "omni_hw/in_process_bus.hpp"
+#include "omni_hw/udp_link.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/motor_protocol.hpp"
 #include "cunet_test_bus.hpp"
@@ -25,6 +27,11 @@ using namespace omni_hw;
 namespace {
 
 CunetBusConfig bus() { return test::fourDriverBus(); }
+
+std::shared_ptr<const cunet::Key> benchKey() {
+  static const auto k = std::make_shared<const cunet::Key>(cunet::Key::random());
+  return k;
+}
 
 // Keeps the last datagram sent; hands it back on receive (decode benchmarks feed it).
 class CaptureLink : public cunet::Link {
@@ -120,7 +127,7 @@ void cycleLoop(benchmark::State& state, MakeLinks make_links) {
     const CunetBusConfig b = bus();
     auto [pc_link, drv_link] = make_links();
     cunet::Endpoint pc(b.pcEndpoint(), std::move(pc_link));
-    DriverSimulator sim(b, MotorParams{}, DriverParams{}, DriverStationParams{}, std::move(drv_link));
+    DriverSimulator sim(b, MotorParams{}, DriverParams{}, DriverStationParams{}, std::move(drv_link), benchKey());
     std::atomic<bool> run{true};
     std::thread drivers([&] {
       MonotonicRate rate(kRate);

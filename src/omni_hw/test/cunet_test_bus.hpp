@@ -8,7 +8,7 @@
 namespace omni_hw {
 namespace test {
 
-// Joint i's driver at station 2 + i with its status at blocks 8 + 2i; `reversed` is the
+// Joint i's driver at station 2 + i owning blocks 8 + 6i .. 13 + 6i (status, then trailer); `reversed` is the
 // index of a motor mounted the other way round (-1: none).
 inline CunetBusConfig fourDriverBus(int reversed = -1) {
   CunetBusConfig b;
@@ -16,7 +16,7 @@ inline CunetBusConfig fourDriverBus(int reversed = -1) {
     CunetDriverConfig d;
     d.joint = "wheel_" + std::to_string(i) + "_joint";
     d.address = static_cast<std::uint8_t>(2 + i);
-    d.first_block = static_cast<std::uint8_t>(8 + 2 * i);
+    d.first_block = static_cast<std::uint8_t>(8 + 6 * i);
     d.direction = i == reversed ? -1 : 1;
     b.drivers.push_back(d);
   }

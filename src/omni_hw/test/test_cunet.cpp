@@ -10,6 +10,10 @@
 #include "omni_hw/cunet_endpoint.hpp"
 #include "omni_hw/cunet_frame.hpp"
 #include "omni_hw/cunet_link.hpp"
+#include "omni_hw/faulty_link.hpp"
+#include "omni_hw/in_process_bus.hpp"
+#include "omni_hw/shm_link.hpp"
+#include "omni_hw/udp_link.hpp"
 #include "omni_hw/cunet_memory.hpp"
 #include "omni_hw/motor_protocol.hpp"
 
@@ -251,6 +255,13 @@ TEST(CunetLinks, UdpLoopbackCarriesFramesAndRefusesStrangers) {
   EXPECT_EQ(b.refused(), 1u);
   // Bad configuration names the value.
   EXPECT_THROW(UdpLink(UdpConfig{"localhost", 0, {}}), std::runtime_error);
+  EXPECT_TRUE(isLoopbackAddress("127.0.0.1"));
+  EXPECT_TRUE(isLoopbackAddress("127.200.3.4"));
+  EXPECT_TRUE(isLoopbackAddress("::1"));
+  EXPECT_FALSE(isLoopbackAddress("0.0.0.0"));
+  EXPECT_FALSE(isLoopbackAddress("192.168.1.5"));
+  EXPECT_FALSE(isLoopbackAddress("128.0.0.1"));
+  EXPECT_FALSE(isLoopbackAddress("localhost"));
   EXPECT_THROW(a.addPeer("127.0.0.1"), std::runtime_error);
   EXPECT_THROW(a.addPeer("127.0.0.1:70000"), std::runtime_error);
 }

@@ -7,6 +7,7 @@
 
 #include "omni_hw/cunet_robot_hw.hpp"
 #include "omni_hw/driver_station.hpp"
+#include "omni_hw/in_process_bus.hpp"
 #include "cunet_test_bus.hpp"
 
 using namespace omni_hw;
@@ -15,12 +16,17 @@ namespace {
 
 CunetBusConfig bus() { return test::fourDriverBus(3); }  // one motor mounted reversed
 
+std::shared_ptr<const cunet::Key> key() {
+  static const auto k = std::make_shared<const cunet::Key>(cunet::Key::random());
+  return k;
+}
+
 struct Rig {
-  explicit Rig(CunetBusConfig config = bus()) : config(config) {
-    auto shared = std::make_shared<cunet::InProcessBus>();
-    pc = std::make_unique<CunetRobotHW>(config, MotorParams{}, shared->attach());
+  explicit Rig(CunetBusConfig config = bus(), cunet::SecureSession::Options auth = {}) : config(config) {
+    shared = std::make_shared<cunet::InProcessBus>();
+    pc = std::make_unique<CunetRobotHW>(config, MotorParams{}, shared->attach(), key(), auth);
     sim = std::make_unique<DriverSimulator>(config, MotorParams{}, DriverParams{}, DriverStationParams{},
-                                            shared->attach());
+                                            shared->attach(), key(), 1, auth);
     for (const auto& d : config.drivers) handles.push_back(pc->velocityHandle(d.joint));
   }
   // Runs for `seconds` with the joint commands `cmd`; `drivers_on` false silences the whole simulator.
@@ -33,17 +39,22 @@ struct Rig {
         pc->read(t, 0.002);
         for (std::size_t i = 0; i < handles.size(); ++i) handles[i].setCommand(cmd[i]);
         pc->write(t, 0.002);
-        if (pc->health().level == HardwareHealth::Level::Error && first_error < 0) first_error = t;
+        if (pc->health().level == HardwareHealth::Level::Error && first_error < 0) {
+          first_error = t;
+          first_error_message = pc->health().message;
+        }
       }
     }
   }
   CunetBusConfig config;
+  std::shared_ptr<cunet::InProcessBus> shared;
   std::unique_ptr<CunetRobotHW> pc;
   std::unique_ptr<DriverSimulator> sim;
   std::vector<VelocityJointHandle> handles;
   double t = 0.0;
   long tick = 0;
   double first_error = -1.0;
+  std::string first_error_message;
 };
 
 const std::vector<double> kZero{0, 0, 0, 0};
@@ -228,18 +239,207 @@ TEST(CunetRobotHW, RejectsABadMap) {
   b.drivers[1].first_block = 9;  // overlaps station 2's second block
   auto shared = std::make_shared<cunet::InProcessBus>();
   try {
-    CunetRobotHW hw(b, MotorParams{}, shared->attach());
+    CunetRobotHW hw(b, MotorParams{}, shared->attach(), key());
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("both own block 9"), std::string::npos) << e.what();
   }
   b = bus();
   b.drivers[0].direction = 0;
-  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach()), std::invalid_argument);
+  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach(), key()), std::invalid_argument);
   b = bus();
   b.drivers[0].encoder_cpr = -1;
-  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach()), std::invalid_argument);
+  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach(), key()), std::invalid_argument);
   b = bus();
   b.heartbeat_timeout = 0.0;
-  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach()), std::invalid_argument);
+  EXPECT_THROW(CunetRobotHW(b, MotorParams{}, shared->attach(), key()), std::invalid_argument);
+}
+
+TEST(CunetRobotHW, HeartbeatTimeoutIsAtMostHalfASecond) {
+  auto b = bus();
+  b.heartbeat_timeout = 0.6;
+  const std::string e = validate(b);
+  EXPECT_NE(e.find("cunet heartbeat_timeout is 0.6; allowed: a number in (0, 0.5]"), std::string::npos) << e;
+  b.heartbeat_timeout = 0.5;
+  EXPECT_EQ(validate(b), "");
+}
+
+namespace {
+
+// A station on the bus without the key: records what goes by, sends what it likes.
+struct Intruder {
+  explicit Intruder(cunet::InProcessBus& bus) : link(bus.attach()) {}
+  // Every frame of `address` seen since the last call.
+  std::vector<cunet::Frame> sniff(std::uint8_t address) {
+    std::vector<cunet::Frame> got;
+    link->receive([&](const std::uint8_t* d, std::size_t n) {
+      cunet::Frame f;
+      if (cunet::decodeFrame(d, n, f) == cunet::Verdict::Accepted && f.address == address) got.push_back(f);
+    });
+    return got;
+  }
+  void send(const cunet::Frame& f) {
+    cunet::FrameBuffer b;
+    const std::size_t n = cunet::encodeFrame(f, b);
+    link->send(f.address, b.data(), n);
+  }
+  std::unique_ptr<cunet::Link> link;
+};
+
+bool anyTargetAbove(Rig& r, double limit) {
+  for (std::size_t i = 0; i < 4; ++i)
+    if (std::fabs(r.sim->station(i).driver().target()) > limit) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(CunetRobotHW, OneDeafDriverReportingAStalePcHeartbeatStopsEveryWheel) {
+  Rig r;
+  r.run(0.05, kZero);
+  r.run(0.5, kDrive);
+  ASSERT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+  r.sim->setDeaf(1, true);  // station 3 no longer takes in the PC's blocks
+  r.first_error = -1.0;
+  const double t_deaf = r.t;
+  r.run(0.3, kDrive);
+  ASSERT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
+  EXPECT_NE(r.pc->health().message.find("station 3 (wheel_1_joint) reports fault 0x02"), std::string::npos)
+      << r.pc->health().message;
+  EXPECT_LT(r.first_error - t_deaf, 0.06);  // its 50 ms watchdog, then the next status
+  EXPECT_EQ(r.pc->link(1), CunetRobotHW::DriverLink::Ok);  // heard, just not following
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(r.sim->station(i).driver().target(), 0.0, 1e-12) << i;
+    EXPECT_NEAR(r.sim->station(i).wheelSpeed(), 0.0, 0.05) << i;
+  }
+  EXPECT_EQ(r.sim->station(1).session().renewals(), 1u);  // it declared the PC lost
+  // It hears again: healthy, but nothing moves until zero and then a fresh command.
+  r.sim->setDeaf(1, false);
+  r.run(0.3, kDrive);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+  EXPECT_TRUE(r.pc->holdingZero());
+  EXPECT_FALSE(anyTargetAbove(r, 1e-9));
+  r.run(0.01, kZero);
+  r.run(0.5, kDrive);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+}
+
+TEST(CunetRobotHW, ForgedCommandsAreRefusedAsBadCommandsAndStopEveryWheel) {
+  Rig r;
+  Intruder x(*r.shared);
+  r.run(0.05, kZero);
+  r.run(0.5, kDrive);
+  // The PC's last update taken off the bus and changed to every wheel at 20 rad/s, with
+  // good CRCs, its trailer kept (no key: the tag cannot be redone). Sent with the PC's next
+  // cycle counter, so the endpoint takes it into memory.
+  const auto seen = x.sniff(r.config.pc_address);
+  ASSERT_FALSE(seen.empty());
+  cunet::Frame f = seen.back();
+  f.cycle = r.pc->endpoint().cycle();
+  for (std::size_t i = 0; i < 4; ++i) {
+    const cunet::Block b = motor_protocol::encodeCommand({20.0, true, static_cast<std::uint8_t>(100 + i)});
+    std::copy(b.begin(), b.end(), f.data.begin() + static_cast<long>(8 * i));
+  }
+  x.send(f);
+  r.first_error = -1.0;
+  bool forged_reached = false;
+  for (int k = 0; k < 20; ++k) {
+    r.run(0.001, kDrive);
+    forged_reached |= anyTargetAbove(r, 10.0);
+  }
+  EXPECT_FALSE(forged_reached);
+  EXPECT_GT(r.sim->commandCount(0, cunet::SecureSession::Result::BadTag), 0u);
+  EXPECT_GE(r.first_error, 0.0);
+  EXPECT_NE(r.first_error_message.find("station 2 (wheel_0_joint) reports fault 0x04"), std::string::npos)
+      << r.first_error_message;
+  r.run(0.2, kDrive);
+  EXPECT_FALSE(anyTargetAbove(r, 1e-9));  // stopped, and held while the old command repeats
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+  EXPECT_TRUE(r.pc->holdingZero());
+  r.run(0.01, kZero);
+  r.run(0.5, kDrive);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+}
+
+TEST(CunetRobotHW, ForgedStatusIsNotHeard) {
+  Rig r;
+  Intruder x(*r.shared);
+  r.run(0.05, kZero);
+  r.run(0.2, kDrive);
+  // Driver 2 goes silent and someone sends its blocks instead, claiming a stall and a huge
+  // encoder jump, with good CRCs and cycle counters, but no key.
+  r.sim->setDropped(0, true);
+  motor_protocol::Status s;
+  s.encoder_count = 123456789;
+  s.faults = motor_protocol::kFaultStall;
+  cunet::Frame f;
+  f.address = r.config.drivers[0].address;
+  f.cycle = r.sim->endpoint().cycle() + 100000;
+  f.first_block = r.config.drivers[0].first_block;
+  f.block_count = static_cast<std::uint8_t>(CunetBusConfig::driverBlocks());
+  const double before = r.handles[0].position();
+  for (int k = 0; k < 150; ++k) {
+    s.heartbeat = static_cast<std::uint8_t>(k);
+    const auto bytes = motor_protocol::encodeStatus(s);
+    std::copy(bytes.begin(), bytes.end(), f.data.begin());
+    ++f.cycle;
+    x.send(f);
+    r.run(0.001, kDrive);
+  }
+  EXPECT_GT(r.pc->statusCount(0, cunet::SecureSession::Result::BadTag), 50u);
+  EXPECT_NEAR(r.handles[0].position(), before, 0.2);  // no jump: the last trusted state stays
+  EXPECT_EQ(r.pc->encoderGlitches(0), 0u);
+  // Not heard for longer than the heartbeat timeout: lost, everything stopped.
+  EXPECT_EQ(r.pc->link(0), CunetRobotHW::DriverLink::Lost);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
+  EXPECT_NE(r.pc->health().message.find("status refused: bad tag"), std::string::npos) << r.pc->health().message;
+  EXPECT_EQ(r.pc->health().message.find("stalled"), std::string::npos) << r.pc->health().message;
+  EXPECT_FALSE(anyTargetAbove(r, 1e-9));
+  bool shown = false;
+  for (const auto& [k, v] : r.pc->diagnosticValues())
+    if (k == "station 2 (wheel_0_joint) status refused: bad tag" && v != "0") shown = true;
+  EXPECT_TRUE(shown);
+}
+
+TEST(CunetRobotHW, ReplayedStatusCannotHideADeadDriver) {
+  Rig r;
+  Intruder x(*r.shared);
+  r.run(0.05, kZero);
+  r.run(0.2, kDrive);
+  x.sniff(3);
+  r.run(0.2, kDrive);
+  const std::vector<cunet::Frame> recorded = x.sniff(3);  // 200 of station 3's frames
+  ASSERT_GT(recorded.size(), 150u);
+  r.sim->setDropped(1, true);  // station 3 dies...
+  r.run(0.1, kDrive);
+  ASSERT_EQ(r.pc->link(1), CunetRobotHW::DriverLink::Lost);
+  const auto renewals = r.pc->session().renewals();
+  EXPECT_GE(renewals, 1u);  // the PC took a new nonce when it declared it lost
+  // ...and someone replays its recorded frames, in order, one per driver cycle.
+  bool back = false;
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    x.send(recorded[k]);
+    r.run(0.001, kDrive);
+    back |= r.pc->link(1) == CunetRobotHW::DriverLink::Ok;
+  }
+  EXPECT_FALSE(back);
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Error);
+  EXPECT_GT(r.pc->statusCount(1, cunet::SecureSession::Result::OldNonce) +
+                r.pc->statusCount(1, cunet::SecureSession::Result::BadTag),
+            50u);
+  EXPECT_FALSE(anyTargetAbove(r, 1e-9));
+}
+
+TEST(CunetRobotHW, TheCountersRenewBeforeTheyWrapWithoutStoppingTheRobot) {
+  cunet::SecureSession::Options o;
+  o.counter_limit = 100;  // 2^31 in service; here every 0.1 s (drivers) and 0.2 s (PC)
+  Rig r(bus(), o);
+  r.run(0.05, kZero);
+  r.run(0.3, kDrive);
+  r.first_error = -1.0;
+  r.run(1.0, kDrive);
+  EXPECT_LT(r.first_error, 0.0) << r.first_error_message;
+  EXPECT_GE(r.pc->session().renewals(), 5u);
+  EXPECT_GE(r.sim->station(0).session().renewals(), 10u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
 }

@@ -10,8 +10,10 @@
 
 #include "omni_hw/cunet_bus.hpp"
 #include "omni_hw/cunet_endpoint.hpp"
+#include "omni_hw/faulty_link.hpp"
 #include "omni_hw/motor_model.hpp"
 #include "omni_hw/motor_protocol.hpp"
+#include "omni_hw/secure_session.hpp"
 
 namespace omni_hw {
 
@@ -25,24 +27,42 @@ struct DriverStationParams {
 
 std::string validate(const DriverStationParams& p);
 
-// One driver: decodes its command block, keeps the PC watchdog, runs the motor.
+// What a driver made of the PC's blocks in memory this cycle.
+struct CommandInput {
+  enum class Kind {
+    Fresh,    // authentic and new: `block` is this driver's command block
+    NotNew,   // nothing new (the same update again, or nothing heard)
+    Refused,  // failed its tag: a bad command (fault 0x04), ignored
+    Ignored,  // authentic but replayed, or made before the PC saw this driver's nonce: ignored
+  };
+  Kind kind = Kind::NotNew;
+  cunet::Block block{};
+};
+
+// One driver: decodes its command block, keeps the PC watchdog, runs the motor. Its
+// session (its nonce and what it tracks of the PC) is renewed whenever the watchdog trips.
 class DriverStation {
  public:
-  DriverStation(MotorParams motor, DriverParams driver, DriverStationParams params, double watchdog_timeout);
+  DriverStation(MotorParams motor, DriverParams driver, DriverStationParams params, double watchdog_timeout,
+                cunet::SecureSession session);
 
-  // One driver cycle ending at `now`, `dt` long, with the PC's command block as last seen.
-  motor_protocol::Status step(double now, double dt, const cunet::Block& command);
+  // One driver cycle ending at `now`, `dt` long, with what the PC's blocks came to.
+  motor_protocol::Status step(double now, double dt, const CommandInput& input);
 
   MotorDriver& driver() { return driver_; }
   const MotorDriver& driver() const { return driver_; }
   double wheelSpeed() const { return speed_; }
   double wheelAngle() const { return angle_; }
   std::uint8_t faults() const { return faults_; }
+  cunet::SecureSession& session() { return session_; }
+  const cunet::SecureSession& session() const { return session_; }
 
  private:
   MotorDriver driver_;
   DriverStationParams params_;
   motor_protocol::HeartbeatWatchdog pc_watchdog_;
+  cunet::SecureSession session_;
+  bool tripped_ = true;              // the watchdog starts stale: no renewal for that
   motor_protocol::Command command_;  // the last valid one
   double inertia_;
   double speed_ = 0.0, angle_ = 0.0;
@@ -56,9 +76,11 @@ class DriverStation {
 class DriverSimulator {
  public:
   DriverSimulator(const CunetBusConfig& bus, MotorParams motor, DriverParams driver, DriverStationParams params,
-                  std::unique_ptr<cunet::Link> link, std::uint32_t seed = 1);
+                  std::unique_ptr<cunet::Link> link, std::shared_ptr<const cunet::Key> key, std::uint32_t seed = 1,
+                  cunet::SecureSession::Options auth = {});
 
-  // One cycle: receive the PC's commands, step every driver, send the statuses.
+  // One cycle: receive the PC's blocks, verify them for each driver, step every driver,
+  // seal and send the statuses.
   void cycle(double now, double dt);
 
   std::size_t size() const { return stations_.size(); }
@@ -68,6 +90,14 @@ class DriverSimulator {
   // A dropped station stops sending, as if unplugged; its motor keeps its own watchdog.
   void setDropped(std::size_t i, bool dropped) { dropped_.at(i) = dropped; }
   bool dropped(std::size_t i) const { return dropped_.at(i); }
+  // A deaf station no longer takes in the PC's blocks: it keeps its last command until its
+  // watchdog trips (fault 0x02, a new nonce), and it still sends.
+  void setDeaf(std::size_t i, bool deaf) { deaf_.at(i) = deaf; }
+  bool deaf(std::size_t i) const { return deaf_.at(i); }
+  // How driver i judged the PC's blocks, per result.
+  std::uint64_t commandCount(std::size_t i, cunet::SecureSession::Result r) const {
+    return stations_.at(i).session().count(bus_.pc_address, r);
+  }
   cunet::FaultyLink& faults() { return *faulty_; }
   const cunet::Endpoint& endpoint() const { return endpoint_; }
 
@@ -76,7 +106,10 @@ class DriverSimulator {
   cunet::FaultyLink* faulty_;  // owned by endpoint_
   cunet::Endpoint endpoint_;
   std::vector<DriverStation> stations_;
-  std::vector<bool> dropped_;
+  std::vector<bool> dropped_, deaf_;
+  std::vector<cunet::Nonce> nonces_;       // scratch: the drivers' nonces as seen in memory
+  std::vector<cunet::Nonce> pc_nonce_;     // the PC's nonce as each driver last took it in
+  std::vector<std::uint8_t> owned_;        // scratch: one driver's owned range
 };
 
 }  // namespace omni_hw
