@@ -1,4 +1,7 @@
 // CUnet shim costs.
+// 0. One station's frame, sealed and verified (HMAC-SHA-256 trailer), beside the named
+//    baseline of the same frame with the CRC only (BM_Baseline_CrcFrame_*): the PC's
+//    (4 command blocks + trailer, 64 B) and a driver's (2 status blocks + trailer, 48 B).
 // 1. Encode and decode per cycle, for the PC's side of one cycle (four command blocks into
 //    one frame; four status frames checked, taken in and decoded), beside the named
 //    baseline: copying the whole 512-byte memory once (BM_Baseline_Memcpy512).
@@ -20,9 +23,11 @@
 #include "omni_hw/udp_link.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/motor_protocol.hpp"
+#include "omni_hw/secure_session.hpp"
 #include "cunet_test_bus.hpp"
 
 using namespace omni_hw;
+using omni_hw::cunet::SecureSession;
 
 namespace {
 
@@ -51,6 +56,50 @@ void BM_Baseline_Memcpy512(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
+
+// One frame of `blocks` blocks from station `address`: encoded and decoded (CRC-32 only).
+void crcFrame(benchmark::State& state, std::uint8_t address, std::size_t blocks) {
+  cunet::Frame f, g;
+  f.address = address;
+  f.block_count = static_cast<std::uint8_t>(blocks);
+  cunet::FrameBuffer buf;
+  std::uint32_t cycle = 0;
+  for (auto _ : state) {
+    f.cycle = ++cycle;
+    f.data[0] = static_cast<std::uint8_t>(cycle);
+    const std::size_t n = cunet::encodeFrame(f, buf);
+    if (cunet::decodeFrame(buf.data(), n, g) != cunet::Verdict::Accepted) state.SkipWithError("refused");
+    benchmark::DoNotOptimize(g.data.data());
+  }
+}
+
+// The same frame, its blocks sealed by the sender and verified by the receiver from the
+// decoded copy (as from memory), each tag over `nonces` peer nonces.
+void sealedFrame(benchmark::State& state, std::uint8_t address, std::size_t blocks, std::size_t nonces) {
+  SecureSession sender(benchKey(), address, {}), receiver(benchKey(), 99, {address});
+  std::vector<cunet::Nonce> peer(nonces);
+  peer[0] = receiver.nonce();
+  cunet::Frame f, g;
+  f.address = address;
+  f.block_count = static_cast<std::uint8_t>(blocks);
+  const std::size_t size = blocks * cunet::kBlockSize;
+  cunet::FrameBuffer buf;
+  std::uint32_t cycle = 0;
+  for (auto _ : state) {
+    f.cycle = ++cycle;
+    f.data[0] = static_cast<std::uint8_t>(cycle);
+    sender.seal(f.data.data(), size, peer.data(), peer.size());
+    const std::size_t n = cunet::encodeFrame(f, buf);
+    if (cunet::decodeFrame(buf.data(), n, g) != cunet::Verdict::Accepted ||
+        receiver.verify(address, g.data.data(), size, peer.data(), peer.size(), 0) != SecureSession::Result::Fresh)
+      state.SkipWithError("refused");
+  }
+}
+
+void BM_Baseline_CrcFrame_Pc(benchmark::State& state) { crcFrame(state, 1, 8); }
+void BM_SealedFrame_Pc(benchmark::State& state) { sealedFrame(state, 1, 8, 4); }
+void BM_Baseline_CrcFrame_Driver(benchmark::State& state) { crcFrame(state, 2, 6); }
+void BM_SealedFrame_Driver(benchmark::State& state) { sealedFrame(state, 2, 6, 1); }
 
 void BM_EncodeCycle_Pc(benchmark::State& state) {
   const CunetBusConfig b = bus();
@@ -127,6 +176,13 @@ void cycleLoop(benchmark::State& state, MakeLinks make_links) {
     const CunetBusConfig b = bus();
     auto [pc_link, drv_link] = make_links();
     cunet::Endpoint pc(b.pcEndpoint(), std::move(pc_link));
+    // The PC's side of the authentication, as CunetRobotHW does it.
+    std::vector<std::uint8_t> addresses;
+    for (const auto& d : b.drivers) addresses.push_back(d.address);
+    SecureSession session(benchKey(), b.pc_address, addresses);
+    std::vector<cunet::Nonce> verified(b.drivers.size());
+    std::vector<std::uint8_t> owned(b.pcBlocks() * cunet::kBlockSize);
+    const std::size_t driver_size = CunetBusConfig::driverBlocks() * cunet::kBlockSize;
     DriverSimulator sim(b, MotorParams{}, DriverParams{}, DriverStationParams{}, std::move(drv_link), benchKey());
     std::atomic<bool> run{true};
     std::thread drivers([&] {
@@ -145,8 +201,17 @@ void cycleLoop(benchmark::State& state, MakeLinks make_links) {
     for (int k = 0; k < kCycles; ++k) {
       pc.receive();
       const double now = monotonicNow();
+      bool fresh0 = false;
+      for (std::size_t i = 0; i < b.drivers.size(); ++i) {
+        const std::uint8_t* st = pc.memory().bytes(b.drivers[i].first_block);
+        const cunet::Nonce mine = session.nonce();
+        if (session.verify(b.drivers[i].address, st, driver_size, &mine, 1, 0) == SecureSession::Result::Fresh) {
+          verified[i] = cunet::trailerNonce(st, driver_size);
+          fresh0 |= i == 0;
+        }
+      }
       motor_protocol::Status s;
-      if (motor_protocol::decodeStatus(pc.memory().bytes(b.drivers[0].first_block), s) &&
+      if (fresh0 && motor_protocol::decodeStatus(pc.memory().bytes(b.drivers[0].first_block), s) &&
           (!have_echo || s.heartbeat_echo != last_echo)) {
         if (have_echo && sent_at[s.heartbeat_echo] > 0.0) latency.push_back(now - sent_at[s.heartbeat_echo]);
         last_echo = s.heartbeat_echo;
@@ -154,8 +219,10 @@ void cycleLoop(benchmark::State& state, MakeLinks make_links) {
       }
       for (std::size_t i = 0; i < 4; ++i) {
         const cunet::Block blk = motor_protocol::encodeCommand({1.0, true, hb});
-        pc.write(b.pc_address, b.commandBlock(i), blk.data(), 1);
+        std::copy(blk.begin(), blk.end(), owned.begin() + static_cast<long>(i * cunet::kBlockSize));
       }
+      session.seal(owned.data(), owned.size(), verified.data(), verified.size());
+      pc.write(b.pc_address, b.pc_first_block, owned.data(), b.pcBlocks());
       sent_at[hb] = monotonicNow();
       pc.sendAll();
       ++hb;
@@ -195,6 +262,10 @@ void BM_Baseline_Cycle1kHz_FiveStations_InProcess(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(BM_Baseline_CrcFrame_Pc);
+BENCHMARK(BM_SealedFrame_Pc);
+BENCHMARK(BM_Baseline_CrcFrame_Driver);
+BENCHMARK(BM_SealedFrame_Driver);
 BENCHMARK(BM_Baseline_Memcpy512);
 BENCHMARK(BM_EncodeCycle_Pc);
 BENCHMARK(BM_DecodeCycle_Pc);
