@@ -323,8 +323,9 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
   CommandResult result;
   {
     std::lock_guard<std::mutex> lock(controller_mutex_);
-    // Aged on the safety clock: the monotonic clock on real hardware, the simulator's in simulation.
-    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, safety_->now());
+    // Aged on the safety clock (the monotonic clock on real hardware, the simulator's in
+    // simulation), stamped with the cycle in progress.
+    result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, safety_->cycleTime());
   }
   if (hw_->simulated()) {
     {

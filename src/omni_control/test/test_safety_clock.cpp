@@ -28,12 +28,14 @@ struct RealLoop {
   Clocks clocks;
   SafetyClock safety{false, [this] { return clocks.monotonic; }};
   BaseController controller{OmniKinematics(paperWheels()), BaseControllerConfig{}};
+  RealLoop() { safety.step(clocks.monotonic); }
 
-  void command(double vx) { controller.setCommand({vx, 0.0, 0.0}, safety.now()); }
+  void command(double vx) { controller.setCommand({vx, 0.0, 0.0}, safety.cycleTime()); }
   double runFor(double seconds) {
     for (double t = 0.0; t < seconds - 1e-9; t += kDt) {
       clocks.advance(kDt);
-      controller.update(safety.now(), kDt);
+      safety.step(clocks.monotonic);
+      controller.update(safety.cycleTime(), kDt);
     }
     return controller.limitedTwist().vx;
   }
@@ -76,8 +78,10 @@ TEST(SafetyClock, SimulationUsesTheSteppedTime) {
   EXPECT_DOUBLE_EQ(clock.now(), 12.5);
   double mono = 3.0;
   SafetyClock real(false, [&] { return mono; });
-  real.step(99.0);  // ignored
-  EXPECT_DOUBLE_EQ(real.now(), 3.0);
+  real.step(3.0);  // the loop's cycle at 3 s
+  mono = 3.0015;     // a command arrives within that cycle
+  EXPECT_DOUBLE_EQ(real.now(), 3.0015);
+  EXPECT_DOUBLE_EQ(real.cycleTime(), 3.0);
   mono = 4.0;
   EXPECT_DOUBLE_EQ(real.now(), 4.0);
 }
@@ -100,4 +104,22 @@ TEST(BaseControllerConfig, CommandTimeoutAboveOneSecondIsRefused) {
   const std::string e = validate(c);
   EXPECT_NE(e.find("cmd_vel_timeout"), std::string::npos) << e;
   EXPECT_NE(e.find("1.5"), std::string::npos) << e;
+}
+
+TEST(SafetyClock, ACommandArrivingDuringACycleIsFreshForThatCycle) {
+  // The loop reads its time at the start of a cycle; a command can arrive on another thread
+  // before the controller runs. Stamped with a later reading it would have a negative age,
+  // which the controller takes for a clock that jumped back: stale, and the base would stop.
+  RealLoop loop;
+  loop.clocks.advance(kDt);
+  loop.safety.step(loop.clocks.monotonic);  // the cycle starts
+  loop.clocks.monotonic += 0.0005;          // the command arrives 0.5 ms into it
+  loop.command(0.3);
+  EXPECT_TRUE(loop.controller.commandFresh(loop.safety.cycleTime()));
+  loop.controller.update(loop.safety.cycleTime(), kDt);
+  EXPECT_GT(loop.controller.limitedTwist().vx, 0.0);
+  // A stamp taken from the clock itself would have been refused.
+  BaseController other(OmniKinematics(paperWheels()), BaseControllerConfig{});
+  other.setCommand({0.3, 0.0, 0.0}, loop.safety.now());
+  EXPECT_FALSE(other.commandFresh(loop.safety.cycleTime()));
 }

@@ -25,10 +25,14 @@ class SafetyClock {
   SafetyClock& operator=(const SafetyClock&) = delete;
 
   bool isSimulated() const { return simulated_; }
-  // Seconds on the safety clock, for command ages, the loop's dt and heartbeats.
+  // Seconds on the safety clock now.
   double now() const { return simulated_ ? stepped_.load() : source_(); }
-  // Simulation: the loop has been stepped to `time` (ignored on the monotonic clock).
+  // The loop's cycle in progress runs at `time` (on this clock).
   void step(double time) { stepped_ = time; }
+  // The time of the cycle in progress. Commands are stamped with it, never with a later
+  // reading: a command that arrived inside the cycle must not look as if from the future to
+  // that cycle's controller (a negative age counts as stale).
+  double cycleTime() const { return stepped_.load(); }
 
  private:
   const bool simulated_;
