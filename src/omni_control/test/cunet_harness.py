@@ -106,7 +106,7 @@ class CunetBench:
 def node_pid(caller_id, node):
     """The pid of a node, as it tells the master's API (None while it is not registered)."""
     try:
-        uri = rosnode.get_api_uri(rosgraph.Master(caller_id), node)
+        uri = rosnode.get_api_uri(rosgraph.Master(caller_id), node, skip_cache=True)
     except Exception:
         return None
     if not uri:

@@ -149,6 +149,7 @@ class CunetRobotTest(unittest.TestCase):
     def test_cunet_robot(self):
         self.wait_for(lambda: self.hw and self.hw[-1][1] == DiagnosticStatus.OK, 20.0,
                       'the hardware to report OK (drivers on the bus)')
+        self.wait_for(lambda: self.joint_states, 10.0, '/joint_states')
         t_start = time.monotonic()
         self.check_ik('driving')
         if self.mode == 'lossy':

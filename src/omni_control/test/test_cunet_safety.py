@@ -37,7 +37,7 @@ HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
 # A wheel at rest: the drivers' speed estimate at standstill is within a few mrad/s.
 AT_REST = 0.05  # rad/s
-TURNING = 1.0   # rad/s: COMMAND turns every wheel at 2.4 rad/s or more
+TURNING = 0.3   # rad/s: COMMAND turns the slowest wheel at 0.5 rad/s
 
 
 class CunetSafetyTest(unittest.TestCase):
@@ -49,7 +49,7 @@ class CunetSafetyTest(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.truth = []  # (wall time, [speeds]) from the simulated motors
         cls.hw = []     # (wall time, level, message)
-        cls.driver_diag = {}  # station name -> {key: value}
+        cls.driver_diag = {}  # station name -> (wall time, {key: value})
         cls.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
         cls.command = None
         rospy.Subscriber('/driver_sim/joint_states', JointState, cls.on_truth, queue_size=200)
@@ -79,8 +79,8 @@ class CunetSafetyTest(unittest.TestCase):
             for s in msg.status:
                 if s.name == HW_STATUS:
                     cls.hw.append((now, s.level, s.message))
-                elif s.name.startswith('driver_sim: '):
-                    cls.driver_diag[s.name] = dict((kv.key, kv.value) for kv in s.values)
+                elif s.name.startswith('driver_sim: ') and 'wheel_' in s.name:
+                    cls.driver_diag[s.name] = (now, dict((kv.key, kv.value) for kv in s.values))
 
     @classmethod
     def publish_loop(cls):
@@ -248,9 +248,18 @@ class CunetSafetyTest(unittest.TestCase):
                 for i, v in enumerate(speeds):
                     self.assertLess(abs(v), AT_REST, 'wheel %d turns %.3f rad/s %.2f s into the replay' %
                                     (i, v, t - t_kill))
-            with self.lock:
-                diag = dict(self.driver_diag)
-            rospy.loginfo('drivers after the replay: %s', diag)
+            # The replay reached the drivers, and they refused it.
+            def reports_after_replay():
+                with self.lock:
+                    d = dict((k, v) for k, (t, v) in self.driver_diag.items() if t > t_end)
+                return d if len(d) == 4 else None
+            self.wait_for(reports_after_replay, 5.0, 'the drivers to report after the replay')
+            refused = 0
+            for name, values in sorted(reports_after_replay().items()):
+                rospy.loginfo('%s after the replay: refused %s (bad tag), %s (replayed)', name,
+                              values.get('commands refused: bad tag'), values.get('commands refused: replayed'))
+                refused += int(values.get('commands refused: bad tag', 0)) + int(values.get('commands refused: replayed', 0))
+            self.assertGreater(refused, 1000, 'the drivers refused the replayed frames')
         finally:
             tap.close()
 
@@ -267,18 +276,21 @@ class CunetSafetyTest(unittest.TestCase):
         t_signal = time.monotonic()
         # The PC is silent once its process is gone; the drivers' watchdog trips 50 ms later.
         self.wait_for(lambda: not os.path.exists('/proc/%d' % pid), 10.0, 'the control loop to exit')
-        time.sleep(0.5)
-        with self.lock:
-            diag = dict(self.driver_diag)
-        stations = sorted(k for k in diag if 'wheel_' in k)
-        self.assertEqual(len(stations), 4, diag.keys())
-        for name in stations:
+        t_exit = time.monotonic()
+        # The driver simulator reports at 1 Hz: wait for a report of every station made after
+        # the PC went silent (its heartbeat stale).
+        def silent_reports():
+            with self.lock:
+                d = dict((k, v) for k, (t, v) in self.driver_diag.items() if t > t_exit + 0.1)
+            return d if len(d) == 4 and all(v.get('PC heartbeat') == 'stale' for v in d.values()) else None
+        self.wait_for(silent_reports, 5.0, 'every driver to report the PC silent')
+        diag = silent_reports()
+        for name in sorted(diag):
             values = diag[name]
             rospy.loginfo('%s after %s: %s', name, how, values)
+            # The last command a driver accepted is the last before the PC went silent.
             self.assertEqual(float(values['last accepted command (rad/s)']), 0.0,
                              '%s: last accepted command after %s' % (name, how))
-            self.assertEqual(values['last accepted command before PC silence'], 'zero',
-                             '%s: stopped by command before the PC went silent (%s)' % (name, how))
         self.assertTrue(self.all_at_rest())
         self.bench.robot.stop()
         rospy.loginfo('%s: checked %.2f s after the signal', how, time.monotonic() - t_signal)

@@ -73,6 +73,8 @@ class DriverSimNode {
     bool dropped = false;
     bool deaf = false;
     double speed = 0.0, target = 0.0;
+    double last_command = 0.0;  // rad/s, the last one accepted
+    bool pc_stale = true;
   };
 
   void run() {
@@ -98,7 +100,10 @@ class DriverSimNode {
         snapshot_.resize(sim_->size());
         for (std::size_t i = 0; i < sim_->size(); ++i) {
           auto& st = sim_->station(i);
-          snapshot_[i] = {st.faults(), sim_->dropped(i), sim_->deaf(i), st.wheelSpeed(), st.driver().target()};
+          snapshot_[i] = {st.faults(),        sim_->dropped(i),
+                          sim_->deaf(i),      st.wheelSpeed(),
+                          st.driver().target(), st.lastCommand().wheel_speed,
+                          st.pcHeartbeatStale()};
           if (publish) {
             // The simulated motor's truth, at the wheel, in the driver's own direction.
             joint_state_.position[i] = st.wheelAngle();
@@ -193,6 +198,8 @@ class DriverSimNode {
       s.summary(DiagnosticStatus::OK, "driving");
     s.add("wheel speed (rad/s)", snap.speed);
     s.add("target (rad/s)", snap.target);
+    s.add("last accepted command (rad/s)", snap.last_command);
+    s.add("PC heartbeat", snap.pc_stale ? "stale" : "fresh");
     s.add("fault bits", static_cast<int>(snap.faults));
     s.add("frames accepted", frames_accepted_);
     s.add("frames rejected", frames_rejected_);

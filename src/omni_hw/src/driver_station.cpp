@@ -30,11 +30,14 @@ motor_protocol::Status DriverStation::step(double now, double dt, const CommandI
   Command fresh;
   if (input.kind == CommandInput::Kind::Refused ||
       (input.kind == CommandInput::Kind::Fresh && !decodeCommand(input.block, fresh))) {
-    faults_ |= kFaultBadCommand;  // ignored: the last valid command holds until the watchdog
+    // Ignored: the last valid command holds until the watchdog. Each frame is checked once,
+    // so the fault is held long enough for the PC, reading at its own rate, to see it.
+    bad_command_until_ = now + kBadCommandHold;
   } else if (input.kind == CommandInput::Kind::Fresh) {
     command_ = fresh;
     pc_watchdog_.observe(fresh.heartbeat, now);
   }
+  if (now < bad_command_until_) faults_ |= kFaultBadCommand;
   const bool tripped = pc_watchdog_.stale(now);
   if (tripped) faults_ |= kFaultWatchdog;
   // The PC is lost: a new nonce, so that nothing the PC (or anyone) sent before counts again.
@@ -94,6 +97,7 @@ DriverSimulator::DriverSimulator(const CunetBusConfig& bus, MotorParams motor, D
   deaf_.assign(bus.drivers.size(), false);
   nonces_.resize(bus.drivers.size());
   pc_nonce_.resize(bus.drivers.size());
+  checked_pc_.resize(bus.drivers.size());
   owned_.resize(CunetBusConfig::driverBlocks() * cunet::kBlockSize);
 }
 
@@ -114,7 +118,11 @@ void DriverSimulator::cycle(double now, double dt) {
     for (std::size_t j = 0; j < stations_.size(); ++j)
       std::copy_n(memory.bytes(bus_.driverNonceBlock(j)), cunet::kNonceSize, nonces_[j].begin());
     CommandInput input;
-    if (!deaf_[i]) {
+    std::vector<std::uint8_t>& checked = checked_pc_[i];
+    if (deaf_[i] || (checked.size() == pc_size && std::equal(pc, pc + pc_size, checked.begin()))) {
+      input.kind = CommandInput::Kind::NotNew;
+    } else {
+      checked.assign(pc, pc + pc_size);
       std::copy_n(memory.bytes(bus_.pcNonceBlock()), cunet::kNonceSize, pc_nonce_[i].begin());
       switch (stations_[i].session().verify(bus_.pc_address, pc, pc_size, nonces_.data(), nonces_.size(), i)) {
         case Result::Fresh:

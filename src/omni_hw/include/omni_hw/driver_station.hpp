@@ -54,6 +54,10 @@ class DriverStation {
   double wheelSpeed() const { return speed_; }
   double wheelAngle() const { return angle_; }
   std::uint8_t faults() const { return faults_; }
+  // The last command the driver accepted (zero speed before the first); it holds across a
+  // tripped watchdog, so after the PC went silent it tells whether the PC stopped it first.
+  const motor_protocol::Command& lastCommand() const { return command_; }
+  bool pcHeartbeatStale() const { return tripped_; }
   cunet::SecureSession& session() { return session_; }
   const cunet::SecureSession& session() const { return session_; }
 
@@ -63,6 +67,9 @@ class DriverStation {
   motor_protocol::HeartbeatWatchdog pc_watchdog_;
   cunet::SecureSession session_;
   bool tripped_ = true;              // the watchdog starts stale: no renewal for that
+  // A refused command is reported (0x04) for this long: five PC cycles at 500 Hz.
+  static constexpr double kBadCommandHold = 0.01;
+  double bad_command_until_ = -1.0;
   motor_protocol::Command command_;  // the last valid one
   double inertia_;
   double speed_ = 0.0, angle_ = 0.0;
@@ -110,6 +117,9 @@ class DriverSimulator {
   std::vector<cunet::Nonce> nonces_;       // scratch: the drivers' nonces as seen in memory
   std::vector<cunet::Nonce> pc_nonce_;     // the PC's nonce as each driver last took it in
   std::vector<std::uint8_t> owned_;        // scratch: one driver's owned range
+  // The PC's blocks as each driver last checked them: the memory holds the PC's latest frame
+  // until the next arrives, and a driver checks each frame once (a silent PC is not a forger).
+  std::vector<std::vector<std::uint8_t>> checked_pc_;
 };
 
 }  // namespace omni_hw
