@@ -42,9 +42,7 @@
     <param if="$(eval cunet_shm_name != '')" name="cunet/shm/name" value="$(arg cunet_shm_name)" type="str"/>
   </group>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true">
-    <!-- It stamps tf with the joint states' stamps and needs no clock of its own: in
-         simulation, spare it the /clock traffic. -->
-    <remap from="/clock" to="/clock_unused"/>
-  </node>
+  <!-- Keeps /clock: Debian's robot_state_publisher sends the fixed joints (chassis, balls) to
+       /tf_static from a one-shot timer, which in simulated time never fires without a clock. -->
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" clear_params="true"/>
 </launch>
