@@ -37,7 +37,7 @@
     <arg name="cunet_drivers_port" value="$(arg cunet_drivers_port)"/>
     <arg name="cunet_shm_name" value="$(arg cunet_shm_name)"/>
   </include>
-  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map" clear_params="true"
+  <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_map" clear_params="true"
         args="0 0 0 0 0 0 world map"/>
   </group>
 
@@ -77,7 +77,7 @@
   </group>
   <!-- The base alone: world -> odom stays identity, and teleop drives /cmd_vel directly. -->
   <group unless="$(eval vision or pc == 'vision')">
-    <node pkg="omni_control" type="static_transform_publisher" name="world_to_odom" clear_params="true"
+    <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_odom" clear_params="true"
           args="0 0 0 0 0 0 world odom"/>
     <include file="$(find omni_control)/launch/teleop.launch">
       <arg name="joy" value="$(arg joy)"/>

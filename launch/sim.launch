@@ -48,7 +48,7 @@
   <rosparam if="$(eval pc == 'both')" param="control_loop/sync_clients">[/sim_camera, /follower]</rosparam>
 
   <!-- Frames (INTERFACES): world -> map identity for clients that use map. -->
-  <node pkg="omni_control" type="static_transform_publisher" name="world_to_map" clear_params="true"
+  <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_map" clear_params="true"
         args="0 0 0 0 0 0 world map">
     <!-- A static transform needs no time: spare it the simulator's /clock traffic. -->
     <remap from="/clock" to="/clock_unused"/>

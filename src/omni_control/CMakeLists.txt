@@ -56,9 +56,6 @@ target_link_libraries(follower_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_executable(pose_fusion_node src/pose_fusion_node.cpp)
 target_link_libraries(pose_fusion_node ${catkin_LIBRARIES})
 
-add_executable(static_transform_publisher src/static_transform_publisher.cpp)
-target_link_libraries(static_transform_publisher ${catkin_LIBRARIES})
-
 # Joystick driver (/joy as the joy package's joy_node) and teleop (also the Teleop nodelet).
 add_executable(joy_node src/joy_driver.cpp src/joy_node.cpp)
 target_link_libraries(joy_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
@@ -70,7 +67,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ro
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS control_loop_node follower_node pose_fusion_node static_transform_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS control_loop_node follower_node pose_fusion_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -36,9 +36,12 @@
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>libbenchmark-dev</test_depend>
+  <test_depend>benchmark</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>python3-rospkg</test_depend>
   <test_depend>rosgraph</test_depend>
+  <test_depend>roslib</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>tf2_msgs</test_depend>
   <test_depend>omni_description</test_depend>

@@ -30,5 +30,5 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rostopic</test_depend>
-  <test_depend>libbenchmark-dev</test_depend>
+  <test_depend>benchmark</test_depend>
 </package>

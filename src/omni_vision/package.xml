@@ -34,17 +34,23 @@
   <depend>tf2_ros</depend>
   <exec_depend>omni_description</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <!-- rosrun image_view image_view: the debug image and masks without rviz -->
+  <exec_depend>image_view</exec_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>libbenchmark-dev</test_depend>
+  <test_depend>benchmark</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-opencv</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>roslib</test_depend>
   <!-- the rviz click test: rviz on a virtual display, driven by xdotool -->
   <test_depend>rviz</test_depend>
   <test_depend>python3-yaml</test_depend>
+  <test_depend>python3-rospkg</test_depend>
   <test_depend>xvfb</test_depend>
   <test_depend>xdotool</test_depend>
-  <test_depend>x11-utils</test_depend>
+  <!-- libX11 through ctypes: the render window's geometry -->
+  <test_depend>libx11</test_depend>
   <test_depend>imagemagick</test_depend>
 
   <export>

@@ -166,17 +166,6 @@ class ControlLoopTest(unittest.TestCase):
         js, _ = self.snapshot()
         self.assertAlmostEqual(js.velocity[0], 0.1 / R, delta=1e-6)
 
-    def test_7_static_transforms(self):
-        import tf2_ros
-        buf = tf2_ros.Buffer()
-        tf2_ros.TransformListener(buf)
-        t = buf.lookup_transform('world', 'odom', rospy.Time(0), rospy.Duration(10.0))
-        self.assertAlmostEqual(t.transform.translation.x, 0.5, delta=1e-9)
-        self.assertAlmostEqual(t.transform.translation.y, 1.2, delta=1e-9)
-        self.assertAlmostEqual(2 * math.atan2(t.transform.rotation.z, t.transform.rotation.w), 1.0, delta=1e-6)
-        m = buf.lookup_transform('world', 'map', rospy.Time(0), rospy.Duration(10.0))
-        self.assertAlmostEqual(m.transform.rotation.w, 1.0, delta=1e-12)
-
     def test_6_loop_diagnostics(self):
         rospy.sleep(1.5)
         with self.lock:

@@ -17,9 +17,10 @@ them), presses 'g' and drags from the pixel of the intended goal towards screen 
   - the ground truth ends within 5 mm of the received goal.
 The click is retried only if no goal was received.
 """
+import ctypes
+import ctypes.util
 import math
 import os
-import re
 import select
 import subprocess
 import tempfile
@@ -37,7 +38,67 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 
 SCREEN = (1280, 800)
-WINDOW_LINE = re.compile(r'^(\s*)(0x[0-9a-f]+) (.*?)\s+(\d+)x(\d+)[+-]-?\d+[+-]-?\d+\s+\+(-?\d+)\+(-?\d+)\s*$')
+
+
+class _XWindowAttributes(ctypes.Structure):
+    _fields_ = [('x', ctypes.c_int), ('y', ctypes.c_int), ('width', ctypes.c_int), ('height', ctypes.c_int),
+                ('border_width', ctypes.c_int), ('depth', ctypes.c_int), ('visual', ctypes.c_void_p),
+                ('root', ctypes.c_ulong), ('class_', ctypes.c_int), ('bit_gravity', ctypes.c_int),
+                ('win_gravity', ctypes.c_int), ('backing_store', ctypes.c_int),
+                ('backing_planes', ctypes.c_ulong), ('backing_pixel', ctypes.c_ulong),
+                ('save_under', ctypes.c_int), ('colormap', ctypes.c_ulong), ('map_installed', ctypes.c_int),
+                ('map_state', ctypes.c_int), ('all_event_masks', ctypes.c_long),
+                ('your_event_mask', ctypes.c_long), ('do_not_propagate_mask', ctypes.c_long),
+                ('override_redirect', ctypes.c_int), ('screen', ctypes.c_void_p)]
+
+
+def x_descendants(display_name, top):
+    """Every window below top: (id, WM_NAME or None, viewable, (root x, root y, w, h)).
+    Straight from libX11 (the library rviz itself runs on), so no X tool is needed."""
+    x = ctypes.CDLL(ctypes.util.find_library('X11') or 'libX11.so.6')
+    x.XOpenDisplay.restype = ctypes.c_void_p
+    x.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x.XDefaultRootWindow.restype = ctypes.c_ulong
+    x.XDefaultRootWindow.argtypes = [ctypes.c_void_p]
+    x.XQueryTree.argtypes = [ctypes.c_void_p, ctypes.c_ulong] + [ctypes.POINTER(ctypes.c_ulong)] * 2 + [
+        ctypes.POINTER(ctypes.POINTER(ctypes.c_ulong)), ctypes.POINTER(ctypes.c_uint)]
+    x.XGetWindowAttributes.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.POINTER(_XWindowAttributes)]
+    x.XFetchName.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.POINTER(ctypes.c_char_p)]
+    x.XTranslateCoordinates.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_ulong, ctypes.c_int,
+                                        ctypes.c_int, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_int),
+                                        ctypes.POINTER(ctypes.c_ulong)]
+    x.XFree.argtypes = [ctypes.c_void_p]
+    x.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    dpy = x.XOpenDisplay(display_name.encode())
+    if not dpy:
+        raise RuntimeError(f'cannot open X display {display_name}')
+    root = x.XDefaultRootWindow(dpy)
+    found, todo = [], [top]
+    try:
+        while todo:
+            r, parent, children, n = ctypes.c_ulong(), ctypes.c_ulong(), ctypes.POINTER(ctypes.c_ulong)(), ctypes.c_uint()
+            if not x.XQueryTree(dpy, todo.pop(), ctypes.byref(r), ctypes.byref(parent), ctypes.byref(children),
+                                ctypes.byref(n)):
+                continue
+            kids = [children[i] for i in range(n.value)]
+            if children:
+                x.XFree(children)
+            for wid in kids:
+                todo.append(wid)
+                attrs = _XWindowAttributes()
+                if not x.XGetWindowAttributes(dpy, wid, ctypes.byref(attrs)):
+                    continue
+                name = ctypes.c_char_p()
+                has_name = x.XFetchName(dpy, wid, ctypes.byref(name)) and name.value is not None
+                text = name.value.decode(errors='replace') if has_name else None
+                if name:
+                    x.XFree(name)
+                ax, ay, child = ctypes.c_int(), ctypes.c_int(), ctypes.c_ulong()
+                x.XTranslateCoordinates(dpy, wid, root, 0, 0, ctypes.byref(ax), ctypes.byref(ay), ctypes.byref(child))
+                found.append((wid, text, attrs.map_state == 2, (ax.value, ay.value, attrs.width, attrs.height)))
+    finally:
+        x.XCloseDisplay(dpy)
+    return found
 
 
 def yaw_of(q):
@@ -137,24 +198,10 @@ class RvizClickGoal(unittest.TestCase):
         return int(r.stdout.split()[0])
 
     def render_window(self, main_id):
-        """The largest viewable GL child of the main window (Ogre's, unnamed): (x, y, w, h)."""
-        tree = self.x('xwininfo', '-root', '-tree').stdout.splitlines()
-        inside, depth, best = False, 0, None
-        for line in tree:
-            m = WINDOW_LINE.match(line)
-            if not m:
-                continue
-            indent, wid, name = len(m.group(1)), int(m.group(2), 16), m.group(3)
-            if wid == main_id:
-                inside, depth = True, indent
-                continue
-            if inside and indent <= depth:
-                break
-            if not inside or 'has no name' not in name:
-                continue
-            w, h, ax, ay = (int(m.group(i)) for i in (4, 5, 6, 7))
-            state = self.x('xwininfo', '-id', hex(wid)).stdout
-            if 'IsViewable' in state and (best is None or w * h > best[2] * best[3]):
+        """The largest viewable unnamed child of the main window (Ogre's GL one): (x, y, w, h)."""
+        best = None
+        for wid, name, viewable, (ax, ay, w, h) in x_descendants(self.env['DISPLAY'], main_id):
+            if name is None and viewable and (best is None or w * h > best[2] * best[3]):
                 best = (ax, ay, w, h)
         self.assertIsNotNone(best, 'no render window inside rviz')
         return best
