@@ -39,6 +39,11 @@
   </include>
   <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_map" clear_params="true"
         args="0 0 0 0 0 0 world map"/>
+  <!-- /diagnostics grouped on /diagnostics_agg: camera, control, hardware, simulation. It
+       keeps /clock: it publishes and judges staleness in ROS time. -->
+  <node pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator" clear_params="true">
+    <rosparam command="load" file="$(find omni_control)/config/diagnostics_analyzers.yaml"/>
+  </node>
   </group>
 
   <!-- With vision: capture and tracker in one nodelet manager (frames are not copied); the

@@ -53,6 +53,11 @@
     <!-- A static transform needs no time: spare it the simulator's /clock traffic. -->
     <remap from="/clock" to="/clock_unused"/>
   </node>
+  <!-- /diagnostics grouped on /diagnostics_agg: camera, control, hardware, simulation. It
+       keeps /clock: it publishes and judges staleness in ROS time. -->
+  <node pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator" clear_params="true">
+    <rosparam command="load" file="$(find omni_control)/config/diagnostics_analyzers.yaml"/>
+  </node>
   <!-- The control side's nodelet manager: the fusion, the follower and teleop. The fused pose
        reaches the follower without being serialised, and at each control step the simulator
        waits for one process less. Not the camera's manager: the camera pipeline (the paper's
