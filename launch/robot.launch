@@ -6,8 +6,10 @@
   <arg name="video_device" default="/dev/video0" doc="a V4L2 device or a video file"/>
   <arg name="camera_info_url" default="package://omni_vision/config/seed_camera.yaml"
        doc="your camera's calibration (camera_calibration); the default is the seed camera's"/>
-  <arg name="camera_height" default="1.83"/>
-  <arg name="camera_tilt_deg" default="45.47"/>
+  <arg name="extrinsics" default="$(find omni_vision)/config/extrinsics_seed.yaml"
+       doc="camera_height and camera_tilt_deg, as calibrate_extrinsics writes them; the default is the seed camera's"/>
+  <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's"/>
+  <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the extrinsics YAML's"/>
   <arg name="joy" default="true"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
@@ -61,6 +63,7 @@
       <arg name="manager" value="camera_manager"/>
       <arg name="start_manager" value="false"/>
       <arg name="load_description" value="$(eval pc == 'vision')"/>
+      <arg name="extrinsics" value="$(arg extrinsics)"/>
       <arg name="camera_height" value="$(arg camera_height)"/>
       <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
     </include>
