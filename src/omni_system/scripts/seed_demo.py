@@ -202,6 +202,22 @@ class Demo:
         return 0 if failure is None else 1
 
 
+def end_launch():
+    """Shuts down the roslaunch that started this monitor, as Ctrl-C would. The monitor is a
+    required node (if it crashes the run ends), so simply exiting at the end of a run would end
+    it with roslaunch's "REQUIRED process has died" alarm. Only when the parent is roslaunch."""
+    parent = os.getppid()
+    try:
+        with open('/proc/%d/cmdline' % parent, 'rb') as f:
+            argv = f.read().split(b'\0')
+    except OSError:
+        return False
+    if not any(os.path.basename(a) == b'roslaunch' for a in argv[:2]):
+        return False
+    os.kill(parent, signal.SIGINT)
+    return True
+
+
 def main():
     rospy.init_node('seed_demo')
     demo = Demo()
@@ -213,6 +229,11 @@ def main():
             f.write('status: failed: %s\n' % e)
         demo.stop_bag()
         code = 2
+    # The result is in result.txt (tools/demo.sh reads it); wait for roslaunch's own SIGINT.
+    if not rospy.is_shutdown() and end_launch():
+        wall_end = time.monotonic() + 30.0
+        while not rospy.is_shutdown() and time.monotonic() < wall_end:
+            time.sleep(0.05)
     sys.exit(code)
 
 
