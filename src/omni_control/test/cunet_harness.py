@@ -16,7 +16,39 @@ import rosgraph
 import rosnode
 import roslib.packages
 import rospkg
+import rospy
 import xmlrpc.client
+from geometry_msgs.msg import Twist
+
+
+def wait_for(predicate, timeout):
+    """The monotonic time at which `predicate()` first held, or None after `timeout` s."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and not rospy.is_shutdown():
+        if predicate():
+            return time.monotonic()
+        time.sleep(0.005)
+    return None
+
+
+class TwistRepeater:
+    """Publishes `command` (vx, vy, wz) on /cmd_vel at 20 Hz while it is not None: well inside
+    the base controller's 0.25 s command timeout."""
+
+    def __init__(self):
+        self.command = None
+        self.stop = False
+        self.pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
+        threading.Thread(target=self.run, daemon=True).start()
+
+    def run(self):
+        while not self.stop and not rospy.is_shutdown():
+            cmd = self.command
+            if cmd is not None:
+                t = Twist()
+                t.linear.x, t.linear.y, t.angular.z = cmd
+                self.pub.publish(t)
+            time.sleep(0.05)
 
 
 def free_udp_port():

@@ -1,6 +1,6 @@
 """Test helpers for the simulated base: a lockstep /cmd_vel client and the ideal motion.
 
-SimClient drives the simulator in lockstep (omni_hw/SimSync): it tells the simulator how
+SimClient drives the simulator in lockstep (omni_msgs/SimSync): it tells the simulator how
 far it may run, reacts at exact simulated times, and so gets the same run at any sim_speed.
 It reads time from /clock itself, so it works with or without use_sim_time.
 """
@@ -9,10 +9,11 @@ import threading
 import time
 
 import rospy
+from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import Odometry
-from omni_hw.msg import SimSync
+from omni_msgs.msg import SimSync
 from rosgraph_msgs.msg import Clock
 
 # The base controller's defaults (omni_control/config/base_controller.yaml).
@@ -20,6 +21,9 @@ LIMITS = {'linear': (0.4, 0.8, 1.2), 'angular': (1.5, 3.0, 4.5)}  # max v, accel
 STOP_DECEL = {'linear': 2.5, 'angular': 9.0}  # a zero target on every axis (a stop, a timeout)
 CMD_TIMEOUT = 0.25
 LOOP_PERIOD = 0.002
+
+# actionlib GoalStatus values by name, for failure messages.
+GOAL_STATUS_NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
 
 
 def yaw_of(q):

@@ -22,11 +22,10 @@ import xml.etree.ElementTree as ET
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import Twist
-from omni_hw.srv import SetDriverFault
+from omni_msgs.srv import SetDriverFault
 from sensor_msgs.msg import JointState
 
-from cunet_harness import CunetBench, node_pid
+from cunet_harness import CunetBench, TwistRepeater, node_pid, wait_for
 
 HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
@@ -67,18 +66,15 @@ class CunetRobotTest(unittest.TestCase):
         self.joint_states = []  # (wall time, msg)
         self.hw = []            # (wall time, level, message)
         self.hw_values = []
-        self.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
-        self.command = None
+        self.twist = TwistRepeater()
         rospy.Subscriber('/joint_states', JointState, self.on_joints, queue_size=100)
         rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=100)
-        self.stop = False
-        threading.Thread(target=self.publish_loop, daemon=True).start()
         self.bench = CunetBench(rospy.get_param('~robot_launch'), rospy.get_param('~driver_sim_launch'))
         self.bench.start_drivers(drop_fraction=rospy.get_param('~drop_fraction', 0.0))
         self.bench.start_robot()
 
     def tearDown(self):
-        self.stop = True
+        self.twist.stop = True
         self.bench.close()
 
     def on_joints(self, msg):
@@ -92,22 +88,10 @@ class CunetRobotTest(unittest.TestCase):
                     self.hw.append((time.monotonic(), s.level, s.message))
                     self.hw_values = [(kv.key, kv.value) for kv in s.values]
 
-    def publish_loop(self):
-        # 20 Hz, well inside the base controller's 0.25 s command timeout.
-        while not self.stop and not rospy.is_shutdown():
-            cmd = self.command
-            if cmd is not None:
-                t = Twist()
-                t.linear.x, t.linear.y, t.angular.z = cmd
-                self.cmd_pub.publish(t)
-            time.sleep(0.05)
-
     def wait_for(self, predicate, timeout, what):
-        end = time.monotonic() + timeout
-        while time.monotonic() < end and not rospy.is_shutdown():
-            if predicate():
-                return time.monotonic()
-            time.sleep(0.005)
+        t = wait_for(predicate, timeout)
+        if t is not None:
+            return t
         self.fail('timed out after %.1f s waiting for %s; last hardware status: %s' %
                   (timeout, what, self.hw[-1] if self.hw else None))
 
@@ -127,14 +111,14 @@ class CunetRobotTest(unittest.TestCase):
         with self.lock:
             joints = list(self.joint_states[-1][1].name)
         expected = ik_from_urdf(urdf, joints, *COMMAND)
-        self.command = COMMAND
+        self.twist.command = COMMAND
         # The limiter ramps at 0.8 m/s^2 and 3 rad/s^2 (0.25 s here); the drivers settle in
         # ~50 ms. Average over a second after 1 s.
         time.sleep(1.0)
         t0 = time.monotonic()
         time.sleep(1.0)
         speeds, _ = self.mean_speeds_since(t0)
-        self.command = None
+        self.twist.command = None
         for name, got, want in zip(joints, speeds, expected):
             rospy.loginfo('%s %s: %.3f rad/s, IK %.3f (%.2f %%)', label, name, got, want,
                           100.0 * (got - want) / want)
@@ -170,7 +154,7 @@ class CunetRobotTest(unittest.TestCase):
         self.assertGreater(int(values.get('frames rejected: bad checksum', '0')), 100, values)
         self.assertTrue(set_fault(joint='', drop_fraction=-1.0, corrupt_fraction=0.0).success)
         # A stalled motor: ERROR naming it once the driver has held it still for 0.3 s.
-        self.command = COMMAND
+        self.twist.command = COMMAND
         time.sleep(0.5)
         t_stall = time.monotonic()
         self.assertTrue(set_fault(joint='wheel_0_joint', stalled=True, drop_fraction=-1.0,
@@ -180,13 +164,13 @@ class CunetRobotTest(unittest.TestCase):
                       2.0, 'ERROR for the stalled motor')
         self.assertTrue(set_fault(joint='wheel_0_joint', stalled=False, drop_fraction=-1.0,
                                   corrupt_fraction=-1.0).success)
-        self.command = None
+        self.twist.command = None
         t_free = time.monotonic()
         self.wait_for(lambda: self.hw_level_since(t_free, DiagnosticStatus.OK), 3.0,
                       'OK after freeing the motor (the stall is held as ERROR for 1 s)')
 
         # Kill the drivers while driving.
-        self.command = COMMAND
+        self.twist.command = COMMAND
         time.sleep(0.5)
         pid = self.driver_pid()
         t_kill = time.monotonic()
@@ -202,7 +186,7 @@ class CunetRobotTest(unittest.TestCase):
         # Restart them; the command stops at the same moment, so any motion after the
         # restart would come from a stale command.
         time.sleep(1.0)
-        self.command = None
+        self.twist.command = None
         t_restart = time.monotonic()
         self.bench.drivers.stop()
         self.bench.start_drivers()

@@ -20,18 +20,16 @@ import threading
 import time
 import unittest
 
-import rosgraph
 import rosnode
 import roslib.packages
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import Twist
-from omni_hw.srv import SetDriverFault
+from omni_msgs.srv import SetDriverFault
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from cunet_harness import CunetBench, UdpTap, free_udp_port, node_pid
+from cunet_harness import CunetBench, TwistRepeater, UdpTap, free_udp_port, node_pid, wait_for
 
 HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
@@ -50,18 +48,16 @@ class CunetSafetyTest(unittest.TestCase):
         cls.truth = []  # (wall time, [speeds]) from the simulated motors
         cls.hw = []     # (wall time, level, message)
         cls.driver_diag = {}  # station name -> (wall time, {key: value})
-        cls.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
-        cls.command = None
+        cls.twist = TwistRepeater()
         rospy.Subscriber('/driver_sim/joint_states', JointState, cls.on_truth, queue_size=200)
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diag, queue_size=200)
-        threading.Thread(target=cls.publish_loop, daemon=True).start()
 
     def setUp(self):
         self.bench = None
-        self.__class__.command = None
+        self.twist.command = None
 
     def tearDown(self):
-        self.__class__.command = None
+        self.twist.command = None
         if self.bench is not None:
             self.bench.close()
 
@@ -82,23 +78,10 @@ class CunetSafetyTest(unittest.TestCase):
                 elif s.name.startswith('driver_sim: ') and 'wheel_' in s.name:
                     cls.driver_diag[s.name] = (now, dict((kv.key, kv.value) for kv in s.values))
 
-    @classmethod
-    def publish_loop(cls):
-        # 20 Hz, well inside the base controller's 0.25 s command timeout.
-        while not rospy.is_shutdown():
-            cmd = cls.command
-            if cmd is not None:
-                t = Twist()
-                t.linear.x, t.linear.y, t.angular.z = cmd
-                cls.cmd_pub.publish(t)
-            time.sleep(0.05)
-
     def wait_for(self, predicate, timeout, what):
-        end = time.monotonic() + timeout
-        while time.monotonic() < end and not rospy.is_shutdown():
-            if predicate():
-                return time.monotonic()
-            time.sleep(0.005)
+        t = wait_for(predicate, timeout)
+        if t is not None:
+            return t
         tail = ''
         if self.bench is not None:
             for side in (self.bench.robot, self.bench.drivers):
@@ -139,7 +122,7 @@ class CunetSafetyTest(unittest.TestCase):
                       'the hardware to report OK (drivers on the bus)')
 
     def drive(self):
-        self.__class__.command = COMMAND
+        self.twist.command = COMMAND
         self.wait_for(self.all_turning, 5.0, 'every wheel to turn')
         time.sleep(0.3)
 
@@ -163,7 +146,7 @@ class CunetSafetyTest(unittest.TestCase):
             self.start()
             self.assertFalse(rospy.get_param('/use_sim_time'), 'robot.launch resets /use_sim_time')
             self.drive()
-            self.__class__.command = None
+            self.twist.command = None
             t_stop = time.monotonic()
             # The last /cmd_vel went out up to 50 ms before; 0.25 s timeout; the stop brakes at
             # 2.5 m/s^2 and 9 rad/s^2 (under 0.1 s here); the drivers follow within ~50 ms.
@@ -233,7 +216,7 @@ class CunetSafetyTest(unittest.TestCase):
             self.assertGreater(len(frames), 300, 'frames captured while driving')
             tap.capturing = False
             pid = self.control_loop_pid()
-            self.__class__.command = None
+            self.twist.command = None
             t_kill = time.monotonic()
             os.kill(pid, signal.SIGKILL)
             # Replayed at once (inside the drivers' 50 ms watchdog: the counters refuse them)
@@ -272,7 +255,7 @@ class CunetSafetyTest(unittest.TestCase):
             rosnode.kill_nodes(['/control_loop'])
         else:
             os.kill(pid, {'SIGINT': signal.SIGINT, 'SIGTERM': signal.SIGTERM}[how])
-        self.__class__.command = None
+        self.twist.command = None
         t_signal = time.monotonic()
         # The PC is silent once its process is gone; the drivers' watchdog trips 50 ms later.
         self.wait_for(lambda: not os.path.exists('/proc/%d' % pid), 10.0, 'the control loop to exit')

@@ -24,10 +24,9 @@ from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
 
 sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import make_goal, yaw_of  # noqa: E402
+from sim_client import GOAL_STATUS_NAMES as NAMES, make_goal, yaw_of  # noqa: E402
 
 POSE_TIMEOUT = 0.05  # s, config/follower.yaml
-NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
 
 
 class FollowerActions(unittest.TestCase):

@@ -26,10 +26,9 @@ from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 
 sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import make_goal  # noqa: E402
+from sim_client import GOAL_STATUS_NAMES as NAMES, make_goal  # noqa: E402
 
 STATUS = 'test_hw: hardware'
-NAMES = {v: k for k, v in GoalStatus.__dict__.items() if isinstance(v, int) and k.isupper()}
 
 
 class FollowerHardwareFault(unittest.TestCase):

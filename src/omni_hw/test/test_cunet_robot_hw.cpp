@@ -292,6 +292,17 @@ bool anyTargetAbove(Rig& r, double limit) {
   return false;
 }
 
+// After a stop for a fault that has cleared: healthy, yet nothing moves while the old
+// command repeats; once zero has been commanded, a fresh command drives again.
+void expectHeldUntilZeroThenDrives(Rig& r) {
+  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
+  EXPECT_TRUE(r.pc->holdingZero());
+  EXPECT_FALSE(anyTargetAbove(r, 1e-9));
+  r.run(0.01, kZero);
+  r.run(0.5, kDrive);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+}
+
 }  // namespace
 
 TEST(CunetRobotHW, OneDeafDriverReportingAStalePcHeartbeatStopsEveryWheel) {
@@ -316,12 +327,7 @@ TEST(CunetRobotHW, OneDeafDriverReportingAStalePcHeartbeatStopsEveryWheel) {
   // It hears again: healthy, but nothing moves until zero and then a fresh command.
   r.sim->setDeaf(1, false);
   r.run(0.3, kDrive);
-  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
-  EXPECT_TRUE(r.pc->holdingZero());
-  EXPECT_FALSE(anyTargetAbove(r, 1e-9));
-  r.run(0.01, kZero);
-  r.run(0.5, kDrive);
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+  expectHeldUntilZeroThenDrives(r);
 }
 
 TEST(CunetRobotHW, ForgedCommandsAreRefusedAsBadCommandsAndStopEveryWheel) {
@@ -353,12 +359,7 @@ TEST(CunetRobotHW, ForgedCommandsAreRefusedAsBadCommandsAndStopEveryWheel) {
   EXPECT_NE(r.first_error_message.find("station 2 (wheel_0_joint) reports fault 0x04"), std::string::npos)
       << r.first_error_message;
   r.run(0.2, kDrive);
-  EXPECT_FALSE(anyTargetAbove(r, 1e-9));  // stopped, and held while the old command repeats
-  EXPECT_EQ(r.pc->health().level, HardwareHealth::Level::Ok) << r.pc->health().message;
-  EXPECT_TRUE(r.pc->holdingZero());
-  r.run(0.01, kZero);
-  r.run(0.5, kDrive);
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+  expectHeldUntilZeroThenDrives(r);
 }
 
 TEST(CunetRobotHW, ForgedStatusIsNotHeard) {
