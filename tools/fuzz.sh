@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 build=${FUZZ_BUILD_DIR:-build_fuzz}
 seconds=${FUZZ_SECONDS:-60}
 cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES=omni_hw -DCATKIN_ENABLE_TESTING=OFF \
+  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_WHITELIST_PACKAGES="omni_description;omni_msgs;omni_hw" -DCATKIN_ENABLE_TESTING=OFF \
   -Domni_hw_FUZZ=ON > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 cmake --build "$build" --target fuzz_cunet_frame fuzz_cunet_blocks -- -j"$(nproc)"
 fuzzer=$(find "$build" -type f -name fuzz_cunet_frame -perm -u+x | head -1)

@@ -7,13 +7,9 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs
-  move_base_msgs nav_msgs nodelet omni_hw pluginlib roscpp rosgraph_msgs sensor_msgs std_srvs tf2
-  tf2_geometry_msgs tf2_ros visualization_msgs)
+  move_base_msgs nav_msgs nodelet omni_description omni_hw omni_msgs pluginlib roscpp rosgraph_msgs
+  sensor_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
-# The rosdep key of urdfdom is liburdfdom-dev (as in ROS' own urdf package); catkin_lint
-# maps the two only with a rosdep database, which an offline machine does not have.
-#catkin_lint: ignore missing_depend
-find_package(urdfdom REQUIRED)
 
 generate_dynamic_reconfigure_options(cfg/FollowerParams.cfg)
 
@@ -21,21 +17,21 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure
-    geometry_msgs move_base_msgs nav_msgs nodelet omni_hw pluginlib roscpp rosgraph_msgs sensor_msgs
-    std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
+    geometry_msgs move_base_msgs nav_msgs nodelet omni_description omni_hw omni_msgs pluginlib roscpp
+    rosgraph_msgs sensor_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
 include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
-# ROS-free core: kinematics, URDF geometry, base controller and odometry, trajectory and PID
-# follower, goal checks, command mux, teleop, joystick events, pose fusion.
+# ROS-free core: kinematics, base controller and odometry, trajectory and PID follower, goal
+# checks, command mux, teleop, joystick events, pose fusion (the URDF is read by
+# omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_validation.cpp
   src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/pid.cpp src/pose_fusion.cpp
-  src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp src/urdf_geometry.cpp)
-target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES})
+  src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp)
@@ -80,10 +76,10 @@ if(CATKIN_ENABLE_TESTING)
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
   catkin_add_gtest(test_${PROJECT_NAME}_core
     test/test_teleop.cpp test/test_joy_publishing.cpp
-    test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp test/test_urdf_geometry.cpp
+    test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_validation.cpp
     test/test_pose_fusion.cpp test/test_safety_clock.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
+  target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
   find_package(benchmark REQUIRED)

@@ -29,10 +29,10 @@
   <depend>diagnostic_updater</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>omni_description</depend>
   <depend>omni_hw</depend>
+  <depend>omni_msgs</depend>
   <depend>eigen</depend>
-  <depend>liburdfdom-dev</depend>
-  <exec_depend>omni_description</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
   <test_depend>gtest</test_depend>
@@ -44,7 +44,6 @@
   <test_depend>roslib</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>tf2_msgs</test_depend>
-  <test_depend>omni_description</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

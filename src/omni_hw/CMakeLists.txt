@@ -5,7 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs message_generation nav_msgs roscpp sensor_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs nav_msgs omni_description omni_msgs roscpp
+  sensor_msgs std_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED)  # header-only: boost::crc for the CUnet checks
 # Bullet through its own pkg-config file: the float64 build, whose flags carry
@@ -15,14 +16,10 @@ pkg_check_modules(BULLET REQUIRED bullet-float64)
 # libsodium: the CUnet blocks' HMAC-SHA-256 tags, nonces and the key's locked memory.
 pkg_check_modules(SODIUM REQUIRED libsodium)
 
-add_message_files(FILES SimSync.msg)
-add_service_files(FILES SetDriverFault.srv SetWheelFault.srv)
-generate_messages(DEPENDENCIES std_msgs)
-
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
-  CATKIN_DEPENDS diagnostic_updater geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs nav_msgs omni_description omni_msgs roscpp sensor_msgs std_msgs
   DEPENDS Boost EIGEN3
 )
 
@@ -32,11 +29,11 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLE
 # ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model,
 # and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
 # interface and the simulated driver stations.
-set(CUNET_LINK_SOURCES src/udp_link.cpp src/shm_link.cpp src/in_process_bus.cpp src/faulty_link.cpp)
 add_library(${PROJECT_NAME}_core
-  src/cunet_bus.cpp src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_key.cpp ${CUNET_LINK_SOURCES}
-  src/cunet_memory.cpp src/cunet_robot_hw.cpp src/driver_station.cpp src/loop_timing.cpp src/motor_model.cpp
-  src/motor_protocol.cpp src/robot_hw.cpp src/secure_session.cpp)
+  src/cunet_bus.cpp src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_key.cpp src/cunet_memory.cpp
+  src/cunet_robot_hw.cpp src/driver_station.cpp src/faulty_link.cpp src/in_process_bus.cpp src/loop_timing.cpp
+  src/motor_model.cpp src/motor_protocol.cpp src/robot_hw.cpp src/secure_session.cpp src/shm_link.cpp
+  src/udp_link.cpp)
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${SODIUM_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core rt ${SODIUM_LDFLAGS})
 
@@ -48,12 +45,12 @@ target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${BULLET_LDFLAGS}
 # Thin ROS layer: picks the hardware from parameters.
 add_library(${PROJECT_NAME}_ros src/cunet_params.cpp src/hardware_factory.cpp)
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 
 # The four simulated motor-driver stations on the CUnet shim (launch/driver_sim.launch).
 add_executable(cunet_driver_sim src/cunet_driver_sim_node.cpp)
 target_link_libraries(cunet_driver_sim ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-add_dependencies(cunet_driver_sim ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+add_dependencies(cunet_driver_sim ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -87,7 +84,7 @@ if(${PROJECT_NAME}_FUZZ)
     target_include_directories(${fuzzer} SYSTEM PRIVATE ${SODIUM_INCLUDE_DIRS})
     target_link_libraries(${fuzzer} -fsanitize=fuzzer,address,undefined rt ${SODIUM_LDFLAGS})
   endforeach()
-  install(TARGETS fuzz_cunet_frame fuzz_cunet_blocks RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS fuzz_cunet_blocks fuzz_cunet_frame RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)
@@ -99,15 +96,6 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)
   target_link_libraries(test_${PROJECT_NAME}_sim ${PROJECT_NAME}_sim gtest_main)
-
-  # The thread guard: death tests, no master needed.
-  catkin_add_gtest(test_guarded_thread test/test_guarded_thread.cpp)
-  target_link_libraries(test_guarded_thread ${catkin_LIBRARIES})
-
-  # The ROS layer's inline callback queue, against a live master.
-  find_package(rostest REQUIRED)
-  add_rostest_gtest(test_inline_callback_queue test/inline_callback_queue.test test/test_inline_callback_queue.cpp)
-  target_link_libraries(test_inline_callback_queue ${catkin_LIBRARIES})
 
   # Benchmarks are built with the tests and run by `make bench`, never as tests.
   find_package(benchmark REQUIRED)

@@ -17,9 +17,8 @@
   <depend>diagnostic_updater</depend>
   <depend>boost</depend>
   <depend>std_msgs</depend>
-  <build_depend>message_generation</build_depend>
-  <build_export_depend>message_runtime</build_export_depend>
-  <exec_depend>message_runtime</exec_depend>
+  <depend>omni_description</depend>
+  <depend>omni_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -28,7 +27,5 @@
   <depend>bullet</depend>
   <build_depend>pkg-config</build_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>rostest</test_depend>
-  <test_depend>rostopic</test_depend>
   <test_depend>benchmark</test_depend>
 </package>

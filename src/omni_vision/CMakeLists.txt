@@ -7,7 +7,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
-  geometry_msgs image_transport nav_msgs nodelet omni_control omni_hw pluginlib roscpp
+  geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs pluginlib roscpp
   rosgraph_msgs sensor_msgs tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
@@ -18,7 +18,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater
-    dynamic_reconfigure geometry_msgs image_transport nav_msgs nodelet omni_control omni_hw
+    dynamic_reconfigure geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs
     pluginlib roscpp rosgraph_msgs sensor_msgs tf2 tf2_eigen tf2_ros
   DEPENDS EIGEN3 OpenCV
 )

@@ -23,8 +23,8 @@
   <depend>libopencv-dev</depend>
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>
-  <depend>omni_control</depend>
-  <depend>omni_hw</depend>
+  <depend>omni_description</depend>
+  <depend>omni_msgs</depend>
   <depend>pluginlib</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
@@ -32,7 +32,6 @@
   <depend>tf2</depend>
   <depend>tf2_eigen</depend>
   <depend>tf2_ros</depend>
-  <exec_depend>omni_description</exec_depend>
   <exec_depend>rospy</exec_depend>
   <!-- rosrun image_view image_view: the debug image and masks without rviz -->
   <exec_depend>image_view</exec_depend>

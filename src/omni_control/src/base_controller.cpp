@@ -4,7 +4,12 @@
 #include <cmath>
 #include <sstream>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
+
+using omni_description::checkAtLeast;
+using omni_description::checkPositive;
+using omni_description::checkRange;
+using omni_description::firstError;
 
 namespace omni_control {
 namespace {
@@ -27,21 +32,21 @@ std::string checkStop(const std::string& name, double value, double floor, const
 }  // namespace
 
 std::string validate(const AxisLimits& a, const std::string& prefix) {
-  return omni_hw::firstError({omni_hw::checkPositive(prefix + "/max_velocity", a.max_velocity),
-                              omni_hw::checkPositive(prefix + "/max_acceleration", a.max_acceleration),
-                              omni_hw::checkPositive(prefix + "/max_deceleration", a.max_deceleration)});
+  return firstError({checkPositive(prefix + "/max_velocity", a.max_velocity),
+                     checkPositive(prefix + "/max_acceleration", a.max_acceleration),
+                     checkPositive(prefix + "/max_deceleration", a.max_deceleration)});
 }
 
 std::string validate(const BaseControllerConfig& c) {
-  return omni_hw::firstError({validate(c.linear, "linear"), validate(c.angular, "angular"),
-                              checkStop("linear/stop_deceleration", c.linear_stop_deceleration,
-                                        c.linear.max_deceleration, "linear/max_deceleration"),
-                              checkStop("angular/stop_deceleration", c.angular_stop_deceleration,
-                                        c.angular.max_deceleration, "angular/max_deceleration"),
-                              omni_hw::checkPositive("max_wheel_speed", c.max_wheel_speed),
-                              // A robot that keeps its last twist for more than a second is out of anyone's hands.
-                              omni_hw::checkRange("cmd_vel_timeout", c.cmd_timeout, 0.0, kMaxCmdTimeout),
-                              omni_hw::checkAtLeast("sanity_factor", c.sanity_factor, 1.0)});
+  return firstError({validate(c.linear, "linear"), validate(c.angular, "angular"),
+                     checkStop("linear/stop_deceleration", c.linear_stop_deceleration,
+                               c.linear.max_deceleration, "linear/max_deceleration"),
+                     checkStop("angular/stop_deceleration", c.angular_stop_deceleration,
+                               c.angular.max_deceleration, "angular/max_deceleration"),
+                     checkPositive("max_wheel_speed", c.max_wheel_speed),
+                     // A robot that keeps its last twist for more than a second is out of anyone's hands.
+                     checkRange("cmd_vel_timeout", c.cmd_timeout, 0.0, kMaxCmdTimeout),
+                     checkAtLeast("sanity_factor", c.sanity_factor, 1.0)});
 }
 
 const char* toString(CommandResult result) {

@@ -8,16 +8,19 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
-#include "omni_hw/ros_params.hpp"
-#include "omni_control/urdf_geometry.hpp"
-#include "omni_hw/guarded_thread.hpp"
+#include "omni_description/guarded_thread.hpp"
+#include "omni_description/ros_params.hpp"
+#include "omni_description/urdf_geometry.hpp"
 #include "omni_hw/hardware_factory.hpp"
 
 namespace omni_control {
 
-using omni_hw::ParameterError;
-using omni_hw::readParam;
-using omni_hw::readRange;
+using omni_description::defaultWheelJoints;
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
+using omni_description::simModelFromUrdf;
+using omni_description::wheelGeometryFromUrdf;
 
 namespace {
 
@@ -93,7 +96,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
                          "' is not set; load the URDF (omni_description/urdf/omni.urdf)");
   const auto joint_names = readParam(pnh_, "joints", defaultWheelJoints());
   OmniKinematics kinematics(wheelGeometryFromUrdf(urdf, joint_names, base_frame_));
-  const omni_hw::SimRobotModel sim_model = simModelFromUrdf(urdf, joint_names, base_frame_);
+  const omni_description::SimRobotModel sim_model = simModelFromUrdf(urdf, joint_names, base_frame_);
   controller_ = std::make_unique<BaseController>(kinematics, readControllerConfig(pnh_));
   odometry_ = std::make_unique<WheelOdometry>(kinematics);
 
@@ -117,7 +120,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     // now() up to a clock period late.
     const double clock_rate = readRange(pnh_, "clock_rate", 100.0, 0.0, loop_rate_);
     clock_divider_ = std::max<std::int64_t>(1, std::llround(loop_rate_ / clock_rate));
-    sync_sub_ = omni_hw::subscribeInline(nh_, "/sim/sync", 100, &ControlLoop::onSync, this, inline_queue_);
+    sync_sub_ = omni_description::subscribeInline(nh_, "/sim/sync", 100, &ControlLoop::onSync, this, inline_queue_);
   }
   for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
 
@@ -128,7 +131,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-  cmd_sub_ = omni_hw::subscribeInline(nh_, "cmd_vel", 10, &ControlLoop::onCommand, this, inline_queue_);
+  cmd_sub_ = omni_description::subscribeInline(nh_, "cmd_vel", 10, &ControlLoop::onCommand, this, inline_queue_);
   ROS_INFO("control loop: %zu wheels on '%s' hardware at %.0f Hz", joint_names.size(),
            hardware.c_str(), loop_rate_);
 }
@@ -138,7 +141,7 @@ ControlLoop::~ControlLoop() { stop(); }
 void ControlLoop::start() {
   if (running_.exchange(true)) return;
   // A loop that dies must not leave the wheels on their last command.
-  thread_ = omni_hw::guardedThread(
+  thread_ = omni_description::guardedThread(
       "control_loop", [this] { hw_->simulated() ? runSimulated() : run(); },
       [this] {
         running_ = false;
@@ -251,7 +254,7 @@ void ControlLoop::runSimulated() {
   }
 }
 
-void ControlLoop::onSync(const omni_hw::SimSync& msg) {
+void ControlLoop::onSync(const omni_msgs::SimSync& msg) {
   const std::string name = globalName(msg.client);
   {
     std::lock_guard<std::mutex> lock(sync_mutex_);

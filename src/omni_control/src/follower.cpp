@@ -5,21 +5,21 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
 
 namespace omni_control {
 
 std::string validate(const FollowerConfig& c) {
-  using omni_hw::checkPositive;
-  return omni_hw::firstError(
+  using omni_description::checkPositive;
+  return omni_description::firstError(
       {validate(c.limits), validate(c.linear, "linear/"), validate(c.angular, "angular/"),
        checkPositive("xy_tolerance", c.xy_tolerance), checkPositive("yaw_tolerance", c.yaw_tolerance),
        checkPositive("settle_time", c.settle_time),
-       omni_hw::checkRange("pose_timeout", c.pose_timeout, 0.0, kMaxPoseTimeout),
-       omni_hw::checkRange("max_future", c.max_future, 0.0, 1.0, false),
+       omni_description::checkRange("pose_timeout", c.pose_timeout, 0.0, kMaxPoseTimeout),
+       omni_description::checkRange("max_future", c.max_future, 0.0, 1.0, false),
        checkPositive("lost_timeout", c.lost_timeout), checkPositive("max_tracking_error", c.max_tracking_error),
        checkPositive("settle_timeout", c.settle_timeout),
-       omni_hw::checkRange("feedforward_lead", c.feedforward_lead, 0.0, 1.0, false)});
+       omni_description::checkRange("feedforward_lead", c.feedforward_lead, 0.0, 1.0, false)});
 }
 
 const char* toString(FollowerState state) {

@@ -4,20 +4,20 @@
 #include <cmath>
 
 #include <geometry_msgs/TransformStamped.h>
-#include <omni_hw/SimSync.h>
+#include <omni_msgs/SimSync.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/Marker.h>
 
 #include "omni_control/msg_conversions.hpp"
-#include "omni_hw/guarded_thread.hpp"
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/guarded_thread.hpp"
+#include "omni_description/ros_params.hpp"
 
 namespace omni_control {
 
 namespace {
-using omni_hw::ParameterError;
-using omni_hw::readParam;
-using omni_hw::readRange;
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
 
 constexpr double kTimeEps = 1e-6;  // stamps are whole nanoseconds
 
@@ -131,11 +131,11 @@ void FollowerRos::start() {
   actual_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/actual_path", 1, true);
   workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
   goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("omni_control/goal", 1, true);
-  if (lockstep_) sync_pub_ = nh_.advertise<omni_hw::SimSync>("/sim/sync", 100);
+  if (lockstep_) sync_pub_ = nh_.advertise<omni_msgs::SimSync>("/sim/sync", 100);
   // The pose is handled on roscpp's network thread: it only stores the pose and wakes the
   // step, which in lockstep the simulator waits for.
-  pose_sub_ = omni_hw::subscribeInline(nh_, readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
-                                       &FollowerRos::onPose, this, inline_queue_);
+  pose_sub_ = omni_description::subscribeInline(nh_, readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
+                                                &FollowerRos::onPose, this, inline_queue_);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &FollowerRos::onSimpleGoal, this);
   teleop_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "teleop_topic", "/teleop/cmd_vel"), 10,
                               &FollowerRos::onTeleop, this, ros::TransportHints().tcpNoDelay());
@@ -182,8 +182,8 @@ void FollowerRos::start() {
     // source). The simulator's own /clock, past any remapping of a nodelet's handles; in a
     // process with use_sim_time roscpp already receives it, so this adds no connection.
     ros::NodeHandle clock_nh;
-    clock_sub_ = omni_hw::subscribeInline(clock_nh, "/clock", 10, &FollowerRos::onClock, this, inline_queue_);
-    lockstep_thread_ = omni_hw::guardedThread("follower_step", [this] { runLockstep(); }, [this] { stopRobot(); });
+    clock_sub_ = omni_description::subscribeInline(clock_nh, "/clock", 10, &FollowerRos::onClock, this, inline_queue_);
+    lockstep_thread_ = omni_description::guardedThread("follower_step", [this] { runLockstep(); }, [this] { stopRobot(); });
     ROS_INFO("follower: lockstep with the simulator at %.0f Hz", rate_);
   } else {
     timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent& e) { tick(e.current_real); });
@@ -645,7 +645,7 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
 }
 
 void FollowerRos::sendSync(double until) {
-  omni_hw::SimSync msg;
+  omni_msgs::SimSync msg;
   msg.client = name_;
   msg.publisher = ros::this_node::getName();  // the caller id the simulator sees on /cmd_vel
   msg.until = ros::Time(std::max(0.0, until));

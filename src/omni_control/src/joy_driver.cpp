@@ -14,14 +14,14 @@
 
 #include <sensor_msgs/Joy.h>
 
-#include "omni_hw/guarded_thread.hpp"
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/guarded_thread.hpp"
+#include "omni_description/ros_params.hpp"
 
 namespace omni_control {
 
-using omni_hw::ParameterError;
-using omni_hw::readParam;
-using omni_hw::readRange;
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
 
 namespace {
 
@@ -62,7 +62,7 @@ JoyDriver::~JoyDriver() { stop(); }
 void JoyDriver::start() {
   if (running_.exchange(true)) return;
   // An exception here ends the process: /joy goes quiet and teleop's timeout stops the robot.
-  thread_ = omni_hw::guardedThread("joy_reader", [this] { run(); }, nullptr);
+  thread_ = omni_description::guardedThread("joy_reader", [this] { run(); }, nullptr);
 }
 
 void JoyDriver::stop() {

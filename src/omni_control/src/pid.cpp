@@ -3,17 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
 
 namespace omni_control {
 
 std::string validate(const PidGains& g, const std::string& prefix) {
-  using omni_hw::checkAtLeast;
-  return omni_hw::firstError({checkAtLeast(prefix + "kp", g.kp, 0.0), checkAtLeast(prefix + "ki", g.ki, 0.0),
-                              checkAtLeast(prefix + "kd", g.kd, 0.0),
-                              checkAtLeast(prefix + "integral_limit", g.integral_limit, 0.0),
-                              checkAtLeast(prefix + "output_limit", g.output_limit, 0.0),
-                              checkAtLeast(prefix + "derivative_filter", g.derivative_filter, 0.0)});
+  using omni_description::checkAtLeast;
+  return omni_description::firstError({checkAtLeast(prefix + "kp", g.kp, 0.0), checkAtLeast(prefix + "ki", g.ki, 0.0),
+                                       checkAtLeast(prefix + "kd", g.kd, 0.0),
+                                       checkAtLeast(prefix + "integral_limit", g.integral_limit, 0.0),
+                                       checkAtLeast(prefix + "output_limit", g.output_limit, 0.0),
+                                       checkAtLeast(prefix + "derivative_filter", g.derivative_filter, 0.0)});
 }
 
 PidAxis::PidAxis(PidGains gains) : gains_(gains) {}

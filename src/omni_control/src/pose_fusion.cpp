@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
 
 namespace omni_control {
 
@@ -83,8 +83,8 @@ const char* toString(FixResult result) {
 }
 
 std::string validate(const PoseFusionConfig& c) {
-  using omni_hw::checkRange;
-  std::string e = omni_hw::firstError(
+  using omni_description::checkRange;
+  std::string e = omni_description::firstError(
       {checkRange("max_future", c.max_future, 0.0, 10.0, false), checkRange("max_age", c.max_age, 0.0, 60.0),
        checkRange("camera_timeout", c.camera_timeout, 0.0, kMaxCameraTimeout),
        checkRange("correction_gain", c.correction_gain, 0.0, 1.0),

@@ -21,8 +21,8 @@
 
 #include "omni_control/msg_conversions.hpp"
 #include "omni_control/pose_fusion.hpp"
-#include "omni_hw/inline_callback_queue.hpp"
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/ros_params.hpp"
 
 namespace omni_control {
 
@@ -62,8 +62,8 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     // below hold mutex_. They can run before onInit returns, so everything they use
     // (diagnostics_) exists before they are subscribed: an odometry message in between
     // crashed the standalone node.
-    odom_sub_ = omni_hw::subscribeInline(nh, "odom", 50, &PoseFusionNodelet::onOdometry, this, inline_queue_);
-    fix_sub_ = omni_hw::subscribeInline(nh, "omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, inline_queue_);
+    odom_sub_ = omni_description::subscribeInline(nh, "odom", 50, &PoseFusionNodelet::onOdometry, this, inline_queue_);
+    fix_sub_ = omni_description::subscribeInline(nh, "omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, inline_queue_);
     // Freshness is judged at odometry stamps; this timer stands in while odometry is silent,
     // so that a dead base still shows as a stale fusion.
     diag_timer_ = nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
@@ -86,18 +86,18 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   }
 
   void readParameters(const ros::NodeHandle& pnh) {
-    using omni_hw::readParam;
-    using omni_hw::readRange;
+    using omni_description::readParam;
+    using omni_description::readRange;
     auto frame = [&](const std::string& name, const std::string& fallback) {
       const std::string f = bare(readParam<std::string>(pnh, name, fallback));
-      if (f.empty()) throw omni_hw::ParameterError("parameter '" + pnh.resolveName(name) + "' is ''; allowed: a frame name");
+      if (f.empty()) throw omni_description::ParameterError("parameter '" + pnh.resolveName(name) + "' is ''; allowed: a frame name");
       return f;
     };
     world_frame_ = frame("world_frame", "world");
     odom_frame_ = frame("odom_frame", "odom");
     base_frame_ = frame("base_frame", "base_link");
     if (world_frame_ == odom_frame_ || odom_frame_ == base_frame_ || world_frame_ == base_frame_)
-      throw omni_hw::ParameterError("parameters '" + pnh.resolveName("world_frame") + "', 'odom_frame', 'base_frame' are '" +
+      throw omni_description::ParameterError("parameters '" + pnh.resolveName("world_frame") + "', 'odom_frame', 'base_frame' are '" +
                                     world_frame_ + "', '" + odom_frame_ + "', '" + base_frame_ +
                                     "'; allowed: three different frames");
     const PoseFusionConfig d;
@@ -312,7 +312,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     stat.add("correction yaw (rad)", c.yaw);
   }
 
-  omni_hw::InlineCallbackQueue inline_queue_;  // outlives the subscribers
+  omni_description::InlineCallbackQueue inline_queue_;  // outlives the subscribers
   std::mutex mutex_;  // the inputs (network thread) against the timer (the nodelet's queue)
   std::string world_frame_, odom_frame_, base_frame_;
   PoseFusionConfig config_;

@@ -6,12 +6,12 @@
 
 #include <geometry_msgs/Twist.h>
 
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/ros_params.hpp"
 
 namespace omni_control {
 
-using omni_hw::ParameterError;
-using omni_hw::readParam;
+using omni_description::ParameterError;
+using omni_description::readParam;
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
 
 namespace omni_control {
 
@@ -56,7 +56,7 @@ TrapezoidProfile::Sample TrapezoidProfile::at(double t) const {
 }
 
 std::string validate(const TrajectoryLimits& limits) {
-  return omni_hw::firstError({validate(limits.linear, "trajectory/linear"), validate(limits.angular, "trajectory/angular")});
+  return omni_description::firstError({validate(limits.linear, "trajectory/linear"), validate(limits.angular, "trajectory/angular")});
 }
 
 namespace {

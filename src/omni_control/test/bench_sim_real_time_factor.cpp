@@ -8,8 +8,12 @@
 #include <sstream>
 
 #include "omni_control/base_controller.hpp"
-#include "omni_control/urdf_geometry.hpp"
+#include "omni_description/urdf_geometry.hpp"
 #include "omni_hw/sim_robot_hw.hpp"
+
+using omni_description::wheelGeometryFromUrdf;
+using omni_description::simModelFromUrdf;
+using omni_description::defaultWheelJoints;
 
 namespace {
 using namespace omni_control;

@@ -1,5 +1,5 @@
-// The default robot of shared/INTERFACES.md, built by hand for core tests (the URDF
-// test checks that the URDF gives the same).
+// The default robot of shared/INTERFACES.md, built by hand for core tests (test_kinematics
+// checks that the URDF gives the same).
 #pragma once
 
 #include <vector>

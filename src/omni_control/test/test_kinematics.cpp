@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "omni_control/kinematics.hpp"
+#include "omni_description/urdf_geometry.hpp"
 #include "test_helpers.hpp"
 
 using namespace omni_control;
@@ -23,6 +26,20 @@ TEST(Kinematics, WorldMatrixIsPaperEquationOne) {
     EXPECT_TRUE(kin.worldMatrix(th).isApprox(paper, 1e-12)) << "heading " << th << "\n"
                                                             << kin.worldMatrix(th);
   }
+}
+
+// The kinematics of the real URDF, as the control loop builds them.
+TEST(Kinematics, UrdfRobotGivesPaperEquationOne) {
+  std::ifstream in(OMNI_URDF_PATH);
+  std::stringstream urdf;
+  urdf << in.rdbuf();
+  ASSERT_FALSE(urdf.str().empty()) << OMNI_URDF_PATH;
+  const OmniKinematics kin(
+      omni_description::wheelGeometryFromUrdf(urdf.str(), omni_description::defaultWheelJoints()));
+  // Rows of eq. 1 at heading 0: (1 0 l), (−1 0 l), (0 −1 l), (0 1 l).
+  Eigen::Matrix<double, 4, 3> paper;
+  paper << 1, 0, kL, -1, 0, kL, 0, -1, kL, 0, 1, kL;
+  EXPECT_LT((kin.worldMatrix(0.0) - paper).norm(), 1e-6) << kin.worldMatrix(0.0);
 }
 
 TEST(Kinematics, JointVelocitiesAreRimSpeedsOverRadius) {

@@ -20,7 +20,7 @@ import unittest
 
 import rospy
 import rostest
-from omni_hw.srv import SetWheelFault
+from omni_msgs.srv import SetWheelFault
 from sensor_msgs.msg import JointState
 
 sys.path.insert(0, os.path.dirname(__file__))

@@ -58,7 +58,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
-from omni_hw.msg import SimSync
+from omni_msgs.msg import SimSync
 
 sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
 from sim_client import SimClient, make_goal, pose_of, wait_while_active  # noqa: E402

@@ -2,9 +2,13 @@
 
 #include <cmath>
 
+#include "omni_description/validation.hpp"
 #include "omni_hw/motor_protocol.hpp"
 #include "omni_hw/secure_session.hpp"
-#include "omni_hw/validation.hpp"
+
+using omni_description::checkRange;
+using omni_description::checkPositive;
+using omni_description::firstError;
 
 namespace omni_hw {
 

@@ -1,7 +1,7 @@
 // cunet_driver_sim: the four motor-driver stations on the CUnet shim, for running
 // robot.launch with no robot. Each runs the motor and driver model of the Bullet fake
 // hardware (motor.yaml: the same component, the same values) at the driver's own rate on
-// the monotonic clock. Faults are injected through ~set_fault (omni_hw/SetDriverFault); the
+// the monotonic clock. Faults are injected through ~set_fault (omni_msgs/SetDriverFault); the
 // motors' true wheel angles and speeds go out on ~joint_states at 50 Hz.
 #include <algorithm>
 #include <atomic>
@@ -11,16 +11,21 @@
 #include <thread>
 
 #include <diagnostic_updater/diagnostic_updater.h>
-#include <omni_hw/SetDriverFault.h>
+#include <omni_msgs/SetDriverFault.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 
+#include "omni_description/guarded_thread.hpp"
+#include "omni_description/ros_params.hpp"
 #include "omni_hw/cunet_params.hpp"
 #include "omni_hw/driver_station.hpp"
-#include "omni_hw/guarded_thread.hpp"
 #include "omni_hw/hardware_factory.hpp"
 #include "omni_hw/loop_timing.hpp"
-#include "omni_hw/ros_params.hpp"
+
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
+using omni_description::guardedThread;
 
 namespace omni_hw {
 namespace {
@@ -158,7 +163,7 @@ class DriverSimNode {
     throw std::out_of_range("no driver for joint '" + joint + "'");
   }
 
-  bool onFault(omni_hw::SetDriverFault::Request& req, omni_hw::SetDriverFault::Response& res) {
+  bool onFault(omni_msgs::SetDriverFault::Request& req, omni_msgs::SetDriverFault::Response& res) {
     res.success = false;
     if (!req.joint.empty()) {
       try {
@@ -215,7 +220,7 @@ class DriverSimNode {
   diagnostic_updater::Updater updater_;
   ros::ServiceServer fault_srv_;
   std::mutex mutex_;
-  std::vector<omni_hw::SetDriverFault::Request> pending_;
+  std::vector<omni_msgs::SetDriverFault::Request> pending_;
   std::vector<Snapshot> snapshot_;
   std::uint64_t frames_accepted_ = 0, frames_rejected_ = 0;
   std::vector<std::uint64_t> refused_, replayed_;  // commands, per driver
@@ -235,7 +240,7 @@ int main(int argc, char** argv) {
   try {
     omni_hw::DriverSimNode node(nh, pnh);
     ros::spin();
-  } catch (const omni_hw::ParameterError& e) {
+  } catch (const omni_description::ParameterError& e) {
     ROS_FATAL("cunet_driver_sim: %s", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -6,9 +6,13 @@
 
 #include <ros/console.h>
 
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/ros_params.hpp"
 #include "omni_hw/shm_link.hpp"
 #include "omni_hw/udp_link.hpp"
+
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
 
 namespace omni_hw {
 namespace {

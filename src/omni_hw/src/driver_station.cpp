@@ -4,7 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
+
+using omni_description::checkRange;
+using omni_description::firstError;
 
 namespace omni_hw {
 

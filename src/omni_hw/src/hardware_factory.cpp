@@ -3,12 +3,16 @@
 #include <mutex>
 
 #include <nav_msgs/Odometry.h>
-#include <omni_hw/SetWheelFault.h>
+#include <omni_msgs/SetWheelFault.h>
 
+#include "omni_description/ros_params.hpp"
 #include "omni_hw/cunet_params.hpp"
 #include "omni_hw/cunet_robot_hw.hpp"
-#include "omni_hw/ros_params.hpp"
 #include "omni_hw/sim_robot_hw.hpp"
+
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
 
 namespace omni_hw {
 namespace {
@@ -70,7 +74,7 @@ class GroundTruthSimRobotHW : public SimRobotHW {
 
  private:
   // Service calls come on the spinner thread; the faults are applied in the loop thread.
-  bool onFault(omni_hw::SetWheelFault::Request& req, omni_hw::SetWheelFault::Response& res) {
+  bool onFault(omni_msgs::SetWheelFault::Request& req, omni_msgs::SetWheelFault::Response& res) {
     try {
       indexOf(req.joint);
     } catch (const std::out_of_range& e) {
@@ -99,7 +103,7 @@ class GroundTruthSimRobotHW : public SimRobotHW {
   ros::Publisher pub_;
   ros::ServiceServer fault_srv_;
   std::mutex fault_mutex_;
-  std::vector<omni_hw::SetWheelFault::Request> faults_;
+  std::vector<omni_msgs::SetWheelFault::Request> faults_;
   double period_;
   double next_publish_ = 0.0;
   double last_published_ = -1.0;

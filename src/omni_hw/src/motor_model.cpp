@@ -1,9 +1,14 @@
 #include "omni_hw/motor_model.hpp"
-#include "omni_hw/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "omni_description/validation.hpp"
+
+using omni_description::checkPositive;
+using omni_description::checkAtLeast;
+using omni_description::firstError;
 
 namespace omni_hw {
 namespace {

@@ -1,10 +1,10 @@
 // The default robot (shared/INTERFACES.md) as the physics sees it, built by hand for core
-// tests; omni_control's URDF test checks that the URDF gives the same model.
+// tests; omni_description's URDF test checks that the URDF gives the same model.
 #pragma once
 
 #include <cmath>
 
-#include "omni_hw/sim_model.hpp"
+#include "omni_hw/omni_physics.hpp"
 
 namespace omni_hw::test {
 

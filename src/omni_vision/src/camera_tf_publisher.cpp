@@ -8,18 +8,18 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/ros_params.hpp"
 #include "omni_vision/camera_model.hpp"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "camera_tf_publisher");
   ros::NodeHandle nh, pnh("~");
   try {
-    const double height = omni_hw::readRange(pnh, "camera_height", 1.83, 0.0, 100.0);
-    const double tilt_deg = omni_hw::readRange(pnh, "camera_tilt_deg", 45.47, 0.0, 89.9, false);
-    const std::string world = omni_hw::readParam<std::string>(pnh, "world_frame", "world");
-    const std::string link = omni_hw::readParam<std::string>(pnh, "camera_frame", "camera_link");
-    const std::string optical = omni_hw::readParam<std::string>(pnh, "optical_frame", "camera_optical_frame");
+    const double height = omni_description::readRange(pnh, "camera_height", 1.83, 0.0, 100.0);
+    const double tilt_deg = omni_description::readRange(pnh, "camera_tilt_deg", 45.47, 0.0, 89.9, false);
+    const std::string world = omni_description::readParam<std::string>(pnh, "world_frame", "world");
+    const std::string link = omni_description::readParam<std::string>(pnh, "camera_frame", "camera_link");
+    const std::string optical = omni_description::readParam<std::string>(pnh, "optical_frame", "camera_optical_frame");
 
     const Eigen::Isometry3d world_from_optical = omni_vision::worldFromOptical(height, tilt_deg * M_PI / 180.0);
     const Eigen::Isometry3d optical_from_link = omni_vision::opticalFromLink();

@@ -39,16 +39,16 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <sensor_msgs/image_encodings.h>
 
-#include "omni_hw/guarded_thread.hpp"
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/guarded_thread.hpp"
+#include "omni_description/ros_params.hpp"
 
 namespace omni_vision {
 
 namespace {
 
-using omni_hw::ParameterError;
-using omni_hw::readParam;
-using omni_hw::readRange;
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
 using SteadyClock = std::chrono::steady_clock;
 
 constexpr double kDefaultFileFps = 30.0;
@@ -168,7 +168,7 @@ class CaptureNodelet : public nodelet::Nodelet {
     running_ = true;
     // An exception here ends the process: with no frames the fusion's pose stops and with it
     // the follower, so nothing is left to do but exit non-zero.
-    thread_ = omni_hw::guardedThread(getName() + "/grab", [this] { grabLoop(); }, nullptr);
+    thread_ = omni_description::guardedThread(getName() + "/grab", [this] { grabLoop(); }, nullptr);
   }
 
   void readParameters() {

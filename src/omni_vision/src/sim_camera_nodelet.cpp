@@ -3,7 +3,7 @@
 // Frame k is captured at the simulated time t_k = k / fps, rendered from the ground truth
 // (/sim/ground_truth, interpolated between the two samples around t_k) and published on
 // camera/image_raw + camera/camera_info at t_k + latency, stamped t_k. After each frame it
-// tells the simulator (/sim/sync, omni_hw/SimSync) how far it may run: to the first cycle
+// tells the simulator (/sim/sync, omni_msgs/SimSync) how far it may run: to the first cycle
 // at or after the next publication time, so that every image reaches its subscribers at the
 // simulated time it is due, at any sim_speed.
 //
@@ -32,24 +32,24 @@
 #include <image_transport/image_transport.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <omni_hw/SimSync.h>
+#include <omni_msgs/SimSync.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
-#include "omni_control/urdf_geometry.hpp"
-#include "omni_hw/guarded_thread.hpp"
-#include "omni_hw/inline_callback_queue.hpp"
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/guarded_thread.hpp"
+#include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/ros_params.hpp"
+#include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/sim_camera_renderer.hpp"
 
 namespace omni_vision {
 
-using omni_hw::ParameterError;
-using omni_hw::readParam;
-using omni_hw::readRange;
+using omni_description::ParameterError;
+using omni_description::readParam;
+using omni_description::readRange;
 
 namespace {
 
@@ -116,14 +116,14 @@ class SimCameraNodelet : public nodelet::Nodelet {
     // process (a python test under load) fell 30 frames behind once and lost frames. 120 frames
     // of 320x240 are 28 MB at most, per such subscriber.
     camera_pub_ = it.advertiseCamera("camera/image_raw", 120);
-    sync_pub_ = nh.advertise<omni_hw::SimSync>("/sim/sync", 100);
+    sync_pub_ = nh.advertise<omni_msgs::SimSync>("/sim/sync", 100);
     // Handled on roscpp's network thread as they arrive: they only store and wake the camera
     // thread, and at each frame the simulator waits for the ground truth to get here.
     // The simulator's clock itself, past any remapping of the nodelet's: its loader keeps off
     // /clock, which it has no use for.
     ros::NodeHandle clock_nh;
-    clock_sub_ = omni_hw::subscribeInline(clock_nh, "/clock", 100, &SimCameraNodelet::onClock, this, inline_queue_);
-    truth_sub_ = omni_hw::subscribeInline(nh, "/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this, inline_queue_);
+    clock_sub_ = omni_description::subscribeInline(clock_nh, "/clock", 100, &SimCameraNodelet::onClock, this, inline_queue_);
+    truth_sub_ = omni_description::subscribeInline(nh, "/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this, inline_queue_);
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, getPrivateNodeHandle(), getName());
     updater_->setHardwareID("sim_camera");
     updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
@@ -134,7 +134,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
                  settings_.distractors ? ", distractors" : "", getName().c_str());
     // An exception here ends the process: with no frames the fusion's pose stops and with it
     // the follower, so nothing is left to do but exit non-zero.
-    thread_ = omni_hw::guardedThread(getName() + "/render", [this] { run(); }, nullptr);
+    thread_ = omni_description::guardedThread(getName() + "/render", [this] { run(); }, nullptr);
   }
 
   void readParameters() {
@@ -198,14 +198,14 @@ class SimCameraNodelet : public nodelet::Nodelet {
       throw ParameterError(quoted(nh, "robot_description") +
                            " is not set; load the URDF (omni_description/urdf/omni.urdf)");
     try {
-      for (const auto& m : omni_control::markersFromUrdf(urdf)) {
+      for (const auto& m : omni_description::markersFromUrdf(urdf)) {
         SimBall b;
         b.centre = m.position;
         b.radius = m.radius;
         b.rgb = m.rgba.head<3>().cwiseMax(0.0).cwiseMin(1.0);
         scene_.markers.push_back(b);
       }
-      const omni_hw::SimRobotModel model = omni_control::simModelFromUrdf(urdf, omni_control::defaultWheelJoints());
+      const omni_description::SimRobotModel model = omni_description::simModelFromUrdf(urdf, omni_description::defaultWheelJoints());
       scene_.chassis_radius = model.body_radius;
       scene_.chassis_height = model.body_height;
       scene_.chassis_centre_z = model.body_z;
@@ -295,7 +295,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
 
   // Lets the simulator run to the first cycle at or after `target`, and waits there for us.
   void sendSync(double target) {
-    omni_hw::SimSync msg;
+    omni_msgs::SimSync msg;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       sync_target_ = target;
@@ -509,7 +509,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   // ROS.
   image_transport::CameraPublisher camera_pub_;
   ros::Publisher sync_pub_;
-  omni_hw::InlineCallbackQueue inline_queue_;  // outlives the subscribers
+  omni_description::InlineCallbackQueue inline_queue_;  // outlives the subscribers
   ros::Subscriber clock_sub_, truth_sub_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
 

@@ -16,9 +16,9 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_listener.h>
 
-#include "omni_control/urdf_geometry.hpp"
-#include "omni_hw/inline_callback_queue.hpp"
-#include "omni_hw/ros_params.hpp"
+#include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/ros_params.hpp"
+#include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/TrackerParamsConfig.h"
 #include "omni_vision/marker_tracker.hpp"
 
@@ -34,24 +34,24 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      world_frame_ = omni_hw::readParam<std::string>(pnh, "world_frame", "world");
+      world_frame_ = omni_description::readParam<std::string>(pnh, "world_frame", "world");
       std::string urdf;
       if (!nh.getParam("robot_description", urdf))
-        throw omni_hw::ParameterError("parameter '" + nh.resolveName("robot_description") + "' is not set");
-      const auto markers = omni_control::markersFromUrdf(urdf);
+        throw omni_description::ParameterError("parameter '" + nh.resolveName("robot_description") + "' is not set");
+      const auto markers = omni_description::markersFromUrdf(urdf);
       layout_.centre = markers[0].position;
       layout_.heading = markers[1].position;
       layout_.radius = markers[0].radius;
-      config_.centroid_sigma = omni_hw::readRange(pnh, "centroid_sigma", config_.centroid_sigma, 0.0, 10.0);
+      config_.centroid_sigma = omni_description::readRange(pnh, "centroid_sigma", config_.centroid_sigma, 0.0, 10.0);
       // The floor footprint: where the centre ball can be seen, at least this far inside the
       // image border (room for the ball itself and, in most headings, the heading ball).
-      footprint_inset_px_ = omni_hw::readRange(pnh, "footprint_inset_px", footprint_inset_px_, 0.0, 1000.0, false);
-      footprint_max_range_ = omni_hw::readRange(pnh, "footprint_max_range", footprint_max_range_, 0.0, 1000.0);
+      footprint_inset_px_ = omni_description::readRange(pnh, "footprint_inset_px", footprint_inset_px_, 0.0, 1000.0, false);
+      footprint_max_range_ = omni_description::readRange(pnh, "footprint_max_range", footprint_max_range_, 0.0, 1000.0);
       // Checked here against the URDF's spacing: dynamic_reconfigure below only clamps to its
       // static range and would start on a tolerance that pairs anything.
-      config_.pair_tolerance = omni_hw::readParam(pnh, "pair_tolerance", config_.pair_tolerance);
+      config_.pair_tolerance = omni_description::readParam(pnh, "pair_tolerance", config_.pair_tolerance);
       if (const std::string e = validate(config_, layout_); !e.empty())
-        throw omni_hw::ParameterError("'" + pnh.resolveName("") + "': " + e);
+        throw omni_description::ParameterError("'" + pnh.resolveName("") + "': " + e);
     } catch (const std::exception& e) {
       NODELET_FATAL("marker tracker not started: %s", e.what());
       throw;
@@ -71,7 +71,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     // out before the camera takes its next frame, and in simulation before the simulated camera
     // lets the simulator run on: otherwise, at many times real time, a fix could reach the
     // fusion tens of simulated milliseconds late and look stale.
-    inline_queue_ = std::make_unique<omni_hw::InlineCallbackQueue>(nh.getCallbackQueue());
+    inline_queue_ = std::make_unique<omni_description::InlineCallbackQueue>(nh.getCallbackQueue());
     ros::NodeHandle frames_nh(nh);
     frames_nh.setCallbackQueue(inline_queue_.get());
     image_transport::ImageTransport frames_it(frames_nh);
@@ -258,7 +258,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
   double footprint_inset_px_ = 16.0;
   double footprint_max_range_ = 10.0;
   image_transport::Publisher debug_pub_, mask_pub_;
-  std::unique_ptr<omni_hw::InlineCallbackQueue> inline_queue_;  // outlives camera_sub_
+  std::unique_ptr<omni_description::InlineCallbackQueue> inline_queue_;  // outlives camera_sub_
   image_transport::CameraSubscriber camera_sub_;
   diagnostic_updater::Updater diagnostics_;
   ros::Timer diag_timer_;

@@ -36,7 +36,7 @@ import rostest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
-from omni_hw.msg import SimSync
+from omni_msgs.msg import SimSync
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image
 

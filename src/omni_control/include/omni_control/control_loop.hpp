@@ -13,13 +13,13 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
-#include <omni_hw/SimSync.h>
+#include <omni_msgs/SimSync.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
 #include "omni_control/safety_clock.hpp"
-#include "omni_hw/inline_callback_queue.hpp"
+#include "omni_description/inline_callback_queue.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/robot_hw.hpp"
 
@@ -46,7 +46,7 @@ class ControlLoop {
   // Real hardware: zero to every wheel for a few cycles (shutdown, a failed loop thread).
   void commandZero();
   void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
-  void onSync(const omni_hw::SimSync& msg);
+  void onSync(const omni_msgs::SimSync& msg);
   // Inputs the lockstep clients with this caller id have published (sync_mutex_ held).
   std::uint64_t publishedBy(const std::string& publisher) const;
   // Lockstep: blocks until no sync client still has to react to a time before `t`.
@@ -77,7 +77,7 @@ class ControlLoop {
 
   // cmd_vel and the lockstep syncs are handled on roscpp's network thread (declared before
   // the subscribers, which it outlives).
-  omni_hw::InlineCallbackQueue inline_queue_;
+  omni_description::InlineCallbackQueue inline_queue_;
   ros::Subscriber cmd_sub_;
   ros::Publisher joint_state_pub_, odom_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
@@ -95,7 +95,7 @@ class ControlLoop {
   ros::Publisher clock_pub_;
   ros::Subscriber sync_sub_;
 
-  // Lockstep clients (omni_hw/SimSync): what each allows and how many inputs it sent.
+  // Lockstep clients (omni_msgs/SimSync): what each allows and how many inputs it sent.
   struct SyncClient {
     double until = 0.0;
     std::uint64_t published = 0;

@@ -36,13 +36,13 @@
 #include "omni_control/command_mux.hpp"
 #include "omni_control/follower.hpp"
 #include "omni_control/goal_validation.hpp"
-#include "omni_hw/inline_callback_queue.hpp"
+#include "omni_description/inline_callback_queue.hpp"
 
 namespace omni_control {
 
 class FollowerRos {
  public:
-  // Reads and validates parameters; throws omni_hw::ParameterError naming a bad one. `name`:
+  // Reads and validates parameters; throws omni_description::ParameterError naming a bad one. `name`:
   // the node's or nodelet's name, for the diagnostics and the simulator's lockstep.
   FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
   ~FollowerRos();
@@ -129,7 +129,7 @@ class FollowerRos {
   unsigned ticks_ = 0;
   bool force_diagnostics_ = false;
 
-  omni_hw::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
+  omni_description::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
   ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_, diagnostics_sub_;
   ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, sync_pub_;
   ros::ServiceServer stop_srv_;

@@ -22,7 +22,7 @@ namespace omni_control {
 class JoyDriver {
  public:
   // Reads and validates the parameters (dev, deadzone, autorepeat_rate, coalesce_interval);
-  // throws omni_hw::ParameterError on a bad one.
+  // throws omni_description::ParameterError on a bad one.
   JoyDriver(ros::NodeHandle nh, ros::NodeHandle pnh);
   ~JoyDriver();
 

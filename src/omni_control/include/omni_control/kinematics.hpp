@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "omni_description/wheel_geometry.hpp"
+
 namespace omni_control {
 
 // Planar twist: linear (vx, vy) in m/s and angular wz in rad/s.
@@ -32,12 +34,8 @@ struct Pose2D {
   double yaw = 0.0;
 };
 
-struct WheelGeometry {
-  std::string joint_name;
-  Eigen::Vector2d position{0.0, 0.0};         // wheel centre in the base frame (m)
-  Eigen::Vector2d drive_direction{1.0, 0.0};  // unit; robot motion for positive joint speed
-  double radius = 0.0;                        // m
-};
+// The layout comes from the URDF reader, which owns the struct.
+using omni_description::WheelGeometry;
 
 class OmniKinematics {
  public:

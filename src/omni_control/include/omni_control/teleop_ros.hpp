@@ -14,12 +14,12 @@
 
 namespace omni_control {
 
-// Reads and validates the teleop parameters of `pnh`; throws omni_hw::ParameterError.
+// Reads and validates the teleop parameters of `pnh`; throws omni_description::ParameterError.
 TeleopConfig readTeleopConfig(const ros::NodeHandle& pnh);
 
 class TeleopRos {
  public:
-  // `name` is the node or nodelet name, for /diagnostics. Throws omni_hw::ParameterError.
+  // `name` is the node or nodelet name, for /diagnostics. Throws omni_description::ParameterError.
   TeleopRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
 
  private:

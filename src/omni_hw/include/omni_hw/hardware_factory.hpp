@@ -7,9 +7,9 @@
 
 #include <ros/node_handle.h>
 
+#include "omni_description/sim_model.hpp"
 #include "omni_hw/motor_model.hpp"
 #include "omni_hw/robot_hw.hpp"
-#include "omni_hw/sim_model.hpp"
 
 namespace omni_hw {
 
@@ -22,7 +22,7 @@ std::vector<std::string> hardwareTypes();
 // parameter, its value and what is allowed.
 std::unique_ptr<RobotHW> createRobotHW(const std::string& type,
                                        const std::vector<std::string>& joints,
-                                       const SimRobotModel& model, ros::NodeHandle& nh,
+                                       const omni_description::SimRobotModel& model, ros::NodeHandle& nh,
                                        ros::NodeHandle& pnh);
 
 // The motor and driver model's parameters (motor/*, driver/*), shared with the CUnet

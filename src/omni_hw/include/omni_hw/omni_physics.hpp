@@ -20,13 +20,17 @@
 
 #include <Eigen/Geometry>
 
+#include "omni_description/sim_model.hpp"
 #include "omni_hw/motor_model.hpp"
-#include "omni_hw/sim_model.hpp"
 
 class btDiscreteDynamicsWorld;
 class btRigidBody;
 
 namespace omni_hw {
+
+// The robot as the URDF describes it (omni_description reads it).
+using omni_description::SimRobotModel;
+using omni_description::SimWheel;
 
 struct FloorParams {
   std::string name = "carpet";

@@ -4,13 +4,13 @@
 
 #include <gtest/gtest.h>
 
-#include "omni_hw/guarded_thread.hpp"
+#include "omni_description/guarded_thread.hpp"
 
 namespace {
 
 TEST(GuardedThread, RunsTheBodyAndJoinsNormally) {
   std::atomic<bool> ran{false}, failed{false};
-  std::thread t = omni_hw::guardedThread("ok", [&] { ran = true; }, [&] { failed = true; });
+  std::thread t = omni_description::guardedThread("ok", [&] { ran = true; }, [&] { failed = true; });
   t.join();
   EXPECT_TRUE(ran);
   EXPECT_FALSE(failed);
@@ -19,20 +19,20 @@ TEST(GuardedThread, RunsTheBodyAndJoinsNormally) {
 TEST(GuardedThreadDeathTest, AnExceptionRunsTheHandlerAndExitsWithOne) {
   EXPECT_EXIT(
       {
-        std::thread t = omni_hw::guardedThread(
+        std::thread t = omni_description::guardedThread(
             "grab", [] { throw std::runtime_error("camera gone"); },
             [] { std::fprintf(stderr, "handler: stop sent\n"); });
         t.join();
         std::_Exit(0);  // not reached: the failure exits first
       },
-      ::testing::ExitedWithCode(omni_hw::kGuardedThreadExitCode),
+      ::testing::ExitedWithCode(omni_description::kGuardedThreadExitCode),
       "thread 'grab' failed: camera gone(.|\n)*handler: stop sent");
 }
 
 TEST(GuardedThreadDeathTest, ANonStandardExceptionToo) {
   EXPECT_EXIT(
       {
-        std::thread t = omni_hw::guardedThread("odd", [] { throw 42; }, nullptr);
+        std::thread t = omni_description::guardedThread("odd", [] { throw 42; }, nullptr);
         t.join();
         std::_Exit(0);
       },
@@ -42,7 +42,7 @@ TEST(GuardedThreadDeathTest, ANonStandardExceptionToo) {
 TEST(GuardedThreadDeathTest, AThrowingHandlerStillExits) {
   EXPECT_EXIT(
       {
-        std::thread t = omni_hw::guardedThread(
+        std::thread t = omni_description::guardedThread(
             "h", [] { throw std::runtime_error("first"); },
             [] { throw std::runtime_error("second"); });
         t.join();

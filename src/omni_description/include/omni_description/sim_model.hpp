@@ -1,5 +1,5 @@
-// What the physics simulation needs to know about the robot, filled from the URDF by the
-// caller (omni_control reads robot_description once for kinematics and for this).
+// What the physics simulation needs to know about the robot, as simModelFromUrdf
+// (urdf_geometry.hpp) reads it from the URDF.
 #pragma once
 
 #include <string>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-namespace omni_hw {
+namespace omni_description {
 
 struct SimWheel {
   std::string joint_name;
@@ -28,4 +28,4 @@ struct SimRobotModel {
   std::vector<SimWheel> wheels;
 };
 
-}  // namespace omni_hw
+}  // namespace omni_description

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-namespace omni_hw {
+namespace omni_description {
 
 // A finite number in [lo, hi], or (lo, hi] when lo_open.
 inline std::string checkRange(const std::string& what, double value, double lo, double hi, bool lo_open = true) {
@@ -41,4 +41,4 @@ inline std::string firstError(std::initializer_list<std::string> errors) {
   return {};
 }
 
-}  // namespace omni_hw
+}  // namespace omni_description

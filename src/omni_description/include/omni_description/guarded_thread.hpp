@@ -14,7 +14,7 @@
 #include <pthread.h>
 #include <ros/console.h>
 
-namespace omni_hw {
+namespace omni_description {
 
 // Exit code of a process whose guarded thread failed.
 constexpr int kGuardedThreadExitCode = 1;
@@ -57,4 +57,4 @@ inline std::thread guardedThread(std::string name, std::function<void()> body,
   });
 }
 
-}  // namespace omni_hw
+}  // namespace omni_description

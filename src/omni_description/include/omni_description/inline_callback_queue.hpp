@@ -24,7 +24,7 @@
 #include <ros/subscribe_options.h>
 #include <ros/subscription_queue.h>
 
-namespace omni_hw {
+namespace omni_description {
 
 class InlineCallbackQueue : public ros::CallbackQueueInterface {
  public:
@@ -62,4 +62,4 @@ ros::Subscriber subscribeInline(ros::NodeHandle& nh, const std::string& topic, u
   return nh.subscribe(ops);
 }
 
-}  // namespace omni_hw
+}  // namespace omni_description

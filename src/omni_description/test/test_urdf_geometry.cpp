@@ -4,12 +4,10 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 
-#include "omni_control/urdf_geometry.hpp"
-#include "test_helpers.hpp"
+#include "omni_description/urdf_geometry.hpp"
 
-using namespace omni_control;
+using namespace omni_description;
 
 namespace {
 std::string readFile(const std::string& path) {
@@ -17,6 +15,18 @@ std::string readFile(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+constexpr double kL = 0.15;       // centre-to-wheel distance (m)
+constexpr double kRadius = 0.05;  // wheel radius (m)
+
+// The default robot of shared/INTERFACES.md: wheel i at p_i, driving counter-clockwise
+// (d = ẑ × p̂), in the order and signs of the paper's eq. 1.
+std::vector<WheelGeometry> paperWheels() {
+  return {{"wheel_0_joint", {0.0, -kL}, {1.0, 0.0}, kRadius},
+          {"wheel_1_joint", {0.0, kL}, {-1.0, 0.0}, kRadius},
+          {"wheel_2_joint", {-kL, 0.0}, {0.0, -1.0}, kRadius},
+          {"wheel_3_joint", {kL, 0.0}, {0.0, 1.0}, kRadius}};
 }
 
 // A minimal robot: one wheel joint whose type and collision the tests vary.
@@ -31,24 +41,19 @@ std::string tinyUrdf(const std::string& joint_type, const std::string& wheel_col
 }
 }  // namespace
 
-TEST(UrdfGeometry, DefaultRobotGivesPaperEquationOne) {
+TEST(UrdfGeometry, DefaultRobotHasThePaperWheels) {
   const std::string urdf = readFile(OMNI_URDF_PATH);
   ASSERT_FALSE(urdf.empty()) << OMNI_URDF_PATH;
   const auto wheels = wheelGeometryFromUrdf(urdf, defaultWheelJoints());
   ASSERT_EQ(wheels.size(), 4u);
-  const auto expected = test::paperWheels();
+  const auto expected = paperWheels();
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_LT((wheels[i].position - expected[i].position).norm(), 1e-9)
         << wheels[i].joint_name << " at " << wheels[i].position.transpose();
     EXPECT_LT((wheels[i].drive_direction - expected[i].drive_direction).norm(), 1e-6)
         << wheels[i].joint_name << " drives " << wheels[i].drive_direction.transpose();
-    EXPECT_NEAR(wheels[i].radius, test::kRadius, 1e-12);
+    EXPECT_NEAR(wheels[i].radius, kRadius, 1e-12);
   }
-  // Rows of eq. 1 at heading 0: (1 0 l), (−1 0 l), (0 −1 l), (0 1 l).
-  const OmniKinematics kin(wheels);
-  Eigen::Matrix<double, 4, 3> paper;
-  paper << 1, 0, test::kL, -1, 0, test::kL, 0, -1, test::kL, 0, 1, test::kL;
-  EXPECT_LT((kin.worldMatrix(0.0) - paper).norm(), 1e-6) << kin.worldMatrix(0.0);
 }
 
 TEST(UrdfGeometry, ErrorsNameWhatIsWrong) {
@@ -81,7 +86,7 @@ TEST(UrdfGeometry, ErrorsNameWhatIsWrong) {
 
 TEST(UrdfGeometry, SimModelComposesMassAndWheelsFromTheUrdf) {
   const std::string urdf = readFile(OMNI_URDF_PATH);
-  const omni_hw::SimRobotModel m = simModelFromUrdf(urdf, defaultWheelJoints());
+  const omni_description::SimRobotModel m = simModelFromUrdf(urdf, defaultWheelJoints());
   // Chassis 3.0 kg and four 0.25 kg wheels (the marker links carry no mass).
   EXPECT_NEAR(m.mass, 4.0, 0.05);
   EXPECT_NEAR(m.com.x(), 0.0, 0.005);
@@ -93,10 +98,10 @@ TEST(UrdfGeometry, SimModelComposesMassAndWheelsFromTheUrdf) {
   EXPECT_GT(m.inertia(2, 2), m.inertia(0, 0));
   EXPECT_GT(m.inertia.determinant(), 0.0);
   ASSERT_EQ(m.wheels.size(), 4u);
-  const auto expected = test::paperWheels();
+  const auto expected = paperWheels();
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_LT((m.wheels[i].hub.head<2>() - expected[i].position).norm(), 1e-9);
-    EXPECT_NEAR(m.wheels[i].hub.z(), test::kRadius, 1e-9);
+    EXPECT_NEAR(m.wheels[i].hub.z(), kRadius, 1e-9);
     // The hub moves along axle × z for a positive joint speed: the drive direction.
     const Eigen::Vector3d drive = m.wheels[i].axle.cross(Eigen::Vector3d::UnitZ());
     EXPECT_LT((drive.head<2>() - expected[i].drive_direction).norm(), 1e-6);

@@ -1,4 +1,4 @@
-// rostest: omni_hw::InlineCallbackQueue runs a subscription's callbacks on the thread that
+// rostest: omni_description::InlineCallbackQueue runs a subscription's callbacks on the thread that
 // delivers the message, with no spinner anywhere in this process, one at a time, and not
 // after the subscriber is shut down; a timer's it leaves to the fallback queue.
 #include <atomic>
@@ -13,7 +13,7 @@
 #include <ros/ros.h>
 #include <std_msgs/UInt32.h>
 
-#include "omni_hw/inline_callback_queue.hpp"
+#include "omni_description/inline_callback_queue.hpp"
 
 namespace {
 
@@ -56,9 +56,9 @@ struct Recorder {
 // there, before publish() returns.
 TEST(InlineCallbackQueue, RunsInProcessMessagesInsidePublish) {
   ros::NodeHandle nh;
-  omni_hw::InlineCallbackQueue queue;
+  omni_description::InlineCallbackQueue queue;
   Recorder rec;
-  ros::Subscriber sub = omni_hw::subscribeInline(nh, "inline_test/local", 10, &Recorder::onMessage, &rec, queue);
+  ros::Subscriber sub = omni_description::subscribeInline(nh, "inline_test/local", 10, &Recorder::onMessage, &rec, queue);
   ros::Publisher pub = nh.advertise<std_msgs::UInt32>("inline_test/local", 10);
   ASSERT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; }, 10.0)) << "the subscriber never connected";
   for (std::uint32_t i = 1; i <= 20; ++i) {
@@ -76,9 +76,9 @@ TEST(InlineCallbackQueue, RunsInProcessMessagesInsidePublish) {
 // network thread, although nothing in this process spins.
 TEST(InlineCallbackQueue, RunsRemoteMessagesWithoutASpinner) {
   ros::NodeHandle nh;
-  omni_hw::InlineCallbackQueue queue;
+  omni_description::InlineCallbackQueue queue;
   Recorder rec;
-  ros::Subscriber sub = omni_hw::subscribeInline(nh, "inline_test/remote", 10, &Recorder::onMessage, &rec, queue);
+  ros::Subscriber sub = omni_description::subscribeInline(nh, "inline_test/remote", 10, &Recorder::onMessage, &rec, queue);
   ASSERT_TRUE(waitFor([&] { return rec.calls >= 5; }, 20.0)) << "no messages from rostopic pub";
   std::lock_guard<std::mutex> lock(rec.mutex);
   EXPECT_EQ(rec.threads.count(std::this_thread::get_id()), 0u);
@@ -88,10 +88,10 @@ TEST(InlineCallbackQueue, RunsRemoteMessagesWithoutASpinner) {
 // Two threads publishing at once: the callbacks of one queue never overlap.
 TEST(InlineCallbackQueue, NeverRunsTwoCallbacksAtOnce) {
   ros::NodeHandle nh;
-  omni_hw::InlineCallbackQueue queue;
+  omni_description::InlineCallbackQueue queue;
   Recorder rec;
-  ros::Subscriber a = omni_hw::subscribeInline(nh, "inline_test/a", 100, &Recorder::onMessage, &rec, queue);
-  ros::Subscriber b = omni_hw::subscribeInline(nh, "inline_test/b", 100, &Recorder::onMessage, &rec, queue);
+  ros::Subscriber a = omni_description::subscribeInline(nh, "inline_test/a", 100, &Recorder::onMessage, &rec, queue);
+  ros::Subscriber b = omni_description::subscribeInline(nh, "inline_test/b", 100, &Recorder::onMessage, &rec, queue);
   ros::Publisher pa = nh.advertise<std_msgs::UInt32>("inline_test/a", 100);
   ros::Publisher pb = nh.advertise<std_msgs::UInt32>("inline_test/b", 100);
   ASSERT_TRUE(waitFor([&] { return pa.getNumSubscribers() > 0 && pb.getNumSubscribers() > 0; }, 10.0));
@@ -115,9 +115,9 @@ TEST(InlineCallbackQueue, NeverRunsTwoCallbacksAtOnce) {
 // After shutdown() returns, no callback runs, and none is still running.
 TEST(InlineCallbackQueue, NoCallbackAfterShutdown) {
   ros::NodeHandle nh;
-  omni_hw::InlineCallbackQueue queue;
+  omni_description::InlineCallbackQueue queue;
   Recorder rec;
-  ros::Subscriber sub = omni_hw::subscribeInline(nh, "inline_test/remote", 10, &Recorder::onMessage, &rec, queue);
+  ros::Subscriber sub = omni_description::subscribeInline(nh, "inline_test/remote", 10, &Recorder::onMessage, &rec, queue);
   ASSERT_TRUE(waitFor([&] { return rec.calls >= 3; }, 20.0));
   sub.shutdown();
   EXPECT_EQ(rec.inside.load(), 0);
@@ -130,7 +130,7 @@ TEST(InlineCallbackQueue, NoCallbackAfterShutdown) {
 // it goes to the fallback queue, and runs when that queue is served.
 TEST(InlineCallbackQueue, SendsTimersToTheFallbackQueue) {
   ros::CallbackQueue fallback;
-  omni_hw::InlineCallbackQueue queue(&fallback);
+  omni_description::InlineCallbackQueue queue(&fallback);
   ros::NodeHandle nh;
   nh.setCallbackQueue(&queue);
   std::atomic<int> fired{0};

@@ -1,11 +1,11 @@
-#include "omni_control/urdf_geometry.hpp"
+#include "omni_description/urdf_geometry.hpp"
 
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <urdf_parser/urdf_parser.h>
 
-namespace omni_control {
+namespace omni_description {
 namespace {
 
 Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
@@ -116,12 +116,10 @@ std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
   return wheelGeometry(*parse(urdf_xml, base_link), joint_names, base_link);
 }
 
-omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
-                                        const std::vector<std::string>& joint_names,
-                                        const std::string& base_link,
-                                        const std::string& chassis_link) {
+SimRobotModel simModelFromUrdf(const std::string& urdf_xml, const std::vector<std::string>& joint_names,
+                               const std::string& base_link, const std::string& chassis_link) {
   const urdf::ModelInterfaceSharedPtr model = parse(urdf_xml, base_link);
-  omni_hw::SimRobotModel out;
+  SimRobotModel out;
 
   // Mass, COM and inertia of all links, composed in base_link (parallel-axis theorem).
   struct Part { double mass; Eigen::Vector3d com; Eigen::Matrix3d inertia; };
@@ -165,7 +163,7 @@ omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
     urdf::JointConstSharedPtr joint = model->getJoint(name);
     urdf::LinkConstSharedPtr link = model->getLink(joint->child_link_name);
     const Eigen::Isometry3d pose = jointInBase(*model, *joint, base_link);
-    omni_hw::SimWheel sw;
+    SimWheel sw;
     sw.joint_name = name;
     sw.hub = pose.translation();
     sw.axle = (pose.linear() * Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z)).normalized();
@@ -212,4 +210,4 @@ std::vector<MarkerGeometry> markersFromUrdf(const std::string& urdf_xml,
   return out;
 }
 
-}  // namespace omni_control
+}  // namespace omni_description

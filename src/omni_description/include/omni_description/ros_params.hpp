@@ -10,9 +10,9 @@
 
 #include <ros/node_handle.h>
 
-#include "omni_hw/validation.hpp"
+#include "omni_description/validation.hpp"
 
-namespace omni_hw {
+namespace omni_description {
 
 // Thrown for a bad parameter; the message names the parameter, its value and what is allowed.
 struct ParameterError : std::runtime_error {
@@ -78,4 +78,4 @@ inline double readRange(const ros::NodeHandle& nh, const std::string& name, doub
   return value;
 }
 
-}  // namespace omni_hw
+}  // namespace omni_description

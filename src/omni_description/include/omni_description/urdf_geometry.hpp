@@ -4,10 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "omni_control/kinematics.hpp"
-#include "omni_hw/sim_model.hpp"
+#include <Eigen/Core>
 
-namespace omni_control {
+#include "omni_description/sim_model.hpp"
+#include "omni_description/wheel_geometry.hpp"
+
+namespace omni_description {
 
 // For each named joint (continuous or revolute): its position and axle in `base_link`,
 // composed through the kinematic tree, and the radius of the child link's collision
@@ -21,10 +23,9 @@ std::vector<WheelGeometry> wheelGeometryFromUrdf(const std::string& urdf_xml,
 // What the physics simulation needs: total mass, COM and inertia of every link's inertial
 // (composed about the COM), the chassis collision cylinder, and the wheels' hubs, axles,
 // radii and axle inertias. Throws std::runtime_error naming what is missing.
-omni_hw::SimRobotModel simModelFromUrdf(const std::string& urdf_xml,
-                                        const std::vector<std::string>& joint_names,
-                                        const std::string& base_link = "base_link",
-                                        const std::string& chassis_link = "chassis_link");
+SimRobotModel simModelFromUrdf(const std::string& urdf_xml, const std::vector<std::string>& joint_names,
+                               const std::string& base_link = "base_link",
+                               const std::string& chassis_link = "chassis_link");
 
 // A colour marker (ping-pong ball) of the robot: its sphere visual in base_link.
 struct MarkerGeometry {
@@ -44,4 +45,4 @@ std::vector<MarkerGeometry> markersFromUrdf(
 // The default wheel joint names, in the order of the paper's eq. 1.
 std::vector<std::string> defaultWheelJoints();
 
-}  // namespace omni_control
+}  // namespace omni_description
