@@ -40,7 +40,9 @@ demo-manual: build
 test: build
 	tools/run_tests.sh $(BUILD_DIR)
 
+# The package graph first (tools/check_package_graph.py: no dependency upward), then catkin_lint.
 lint: deps
+	/usr/bin/python3 tools/check_package_graph.py src
 	catkin_lint -W2 --strict src
 
 # Installs the packages and the top-level launch files (share/omni_stack/launch).

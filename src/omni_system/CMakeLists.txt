@@ -18,4 +18,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/bad_inputs.test)
   add_rostest(test/stale_goal.test)
   add_rostest(test/diagnostics_agg.test)
+  # tools/check_package_graph.py (make lint) on the real package.xml files and on copies that
+  # break the layering. A plain unittest, no master: JUnit through rosunit.
+  catkin_run_tests_target(pyunit test_package_graph pyunit-test_package_graph.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_package_graph.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_package_graph.xml")
 endif()
