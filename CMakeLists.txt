@@ -29,5 +29,11 @@ unset(CATKIN_TOPLEVEL_FIND_PACKAGE)
 catkin_workspace()
 
 # The top-level launch files are run by path (roslaunch launch/sim.launch) and are
-# installed beside the packages.
-install(DIRECTORY launch/ DESTINATION share/omni_stack/launch)
+# installed beside the packages. They link into omni_system/launch; the installed copies are
+# the files themselves, which find everything through $(find ...).
+file(GLOB _toplevel_launch "${CMAKE_SOURCE_DIR}/launch/*.launch")
+foreach(_launch ${_toplevel_launch})
+  get_filename_component(_real "${_launch}" REALPATH)
+  get_filename_component(_name "${_launch}" NAME)
+  install(FILES "${_real}" DESTINATION share/omni_stack/launch RENAME "${_name}")
+endforeach()

@@ -1,15 +1,17 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(omni_system)
 
-# System-level package: no C++. It holds the seed-experiment monitor (`make demo`) and the
-# integration rostests of the whole simulated system; both need every other package, so
-# they live above them rather than inside omni_control.
+# System-level package: no C++. It holds the launch files of the whole system, the
+# seed-experiment monitor (`make demo`) and the integration rostests of the whole simulated
+# system; all need every other package, so they live above them rather than inside omni_control.
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/latency_probe.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The system's launch files (the repository's launch/ links to them).
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
