@@ -92,23 +92,10 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests bench_sim_real_time_factor)
 
   add_rostest(test/control_loop.test)
-  add_rostest(test/sim_manual_patterns.test)
-  add_rostest(test/sim_hard_floor.test)
-  add_rostest(test/sim_speed_equivalence.test)
   add_rostest(test/bad_parameters.test)
   add_rostest(test/joystick_fifo.test)
-  add_rostest(test/follower_straight_run.test)
   add_rostest(test/follower_actions.test)
   add_rostest(test/follower_hardware_fault.test)
-  add_rostest(test/pose_fusion.test)
-  add_rostest(test/pose_fusion_no_camera.test)
-  add_rostest(test/cunet_robot.test)
-  add_rostest(test/cunet_robot.test ARGS mode:=lossy drop_fraction:=0.1)
-  # Stalled clock, simulated time refused, one deaf driver, replayed frames, shutdown.
-  add_rostest(test/cunet_safety.test)
-  # The paper's two-PC split (two roslaunch processes, ROS_IP 127.0.0.1 / 127.0.0.2): the camera
-  # PC's clock in step, 20 ms ahead (accepted, costs speed x offset), 0.2 s ahead (refused).
-  add_rostest(test/two_pc_split.test)
-  add_rostest(test/two_pc_split.test ARGS case:=ahead_20ms camera_clock_offset:=0.02)
-  add_rostest(test/two_pc_split.test ARGS case:=ahead_200ms camera_clock_offset:=0.2)
+  # The tests that drive the simulator in lockstep (omni_system.sim_client), and those of
+  # whole launch files, are omni_system's.
 endif()

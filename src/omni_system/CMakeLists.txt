@@ -20,6 +20,42 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/bad_inputs.test)
   add_rostest(test/stale_goal.test)
   add_rostest(test/diagnostics_agg.test)
+  # The simulated base in lockstep (omni_system.sim_client): the manual patterns against the
+  # ideal motion, the hard floor, the same run at any sim_speed, the follower's straight run,
+  # the fusion with and without the camera.
+  add_rostest(test/sim_manual_patterns.test)
+  add_rostest(test/sim_hard_floor.test)
+  add_rostest(test/sim_speed_equivalence.test)
+  add_rostest(test/follower_straight_run.test)
+  add_rostest(test/pose_fusion.test)
+  add_rostest(test/pose_fusion_no_camera.test)
+  # The tracker's accuracy over the workspace on simulated frames: clean at both sizes, and
+  # hard frames (light 0.6x and 1.3x, pixel noise 4, one-pixel blur, distractor balls) at 320x240.
+  add_rostest(test/vision_accuracy.test ARGS label:=clean_320)
+  add_rostest(test/vision_accuracy.test ARGS label:=clean_640 size:=640 max_rms_mm:=1.0 max_error_mm:=3.0 max_yaw_rms_deg:=0.5)
+  # On hard frames a marker seen right in front of a distractor is measured with part of it:
+  # the worst single frame is allowed 15 mm (a pair of the wrong balls would be 100 mm off).
+  add_rostest(test/vision_accuracy.test ARGS label:=hard_dim light:=0.6 noise:=4.0 blur:=1.0
+    distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
+  add_rostest(test/vision_accuracy.test ARGS label:=hard_bright light:=1.3 noise:=4.0 blur:=1.0
+    distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
+  # The simulated camera nodelet in lockstep with the simulator.
+  add_rostest(test/sim_camera.test)
+  add_rostest(test/sim_camera.test ARGS case:=late latency:=0.1)
+  add_rostest(test/sim_camera.test ARGS case:=clock_ahead camera_clock_offset:=0.02)
+  # robot.launch vision:=false against driver_sim.launch (cunet_harness).
+  add_rostest(test/cunet_robot.test)
+  add_rostest(test/cunet_robot.test ARGS mode:=lossy drop_fraction:=0.1)
+  # Stalled clock, simulated time refused, one deaf driver, replayed frames, shutdown.
+  add_rostest(test/cunet_safety.test)
+  # The paper's two-PC split (two roslaunch processes, ROS_IP 127.0.0.1 / 127.0.0.2): the camera
+  # PC's clock in step, 20 ms ahead (accepted, costs speed x offset), 0.2 s ahead (refused).
+  add_rostest(test/two_pc_split.test)
+  add_rostest(test/two_pc_split.test ARGS case:=ahead_20ms camera_clock_offset:=0.02)
+  add_rostest(test/two_pc_split.test ARGS case:=ahead_200ms camera_clock_offset:=0.2)
+  # rviz end to end: the whole simulated system, rviz on a virtual display the test starts,
+  # a "2D Nav Goal" click at a computed pixel; the robot must drive to the clicked point.
+  add_rostest(test/rviz_click_goal.test)
   # tools/check_package_graph.py (make lint) on the real package.xml files and on copies that
   # break the layering. A plain unittest, no master: JUnit through rosunit.
   catkin_run_tests_target(pyunit test_package_graph pyunit-test_package_graph.xml

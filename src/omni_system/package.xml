@@ -3,8 +3,10 @@
   <name>omni_system</name>
   <version>0.1.0</version>
   <description>
-    System level: the seed-experiment monitor behind `make demo` (progress, final errors,
-    plot, rosbag) and the integration rostests of the whole simulated stack (sim.launch).
+    System level: the launch files of the whole system (sim, seed_demo, robot, vision,
+    driver_sim, manual_demo), the seed-experiment monitor behind `make demo` (progress, final
+    errors, plot, rosbag), the simulator's lockstep client and the CUnet test bench
+    (omni_system.sim_client, omni_system.cunet_harness), and the integration rostests.
     It sits above omni_control, omni_vision and omni_hw because it exercises all of them.
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
@@ -16,6 +18,7 @@
   <exec_depend>rosgraph</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>roslib</exec_depend>
+  <exec_depend>rosnode</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>actionlib_msgs</exec_depend>
   <exec_depend>move_base_msgs</exec_depend>
@@ -31,8 +34,19 @@
   <exec_depend>omni_control</exec_depend>
   <exec_depend>omni_vision</exec_depend>
   <exec_depend>omni_description</exec_depend>
+  <exec_depend>omni_msgs</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>rosnode</test_depend>
+  <test_depend>python3-opencv</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <!-- the rviz click test: rviz on a virtual display, driven by xdotool -->
+  <test_depend>rviz</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>xdotool</test_depend>
+  <!-- libX11 through ctypes: the render window's geometry -->
+  <test_depend>libx11</test_depend>
+  <test_depend>imagemagick</test_depend>
 </package>

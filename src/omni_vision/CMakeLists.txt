@@ -75,28 +75,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core test/test_camera_model.cpp test/test_marker_tracker.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
 
-  # Accuracy over the workspace on simulated frames: clean at both sizes, and hard frames
-  # (light 0.6x and 1.3x, pixel noise 4, one-pixel blur, distractor balls) at 320x240.
-  add_rostest(test/vision_accuracy.test ARGS label:=clean_320)
-  add_rostest(test/vision_accuracy.test ARGS label:=clean_640 size:=640 max_rms_mm:=1.0 max_error_mm:=3.0 max_yaw_rms_deg:=0.5)
-  # On hard frames a marker seen right in front of a distractor is measured with part of it:
-  # the worst single frame is allowed 15 mm (a pair of the wrong balls would be 100 mm off).
-  add_rostest(test/vision_accuracy.test ARGS label:=hard_dim light:=0.6 noise:=4.0 blur:=1.0
-    distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
-  add_rostest(test/vision_accuracy.test ARGS label:=hard_bright light:=1.3 noise:=4.0 blur:=1.0
-    distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
-
   catkin_add_executable_with_gtest(bench_tracker test/bench_tracker.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_tracker ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_tracker)
 
-  # Simulated camera: the renderer against cv::projectPoints, and the nodelet in lockstep
-  # with the simulator; the render time beside a frame copy.
+  # Simulated camera: the renderer against cv::projectPoints; the render time beside a frame
+  # copy. The tests that need the simulator (accuracy, the nodelet in lockstep, rviz) are
+  # omni_system's: the simulator is below omni_control, which omni_vision must not use.
   catkin_add_gtest(test_sim_camera_renderer test/test_sim_camera_renderer.cpp)
   target_link_libraries(test_sim_camera_renderer ${PROJECT_NAME}_sim_camera ${OpenCV_LIBRARIES} gtest_main)
-  add_rostest(test/sim_camera.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
-  add_rostest(test/sim_camera.test ARGS case:=late latency:=0.1 DEPENDENCIES ${PROJECT_NAME}_nodelets)
-  add_rostest(test/sim_camera.test ARGS case:=clock_ahead camera_clock_offset:=0.02 DEPENDENCIES ${PROJECT_NAME}_nodelets)
   catkin_add_executable_with_gtest(bench_sim_camera test/bench_sim_camera.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_sim_camera ${PROJECT_NAME}_sim_camera ${OpenCV_LIBRARIES} benchmark::benchmark)
   add_dependencies(tests bench_sim_camera)
@@ -109,8 +96,4 @@ if(CATKIN_ENABLE_TESTING)
     CALIBRATE_EXTRINSICS_PATH="$<TARGET_FILE:calibrate_extrinsics>")
   add_dependencies(test_${PROJECT_NAME}_calibration calibrate_extrinsics)
   add_rostest(test/capture.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
-
-  # rviz end to end: the whole simulated system, rviz on a virtual display the test starts,
-  # a "2D Nav Goal" click at a computed pixel; the robot must drive to the clicked point.
-  add_rostest(test/rviz_click_goal.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
 endif()

@@ -42,15 +42,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph</test_depend>
   <test_depend>roslib</test_depend>
-  <!-- the rviz click test: rviz on a virtual display, driven by xdotool -->
-  <test_depend>rviz</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-rospkg</test_depend>
-  <test_depend>xvfb</test_depend>
-  <test_depend>xdotool</test_depend>
-  <!-- libX11 through ctypes: the render window's geometry -->
-  <test_depend>libx11</test_depend>
-  <test_depend>imagemagick</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -8,8 +8,6 @@ aborted after lost_timeout 2 s more. "No motion" means the ground truth moved le
 the simulated base at rest drifts < 1 µm.
 """
 import math
-import os
-import sys
 import threading
 import time
 import unittest
@@ -23,8 +21,7 @@ from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
 
-sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import GOAL_STATUS_NAMES as NAMES, make_goal, yaw_of  # noqa: E402
+from goal_helpers import GOAL_STATUS_NAMES as NAMES, make_goal, yaw_of
 
 POSE_TIMEOUT = 0.05  # s, config/follower.yaml
 

@@ -10,8 +10,6 @@ follower is told to watch in follower_hardware_fault.test) must:
 A status with a level that is no diagnostic level is refused and changes nothing.
 """
 import math
-import os
-import sys
 import threading
 import time
 import unittest
@@ -25,8 +23,7 @@ from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 
-sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import GOAL_STATUS_NAMES as NAMES, make_goal  # noqa: E402
+from goal_helpers import GOAL_STATUS_NAMES as NAMES, make_goal
 
 STATUS = 'test_hw: hardware'
 

@@ -20,13 +20,11 @@ import sys
 import time
 
 import rosgraph
-import roslib.packages
+import rospkg
 import rospy
 
 from omni_system.run_record import RunRecord, plot_run
-
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient  # noqa: E402
+from omni_system.sim_client import SimClient
 
 # Recorded by default: everything needed to replay and re-analyse the run, not raw images
 # (320x240x3 at 30 fps would be 7 MB per simulated second). `bag_images` adds them.
@@ -54,7 +52,8 @@ class Demo:
         g = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
         self.start = (float(g('start_x', 0.0)), float(g('start_y', 1.2)), float(g('start_yaw', 0.0)))
         self.goal = (float(g('goal_x', 0.4)), float(g('goal_y', 2.0)), float(g('goal_yaw', 0.0)))
-        self.output_dir = os.path.abspath(g('output_dir', 'output/demo'))
+        # Not beside the launch file: installed, that is share/, which may be read-only.
+        self.output_dir = os.path.abspath(g('output_dir', '') or os.path.join(rospkg.get_ros_home(), 'omni_demo'))
         self.bag = bool(g('bag', True))
         self.bag_images = bool(g('bag_images', False))
         self.timeout = float(g('timeout', 20.0))          # simulated s from the start to the goal

@@ -13,14 +13,11 @@ node must stay alive; then the seed goal must still be reached (within the follo
 tolerance plus the tracker's 2.5 mm error).
 """
 import math
-import os
-import sys
 import time
 import unittest
 
 import actionlib
 import rosnode
-import roslib.packages
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
@@ -29,8 +26,7 @@ from move_base_msgs.msg import MoveBaseAction
 
 from omni_system.run_record import RunRecord
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import make_goal  # noqa: E402
+from omni_system.sim_client import make_goal
 
 START = (0.0, 1.2, 0.0)
 GOAL = (0.4, 2.0, 0.0)

@@ -23,14 +23,12 @@ import math
 import os
 import signal
 import struct
-import sys
 import time
 import unittest
 import xmlrpc.client
 
 import actionlib
 import rosgraph
-import roslib.packages
 import rosnode
 import rospy
 import rostest
@@ -41,8 +39,7 @@ from move_base_msgs.msg import MoveBaseAction
 
 from omni_system.run_record import RunRecord
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import make_goal, yaw_of  # noqa: E402
+from omni_system.sim_client import make_goal, yaw_of
 
 START = (0.0, 1.2, 0.0)  # sim.launch's default start
 GOAL = (0.4, 2.0, 0.0)

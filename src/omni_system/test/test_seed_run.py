@@ -13,19 +13,15 @@ Everything is judged against /sim/ground_truth:
 - the goal reached within 8 s of simulated time from the trajectory start: the trajectory is
   2.66 s and settling 0.2 s; 8 s leaves room for a slow settle but not for a stall.
 """
-import os
-import sys
 import time
 import unittest
 
-import roslib.packages
 import rospy
 import rostest
 
 from omni_system.run_record import RunRecord
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient  # noqa: E402
+from omni_system.sim_client import SimClient
 
 START = (0.0, 1.2, 0.0)
 GOAL = (0.4, 2.0, 0.0)

@@ -14,12 +14,13 @@ import time
 import unittest
 
 import roslaunch
+import rospkg
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 
-SIM_LAUNCH = os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..', '..', 'launch', 'sim.launch')
+SIM_LAUNCH = os.path.join(rospkg.RosPack().get_path('omni_system'), 'launch', 'sim.launch')
 STALE = {'/follower/goal_x': 0.3, '/follower/goal_y': 1.8, '/follower/goal_yaw': 0.5}
 SIM_SECONDS = 4.0
 NO_MOTION = 0.001  # m; the simulated base at rest drifts < 1 um

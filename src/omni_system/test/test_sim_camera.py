@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest: the simulated camera (omni_vision/SimCamera) in lockstep with the simulator.
 
-The test is a lockstep client of the simulator itself (omni_control's SimClient), and so is
+The test is a lockstep client of the simulator itself (omni_system.sim_client), and so is
 the camera. It checks:
   - images: 320x240 bgr8, frame camera_optical_frame, stamped k / 30 s (within 1 us) plus the
     camera_clock_offset (a camera PC's clock ahead; everything below is on the capture times,
@@ -40,8 +40,7 @@ from omni_msgs.msg import SimSync
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image
 
-sys.path.insert(0, os.path.join(rospkg.RosPack().get_path('omni_control'), 'test'))
-from sim_client import SimClient  # noqa: E402
+from omni_system.sim_client import SimClient
 
 FPS = 30.0
 HEIGHT = 1.83

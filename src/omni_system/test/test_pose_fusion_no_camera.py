@@ -14,9 +14,7 @@
 - A bad parameter stops the node with a message naming it.
 """
 import math
-import os
 import subprocess
-import sys
 import threading
 import time
 import unittest
@@ -31,8 +29,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from tf2_msgs.msg import TFMessage
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient, pose_of  # noqa: E402
+from omni_system.sim_client import SimClient, pose_of
 from test_pose_fusion import Series, errors, rms, tf_pose  # noqa: E402
 
 CAMERA_TIMEOUT = 0.2  # pose_fusion_no_camera.test

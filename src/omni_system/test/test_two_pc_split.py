@@ -49,7 +49,6 @@ from urllib.parse import urlparse
 
 import actionlib
 import rosgraph
-import roslib.packages
 import rospkg
 import rospy
 import rostest
@@ -60,8 +59,7 @@ from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from omni_msgs.msg import SimSync
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient, make_goal, pose_of, wait_while_active  # noqa: E402
+from omni_system.sim_client import SimClient, make_goal, pose_of, wait_while_active
 
 START, GOAL = (0.0, 1.2), (0.40, 2.00)
 FPS = 30.0

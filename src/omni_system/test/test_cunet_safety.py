@@ -29,8 +29,7 @@ from omni_msgs.srv import SetDriverFault
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from cunet_harness import CunetBench, TwistRepeater, UdpTap, free_udp_port, node_pid, wait_for
-
+from omni_system.cunet_harness import CunetBench, TwistRepeater, UdpTap, free_udp_port, node_pid, wait_for
 HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
 # A wheel at rest: the drivers' speed estimate at standstill is within a few mrad/s.

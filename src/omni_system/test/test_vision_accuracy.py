@@ -9,21 +9,17 @@ blue ball projected with the true camera, then converted the paper's way).
 """
 import bisect
 import math
-import os
-import sys
 import threading
 import time
 import unittest
 
-import roslib.packages
 import rospy
 import rostest
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient, pose_of, yaw_of  # noqa: E402
+from omni_system.sim_client import SimClient, pose_of, yaw_of
 
 H, TILT = 1.83, math.radians(45.47)
 WORKSPACE = (-0.7, 0.7, 1.0, 3.0)

@@ -16,13 +16,10 @@ show the difference.
 """
 import bisect
 import math
-import os
-import sys
 import threading
 import time
 import unittest
 
-import roslib.packages
 import rosgraph
 import rosnode
 import rospy
@@ -33,8 +30,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from tf2_msgs.msg import TFMessage
 
-sys.path.insert(0, os.path.join(roslib.packages.get_pkg_dir('omni_control'), 'test'))
-from sim_client import SimClient, pose_of, yaw_of  # noqa: E402
+from omni_system.sim_client import SimClient, pose_of, yaw_of
 
 ODOM_PERIOD = 0.02     # /odom at 50 Hz
 

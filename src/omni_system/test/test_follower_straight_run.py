@@ -8,9 +8,7 @@ simulator (a lockstep client), so both runs start it at the same simulated insta
 must agree to 1 µm (floating-point reassociation only).
 """
 import math
-import os
 import subprocess
-import sys
 import threading
 import time
 import unittest
@@ -23,8 +21,7 @@ from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry, Path
 
-sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import SimClient, make_goal, pose_of, wait_while_active  # noqa: E402
+from omni_system.sim_client import SimClient, make_goal, pose_of, wait_while_active
 
 CONTROL_LOOP = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 FOLLOWER = roslib.packages.find_node('omni_control', 'follower_node')[0]

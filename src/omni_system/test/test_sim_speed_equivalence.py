@@ -9,17 +9,14 @@ anything physical, to leave room only for floating-point reassociation. The hard
 used so that slip, the most path-dependent part of the model, is part of the run.
 """
 import math
-import os
 import subprocess
-import sys
 import unittest
 
 import roslib.packages
 import rospy
 import rostest
 
-sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import SimClient  # noqa: E402
+from omni_system.sim_client import SimClient
 
 NODE = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 PROFILE = [(0.4, 0.0, 0.0, 1.0), (0.2, 0.3, 1.0, 1.0), (0.0, -0.4, -1.5, 1.0)]

@@ -13,8 +13,6 @@ transients. It rises when one wheel disagrees: here a wheel blocked mechanically
 injection, /sim/set_wheel_fault) while the base drives sideways on it.
 """
 import math
-import os
-import sys
 import threading
 import unittest
 
@@ -23,8 +21,7 @@ import rostest
 from omni_msgs.srv import SetWheelFault
 from sensor_msgs.msg import JointState
 
-sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import SimClient, relative  # noqa: E402
+from omni_system.sim_client import SimClient, relative
 
 R = 0.05
 

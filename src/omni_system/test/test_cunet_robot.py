@@ -25,8 +25,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from omni_msgs.srv import SetDriverFault
 from sensor_msgs.msg import JointState
 
-from cunet_harness import CunetBench, TwistRepeater, node_pid, wait_for
-
+from omni_system.cunet_harness import CunetBench, TwistRepeater, node_pid, wait_for
 HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
 

@@ -3,7 +3,7 @@
 
 Each pattern is driven through /cmd_vel in lockstep with the simulator, and the ground
 truth displacement is compared with the ideal motion: the base controller's limited twist
-integrated with perfect wheels (sim_client.ideal_motion).
+integrated with perfect wheels (omni_system.sim_client.ideal_motion).
 
 Tolerances, from the carpet slip model (omni_hw floorByName: mu 0.9, creep 2 mm/s per N)
 and the drivers:
@@ -15,15 +15,12 @@ and the drivers:
   only 0.3 N per wheel).
 """
 import math
-import sys
-import os
 import unittest
 
 import rospy
 import rostest
 
-sys.path.insert(0, os.path.dirname(__file__))
-from sim_client import SimClient, ideal_motion, relative  # noqa: E402
+from omni_system.sim_client import SimClient, ideal_motion, relative
 
 PATTERNS = [
     ('forward', 0.2, 0.0, 0.0, 2.0),
