@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo demo-manual test bench lint install asan soak clean fuzz graph
+.PHONY: all deps build demo demo-manual test bench lint install install-test asan soak clean fuzz graph
 
 all: build
 
@@ -49,6 +49,11 @@ lint: deps
 install: build
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_INSTALL_PREFIX=$(PREFIX)
 	cmake --build $(BUILD_DIR) --target install
+
+# A clean clone installed to a fresh prefix; sim.launch from there alone must reach the seed
+# goal. Its own target (a full build), not in `make test`.
+install-test: deps
+	tools/install_test.sh
 
 clean:
 	rm -rf $(BUILD_DIR) build_fuzz build_fuzz.configure.log build_asan

@@ -8,7 +8,7 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/latency_probe.py
+catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/latency_probe.py scripts/check_goal.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The system's launch files (the repository's launch/ links to them).
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
