@@ -1,6 +1,6 @@
 <launch>
   <!-- The four simulated motor-driver stations on the CUnet shim, for running
-       robot.launch with no robot (shared/INTERFACES.md). Each runs the Bullet fake
+       robot.launch with no robot. Each runs the Bullet fake
        hardware's motor and driver model (motor.yaml) at 1 kHz; faults go through
        /driver_sim/set_fault (omni_msgs/SetDriverFault). omni_hw/doc/cunet.md has the map. -->
   <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml" doc="the bus: transport, ports, memory map"/>

@@ -1,5 +1,5 @@
 <launch>
-  <!-- The real robot (shared/INTERFACES.md): the CUnet hardware interface to the four motor
+  <!-- The real robot: the CUnet hardware interface to the four motor
        drivers, camera capture, and the same vision and control as sim.launch. With no
        robot, start launch/driver_sim.launch beside it: this file runs against it unchanged. -->
   <arg name="vision" default="true" doc="false runs the base alone, for driving by /cmd_vel"/>

@@ -1,5 +1,5 @@
 <launch>
-  <!-- make demo: the paper's seed experiment (shared/INTERFACES.md) on the whole simulated
+  <!-- make demo: the paper's seed experiment on the whole simulated
        system: the simulated camera 1.83 m high, 45.47 deg from the vertical, 320x240; the
        robot from (0.00, 1.20, yaw 0) to (0.40, 2.00, yaw 0) under PID feedback from the
        camera. The monitor (omni_system/seed_demo.py) prints progress and the final errors,

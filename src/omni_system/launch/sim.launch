@@ -1,5 +1,5 @@
 <launch>
-  <!-- The whole system in simulation (shared/INTERFACES.md). Parts arrive issue by issue:
+  <!-- The whole system in simulation:
        the base on the Bullet fake hardware, which owns /clock, and the simulated camera and
        the tracker in one nodelet manager, the pose fusion, the follower and teleop. -->
   <arg name="rviz" default="true"/>

@@ -1,6 +1,6 @@
 <launch>
   <!-- The marker tracker alone on /camera/image_raw + /camera/camera_info (from whatever
-       provides the images), plus the static camera transform (shared/INTERFACES.md). -->
+       provides the images), plus the static camera transform. -->
   <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's value (1.83)"/>
   <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the YAML's (45.47)"/>
   <arg name="extrinsics" default="$(find omni_vision)/config/extrinsics_seed.yaml"/>

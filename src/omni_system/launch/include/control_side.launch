@@ -10,7 +10,7 @@
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
 
-  <!-- Frames (INTERFACES): world -> map identity for clients that use map. -->
+  <!-- Frames: world -> map identity for clients that use map. -->
   <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_map" clear_params="true"
         args="0 0 0 0 0 0 world map">
     <!-- A static transform needs no time: spare it the simulator's /clock traffic. -->
@@ -31,7 +31,7 @@
        against the control PC's clock. -->
   <group if="$(arg fusion)">
     <node pkg="nodelet" type="nodelet" name="control_manager" clear_params="true" args="manager" output="screen" required="true"/>
-    <!-- world -> odom: camera + odometry fusion. As INTERFACES says, it is identity until the
+    <!-- world -> odom: camera + odometry fusion. It is identity until the
          first camera fix (one frame, 33 ms, after the start). -->
     <include file="$(find omni_control)/launch/pose_fusion.launch">
       <arg name="manager" value="control_manager"/>
