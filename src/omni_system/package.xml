@@ -19,6 +19,8 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>roslib</exec_depend>
   <exec_depend>rosnode</exec_depend>
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>actionlib_msgs</exec_depend>
   <exec_depend>move_base_msgs</exec_depend>
@@ -42,8 +44,7 @@
   <test_depend>python3-opencv</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>tf2_msgs</test_depend>
-  <!-- the rviz click test: rviz on a virtual display, driven by xdotool -->
-  <test_depend>rviz</test_depend>
+  <!-- the rviz click test: rviz (an exec_depend, for sim.launch) on a virtual display, driven by xdotool -->
   <test_depend>xvfb</test_depend>
   <test_depend>xdotool</test_depend>
   <!-- libX11 through ctypes: the render window's geometry -->
