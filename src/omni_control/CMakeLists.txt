@@ -29,8 +29,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # checks, command mux, teleop, joystick events, pose fusion (the URDF is read by
 # omni_description_urdf).
 add_library(${PROJECT_NAME}_core
-  src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_validation.cpp
-  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/pid.cpp src/pose_fusion.cpp
+  src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
+  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/lockstep_barrier.cpp src/pid.cpp src/pose_fusion.cpp
   src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
@@ -77,8 +77,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
-    test/test_trajectory.cpp test/test_follower.cpp test/test_goal_validation.cpp
-    test/test_pose_fusion.cpp test/test_safety_clock.cpp)
+    test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
+    test/test_lockstep_barrier.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
