@@ -20,6 +20,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/bad_inputs.test)
   add_rostest(test/stale_goal.test)
   add_rostest(test/diagnostics_agg.test)
+  # A lockstep client's process killed: simulated time goes on at once.
+  add_rostest(test/lockstep_client_killed.test)
+  add_rostest(test/lockstep_client_killed.test ARGS kill:=rosnode)
   # The simulated base in lockstep (omni_system.sim_client): the manual patterns against the
   # ideal motion, the hard floor, the same run at any sim_speed, the follower's straight run,
   # the fusion with and without the camera.

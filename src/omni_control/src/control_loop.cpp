@@ -114,7 +114,13 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     sync_timeout_ = readRange(pnh_, "sync_timeout", 2.0, 0.0, 600.0);
     expected_clients_ = readParam(pnh_, "sync_clients", std::vector<std::string>{});
     for (auto& name : expected_clients_) name = globalName(name);
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    // Every lockstep client listens to /clock: when its process goes, so does its link, and
+    // the loop stops waiting for it at once rather than after sync_timeout.
+    ros::AdvertiseOptions clock_ops = ros::AdvertiseOptions::create<rosgraph_msgs::Clock>(
+        "/clock", 10, ros::SubscriberStatusCallback(),
+        [this](const ros::SingleSubscriberPublisher& link) { onClockUnsubscribed(link.getSubscriberName()); },
+        ros::VoidConstPtr(), nullptr);
+    clock_pub_ = nh_.advertise(clock_ops);
     // /clock goes to every node with use_sim_time: at every 2 ms cycle it was most of the
     // simulation's cost. Lockstep clients get it at the times they wait for; the others see
     // now() up to a clock period late.
@@ -207,13 +213,13 @@ void ControlLoop::runSimulated() {
     std::unique_lock<std::mutex> lock(sync_mutex_);
     const double give_up = omni_hw::monotonicNow() + std::max(sync_timeout_, 10.0);
     for (const std::string& name : expected_clients_) {
-      while (running_ && ros::ok() && !sync_clients_.count(name) && omni_hw::monotonicNow() < give_up) {
+      while (running_ && ros::ok() && !barrier_.has(name) && omni_hw::monotonicNow() < give_up) {
         lock.unlock();
         clock_pub_.publish(clock);  // lets clients with use_sim_time start their clocks
         lock.lock();
         sync_cv_.wait_for(lock, std::chrono::milliseconds(50));
       }
-      if (!sync_clients_.count(name))
+      if (!barrier_.has(name))
         ROS_WARN("sim: lockstep client '%s' never appeared; starting without it", name.c_str());
     }
     // sim_speed paces from here: the wait for the clients must not be made up at full speed.
@@ -255,69 +261,55 @@ void ControlLoop::runSimulated() {
 }
 
 void ControlLoop::onSync(const omni_msgs::SimSync& msg) {
-  const std::string name = globalName(msg.client);
   {
     std::lock_guard<std::mutex> lock(sync_mutex_);
-    SyncClient& c = sync_clients_[name];
-    c.until = msg.until.toSec();
-    c.published = msg.published;
-    c.publisher = msg.publisher.empty() ? name : globalName(msg.publisher);
-    c.heard_wall = omni_hw::monotonicNow();
+    barrier_.sync(globalName(msg.client), msg.until.toSec(), msg.published,
+                  msg.publisher.empty() ? "" : globalName(msg.publisher), omni_hw::monotonicNow());
   }
   sync_cv_.notify_all();
 }
 
-bool ControlLoop::clientWouldHold(double t) {
-  std::lock_guard<std::mutex> lock(sync_mutex_);
-  for (const auto& [name, client] : sync_clients_)
-    if (client.until < t - 1e-6) return true;
-  return false;
+void ControlLoop::onClockUnsubscribed(const std::string& caller_id) {
+  std::vector<std::string> dropped;
+  {
+    std::lock_guard<std::mutex> lock(sync_mutex_);
+    dropped = barrier_.dropPublisher(globalName(caller_id));
+  }
+  for (const std::string& name : dropped)
+    ROS_WARN("sim: lockstep client '%s' dropped: its process %s left /clock", name.c_str(), caller_id.c_str());
+  if (!dropped.empty()) sync_cv_.notify_all();
 }
 
-std::uint64_t ControlLoop::publishedBy(const std::string& publisher) const {
-  // Clients in one process (nodelets in a manager) share a caller id: their inputs add up.
-  std::uint64_t n = 0;
-  for (const auto& [name, client] : sync_clients_)
-    if (client.publisher == publisher) n += client.published;
-  return n;
+bool ControlLoop::clientWouldHold(double t) {
+  std::lock_guard<std::mutex> lock(sync_mutex_);
+  return barrier_.wouldHold(t);
 }
 
 void ControlLoop::waitForSyncClients(double t) {
   std::unique_lock<std::mutex> lock(sync_mutex_);
   const double wait_start = omni_hw::monotonicNow();
   while (running_ && ros::ok()) {
-    auto blocking = sync_clients_.end();
-    for (auto it = sync_clients_.begin(); it != sync_clients_.end(); ++it) {
-      // A client wants to see the state at `until` before the simulation moves past it,
-      // and its inputs must all have arrived.
-      const bool behind = it->second.until < t - 1e-6;  // stamps are whole nanoseconds
-      const bool inputs_in_flight = inputs_received_[it->second.publisher] < publishedBy(it->second.publisher);
-      if (behind || inputs_in_flight) {
-        blocking = it;
-        break;
-      }
-    }
-    if (blocking == sync_clients_.end()) {
+    const std::optional<std::string> blocking = barrier_.blocking(t);
+    if (!blocking) {
       lockstep_wait_ += omni_hw::monotonicNow() - wait_start;
       return;
     }
-    if (omni_hw::monotonicNow() - blocking->second.heard_wall > sync_timeout_) {
+    const LockstepBarrier::Client& client = *barrier_.find(*blocking);
+    const auto received = static_cast<unsigned long>(barrier_.receivedFrom(client.publisher));
+    if (omni_hw::monotonicNow() - client.heard > sync_timeout_) {
       ROS_WARN("sim: lockstep client '%s' silent for %.1f s of wall time at %.3f s (it allowed "
                "%.3f s; %lu of its %lu inputs arrived); dropped",
-               blocking->first.c_str(), sync_timeout_, t, blocking->second.until,
-               static_cast<unsigned long>(inputs_received_[blocking->second.publisher]),
-               static_cast<unsigned long>(blocking->second.published));
-      sync_clients_.erase(blocking);
+               blocking->c_str(), sync_timeout_, t, client.until, received,
+               static_cast<unsigned long>(client.published));
+      barrier_.drop(*blocking);
       continue;
     }
     if (omni_hw::monotonicNow() - wait_start > 1.0)
       ROS_WARN_THROTTLE(1.0, "sim: waiting at %.3f s for lockstep client '%s' (it allowed %.3f s; %lu of its %lu inputs arrived)",
-                      t, blocking->first.c_str(), blocking->second.until,
-                      static_cast<unsigned long>(inputs_received_[blocking->second.publisher]),
-                      static_cast<unsigned long>(blocking->second.published));
+                      t, blocking->c_str(), client.until, received, static_cast<unsigned long>(client.published));
     const double before = omni_hw::monotonicNow();
     sync_cv_.wait_for(lock, std::chrono::milliseconds(20));
-    blocking->second.waited += omni_hw::monotonicNow() - before;
+    barrier_.addWait(*blocking, omni_hw::monotonicNow() - before);  // by name: it may have been dropped meanwhile
   }
 }
 
@@ -333,7 +325,7 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
   if (hw_->simulated()) {
     {
       std::lock_guard<std::mutex> lock(sync_mutex_);
-      ++inputs_received_[event.getPublisherName()];
+      barrier_.input(event.getPublisherName());
     }
     sync_cv_.notify_all();
   }
@@ -452,7 +444,7 @@ void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat
     stat.add("real-time factor", real_time_factor_);
     stat.add("share of wall time waiting for lockstep clients", lockstep_wait_share_);
     std::lock_guard<std::mutex> lock(sync_mutex_);
-    for (const auto& [name, client] : sync_clients_) stat.add("wall time waited for " + name + " (s)", client.waited);
+    for (const auto& [name, client] : barrier_.clients()) stat.add("wall time waited for " + name + " (s)", client.waited);
   }
 }
 

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <geometry_msgs/TransformStamped.h>
-#include <omni_msgs/SimSync.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/Marker.h>
 
@@ -20,10 +19,6 @@ using omni_description::readParam;
 using omni_description::readRange;
 
 constexpr double kTimeEps = 1e-6;  // stamps are whole nanoseconds
-
-double wallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 AxisLimits readLimits(const ros::NodeHandle& pnh, const std::string& ns, const AxisLimits& d) {
   return {readRange(pnh, ns + "/max_velocity", d.max_velocity, 0.0, 100.0),
@@ -97,9 +92,9 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   c.lost_timeout = readRange(pnh_, "lost_timeout", c.lost_timeout, 0.0, 600.0);
   c.max_tracking_error = readRange(pnh_, "max_tracking_error", c.max_tracking_error, 0.0, 10.0);
   c.settle_timeout = readRange(pnh_, "settle_timeout", c.settle_timeout, 0.0, 600.0);
-  const std::string error = follower_.setConfig(c);
+  const std::string error = goals_.setConfig(c);
   if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
-  area_ = GoalArea(readWorkspace(pnh_));
+  goals_.area() = GoalArea(readWorkspace(pnh_));
   actual_path_.header.frame_id = world_frame_;
   hardware_status_ = readParam<std::string>(pnh_, "hardware_status", "control_loop: hardware");
   // A goal given at start (sim.launch's goal_x, goal_y, goal_yaw), in world: both coordinates
@@ -110,9 +105,9 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
     goal.x = readRange(pnh_, "goal_x", 0.0, -1e3, 1e3, false);
     goal.y = readRange(pnh_, "goal_y", 0.0, -1e3, 1e3, false);
     goal.yaw = readRange(pnh_, "goal_yaw", 0.0, -10.0, 10.0, false);
-    const std::string why = area_.check(goal);
+    const std::string why = goals_.area().check(goal);
     if (!why.empty()) throw ParameterError("parameters '" + pnh_.resolveName("goal_x") + "', 'goal_y': " + why);
-    start_goal_ = goal;
+    goals_.setStartGoal(goal);
   } else if (have_x || have_y) {
     ROS_ERROR("follower: parameter '%s' is set without '%s': no goal from parameters (allowed: both or neither)",
               pnh_.resolveName(have_x ? "goal_x" : "goal_y").c_str(), pnh_.resolveName(have_x ? "goal_y" : "goal_x").c_str());
@@ -131,7 +126,7 @@ void FollowerRos::start() {
   actual_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/actual_path", 1, true);
   workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
   goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("omni_control/goal", 1, true);
-  if (lockstep_) sync_pub_ = nh_.advertise<omni_msgs::SimSync>("/sim/sync", 100);
+  if (lockstep_) sync_.advertise(nh_, name_);
   // The pose is handled on roscpp's network thread: it only stores the pose and wakes the
   // step, which in lockstep the simulator waits for.
   pose_sub_ = omni_description::subscribeInline(nh_, readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
@@ -158,7 +153,7 @@ void FollowerRos::start() {
       reconfigure_mutex_, pnh_);
   {
     // Start dynamic_reconfigure from the YAML values, not the .cfg defaults.
-    const FollowerConfig& c = follower_.config();
+    const FollowerConfig& c = goals_.config();
     omni_control::FollowerParamsConfig d;
     d.linear_kp = c.linear.kp; d.linear_ki = c.linear.ki; d.linear_kd = c.linear.kd;
     d.linear_integral_limit = c.linear.integral_limit; d.linear_output_limit = c.linear.output_limit;
@@ -216,23 +211,23 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
   const double stamp = msg->header.stamp.toSec();
   // In lockstep roscpp's clock may lag the newest /clock this class has seen.
   const double now = lockstep_ ? std::max(ros::Time::now().toSec(), sim_clock_) : ros::Time::now().toSec();
-  if (classifyPose(follower_.config(), now, true, stamp) == PoseAge::Future) {
+  if (classifyPose(goals_.config(), now, true, stamp) == PoseAge::Future) {
     // Refused, not stored: the last good pose ages out and pose_timeout stops the robot.
     ++bad_poses_;
     ++future_poses_;
     ROS_WARN_THROTTLE(1.0, "follower: pose refused: stamped %.3f s ahead of ROS time (allowed: max_future %.3f s)",
-                      stamp - now, follower_.config().max_future);
+                      stamp - now, goals_.config().max_future);
     return;
   }
-  if (stamp < pose_stamp_ - kTimeEps) {
+  if (stamp < pose_.stamp - kTimeEps) {
     // Time went back (a simulator restart): start afresh rather than mix two histories.
     pose_period_ = 0.0;
-  } else if (pose_stamp_ > 0.0 && stamp > pose_stamp_) {
-    const double gap = stamp - pose_stamp_;
+  } else if (pose_.stamp > 0.0 && stamp > pose_.stamp) {
+    const double gap = stamp - pose_.stamp;
     pose_period_ = pose_period_ > 0.0 ? 0.9 * pose_period_ + 0.1 * gap : gap;
   }
-  pose_ = Pose2D{p.position.x, p.position.y, yaw};
-  pose_stamp_ = stamp;
+  pose_.pose = Pose2D{p.position.x, p.position.y, yaw};
+  pose_.stamp = stamp;
   ++wake_seq_;
   pose_cv_.notify_all();
 }
@@ -251,20 +246,21 @@ void FollowerRos::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
 void FollowerRos::onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
   for (const auto& status : msg->status) {
     if (status.name != hardware_status_) continue;
+    std::vector<GoalOutcome> outcomes;
+    std::vector<GoalNotice> notices;
     std::vector<Finished> ended;
     HardwareGate::Change change;
     std::string reason;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      change = hardware_.update(status.level, status.message);
-      if (change == HardwareGate::Change::Refused) {
-        ++bad_diagnostics_;
-      } else if (hardware_.faulted()) {
-        ended = abortForHardware();  // on every ERROR: nothing may run while it lasts
-      }
-      reason = hardware_.reason();
+      change = goals_.hardwareStatus(status.level, status.message, outcomes, notices);
+      if (change == HardwareGate::Change::Refused) ++bad_diagnostics_;
+      else if (goals_.hardware().faulted()) mux_.release(follower_input_);  // one zero goes out at the next step
+      ended = claim(outcomes);
+      reason = goals_.hardware().reason();
       if (change != HardwareGate::Change::None) force_diagnostics_ = true;
     }
+    log(notices);
     if (change == HardwareGate::Change::Refused)
       ROS_WARN_THROTTLE(1.0, "follower: '%s' status refused: level %d is not a diagnostic level (0-3)",
                         hardware_status_.c_str(), static_cast<int>(status.level));
@@ -272,35 +268,8 @@ void FollowerRos::onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr
       ROS_ERROR("follower: %s; goals are refused until the hardware is OK", reason.c_str());
     else if (change == HardwareGate::Change::FaultEnded)
       ROS_INFO("follower: the hardware is OK again; goals are accepted (an ended goal has to be sent again)");
-    for (const Finished& f : ended) finish(f);
+    finish(ended);
   }
-}
-
-std::vector<FollowerRos::Finished> FollowerRos::abortForHardware() {
-  std::vector<Finished> ended;
-  const std::string reason = hardware_.reason();
-  if (follower_.busy()) {
-    follower_.abort(reason);
-    ended.push_back({active_handle_, false, false, reason});
-    active_handle_.reset();
-    last_outcome_ = "aborted: " + reason;
-    ++hardware_aborts_;
-    ROS_ERROR("follower: goal aborted: %s", reason.c_str());
-  }
-  if (pending_goal_) {
-    ended.push_back({pending_handle_, false, false, reason});
-    pending_goal_.reset();
-    pending_handle_.reset();
-    last_outcome_ = "aborted: " + reason;
-  }
-  if (start_goal_) {
-    ++goals_refused_;
-    last_refusal_ = reason;
-    start_goal_.reset();
-    ROS_ERROR("follower: goal from parameters dropped: %s", reason.c_str());
-  }
-  mux_.release(follower_input_);  // one zero goes out at the next step
-  return ended;
 }
 
 void FollowerRos::onTeleop(const geometry_msgs::Twist::ConstPtr& msg) {
@@ -321,11 +290,11 @@ void FollowerRos::onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg
   std::size_t allowed_vertices = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (error.empty()) error = area_.setFootprint(vertices);
-    allowed_vertices = area_.allowed().size();
+    if (error.empty()) error = goals_.area().setFootprint(vertices);
+    allowed_vertices = goals_.area().allowed().size();
     if (error.empty())
       footprint_status_ = "from " + footprint_sub_.getTopic() + ", " + std::to_string(vertices.size()) + " vertices" +
-                          (area_.allowed().empty() ? ": it does not overlap the workspace, no goal is allowed" : "");
+                          (allowed_vertices == 0 ? ": it does not overlap the workspace, no goal is allowed" : "");
     else
       footprint_status_ = error + " (the previous area stays)";
     force_diagnostics_ = true;
@@ -342,138 +311,94 @@ void FollowerRos::onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg
   publishWorkspace();
 }
 
-std::optional<Pose2D> FollowerRos::checkGoal(const geometry_msgs::PoseStamped& goal, std::string& reason) {
+bool FollowerRos::submitGoal(const geometry_msgs::PoseStamped& goal, const std::optional<GoalHandle>& handle,
+                             const std::string& source, std::string& reason, std::vector<Finished>& replaced) {
   const std::string& frame = goal.header.frame_id;
+  std::optional<Pose2D> pose;
   if (frame.empty()) {
     reason = "the goal has no frame_id";
-    return std::nullopt;
+  } else {
+    // A goal is a place, not a moment: use the newest transform (world -> map is static).
+    geometry_msgs::PoseStamped in_world;
+    try {
+      const geometry_msgs::TransformStamped t =
+          tf_buffer_.lookupTransform(world_frame_, frame, ros::Time(0), ros::Duration(0.2));
+      tf2::doTransform(goal, in_world, t);
+      const auto& p = in_world.pose.position;
+      const auto& q = in_world.pose.orientation;
+      // Non-finite values survive the transform, so this check also catches a NaN goal.
+      pose = poseFromQuaternion(p.x, p.y, p.z, q.x, q.y, q.z, q.w, reason);
+    } catch (const tf2::TransformException& e) {
+      reason = "the goal's frame '" + frame + "' is not known in '" + world_frame_ + "': " + e.what();
+    }
   }
-  // A goal is a place, not a moment: use the newest transform (world -> map is static).
-  geometry_msgs::PoseStamped in_world;
-  try {
-    const geometry_msgs::TransformStamped t =
-        tf_buffer_.lookupTransform(world_frame_, frame, ros::Time(0), ros::Duration(0.2));
-    tf2::doTransform(goal, in_world, t);
-  } catch (const tf2::TransformException& e) {
-    reason = "the goal's frame '" + frame + "' is not known in '" + world_frame_ + "': " + e.what();
-    return std::nullopt;
-  }
-  const auto& p = in_world.pose.position;
-  const auto& q = in_world.pose.orientation;
-  std::optional<Pose2D> pose = poseFromQuaternion(p.x, p.y, p.z, q.x, q.y, q.z, q.w, reason);
-  // Non-finite values survive the transform, so this check also catches a NaN goal.
-  if (!pose) return std::nullopt;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (hardware_.faulted()) {
-    reason = hardware_.reason();
-    return std::nullopt;
+  if (!pose) {
+    goals_.refuse(reason);
+    force_diagnostics_ = true;
+    return false;
   }
-  reason = area_.check(*pose);
-  if (!reason.empty()) return std::nullopt;
-  const double now = ros::Time::now().toSec();
-  if (!poseFresh(now)) {
-    reason = "no fresh pose of the robot (camera lost or not seeing it)";
-    return std::nullopt;
+  const GoalId id = handle ? next_id_++ : kNoClient;
+  const GoalLifecycle::Submission s = goals_.submit(id, *pose, source, ros::Time::now().toSec(), pose_);
+  if (!s.accepted) {
+    reason = s.reason;
+    force_diagnostics_ = true;
+    return false;
   }
-  return pose;
-}
-
-FollowerRos::Finished FollowerRos::queueGoal(const Pose2D& goal, std::optional<GoalHandle> handle,
-                                             const std::string& source) {
-  // A goal still queued is replaced at once; a running one when the new one starts.
-  Finished replaced;
-  if (pending_handle_) replaced = {pending_handle_, false, true, "preempted by a newer goal (" + source + ")"};
-  pending_goal_ = goal;
-  pending_handle_ = handle;
-  goal_source_ = source;
-  ++goals_accepted_;
-  return replaced;
+  if (handle) handles_.emplace(id, *handle);
+  if (s.replaced) replaced = claim({*s.replaced});
+  ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from %s", pose->x, pose->y, pose->yaw * 180.0 / M_PI,
+           handle ? "the move_base action" : source.c_str());
+  return true;
 }
 
 void FollowerRos::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   std::string reason;
-  const std::optional<Pose2D> goal = checkGoal(*msg, reason);
-  if (!goal) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++goals_refused_;
-    last_refusal_ = reason;
-    force_diagnostics_ = true;
+  std::vector<Finished> replaced;
+  if (!submitGoal(*msg, std::nullopt, "move_base_simple/goal", reason, replaced)) {
     ROS_WARN("follower: goal from %s refused: %s", simple_goal_sub_.getTopic().c_str(), reason.c_str());
     return;
   }
-  Finished replaced;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    replaced = queueGoal(*goal, std::nullopt, "move_base_simple/goal");
-  }
-  ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from move_base_simple/goal", goal->x, goal->y,
-           goal->yaw * 180.0 / M_PI);
   finish(replaced);
 }
 
 void FollowerRos::onActionGoal(GoalHandle handle) {
-  const move_base_msgs::MoveBaseGoalConstPtr g = handle.getGoal();
   std::string reason;
-  const std::optional<Pose2D> goal = checkGoal(g->target_pose, reason);
-  if (!goal) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++goals_refused_;
-      last_refusal_ = reason;
-      force_diagnostics_ = true;
-    }
+  std::vector<Finished> replaced;
+  if (!submitGoal(handle.getGoal()->target_pose, handle, "move_base action", reason, replaced)) {
     ROS_WARN("follower: move_base goal refused: %s", reason.c_str());
     handle.setRejected(move_base_msgs::MoveBaseResult(), reason);
     return;
   }
-  Finished replaced;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    replaced = queueGoal(*goal, handle, "move_base action");
-  }
   handle.setAccepted("goal accepted");
-  ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from the move_base action", goal->x, goal->y, goal->yaw * 180.0 / M_PI);
   finish(replaced);
 }
 
 void FollowerRos::onActionCancel(GoalHandle handle) {
-  bool ours = false;
+  GoalLifecycle::Cancel result = GoalLifecycle::Cancel::NotOurs;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_handle_ && *pending_handle_ == handle) {
-      pending_handle_.reset();
-      pending_goal_.reset();
-      ours = true;
-    } else if (active_handle_ && *active_handle_ == handle) {
-      follower_.cancel();
-      mux_.release(follower_input_);
-      active_handle_.reset();
-      last_outcome_ = "canceled";
-      ours = true;
+    for (auto it = handles_.begin(); it != handles_.end(); ++it) {
+      if (it->second != handle) continue;
+      result = goals_.cancel(it->first);
+      if (result != GoalLifecycle::Cancel::NotOurs) handles_.erase(it);
+      break;
     }
+    if (result == GoalLifecycle::Cancel::Active) mux_.release(follower_input_);
   }
-  if (ours) handle.setCanceled(move_base_msgs::MoveBaseResult(), "canceled by the client");
+  if (result != GoalLifecycle::Cancel::NotOurs) handle.setCanceled(move_base_msgs::MoveBaseResult(), "canceled by the client");
 }
 
 bool FollowerRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  const std::string text = "stopped by the omni_control/stop service";
-  Finished pending, running;
+  std::vector<Finished> ended;
   bool was_busy = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    was_busy = follower_.busy() || pending_goal_.has_value();
-    pending = {pending_handle_, false, false, text};
-    running = {active_handle_, false, false, text};
-    pending_goal_.reset();
-    pending_handle_.reset();
-    active_handle_.reset();
-    follower_.cancel();
+    ended = claim(goals_.stop("stopped by the omni_control/stop service", was_busy));
     mux_.release(follower_input_);
-    last_outcome_ = "stopped by service";
     force_diagnostics_ = true;
   }
-  finish(pending);
-  finish(running);
+  finish(ended);
   res.success = true;
   res.message = was_busy ? "goal stopped" : "no goal was running";
   ROS_INFO("follower: %s (stop service)", res.message.c_str());
@@ -482,7 +407,7 @@ bool FollowerRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Respons
 
 void FollowerRos::onReconfigure(omni_control::FollowerParamsConfig& d, uint32_t) {
   std::lock_guard<std::mutex> lock(mutex_);
-  FollowerConfig c = follower_.config();
+  FollowerConfig c = goals_.config();
   c.linear = {d.linear_kp, d.linear_ki, d.linear_kd, d.linear_integral_limit, d.linear_output_limit,
               d.linear_derivative_filter};
   c.angular = {d.angular_kp, d.angular_ki, d.angular_kd, d.angular_integral_limit, d.angular_output_limit,
@@ -491,21 +416,41 @@ void FollowerRos::onReconfigure(omni_control::FollowerParamsConfig& d, uint32_t)
   c.yaw_tolerance = d.yaw_tolerance;
   c.settle_time = d.settle_time;
   c.feedforward_lead = d.feedforward_lead;
-  const std::string error = follower_.setConfig(c);
+  const std::string error = goals_.setConfig(c);
   if (!error.empty()) ROS_WARN("follower: reconfigure refused: %s", error.c_str());
 }
 
-// Ends an action goal outside our lock (actionlib takes its own).
-void FollowerRos::finish(const Finished& f) {
-  if (!f.handle) return;
-  GoalHandle gh = *f.handle;
-  const auto status = gh.getGoalStatus().status;
-  const bool live = status == actionlib_msgs::GoalStatus::ACTIVE || status == actionlib_msgs::GoalStatus::PENDING ||
-                    status == actionlib_msgs::GoalStatus::PREEMPTING || status == actionlib_msgs::GoalStatus::RECALLING;
-  if (!live) return;
-  if (f.succeeded) gh.setSucceeded(move_base_msgs::MoveBaseResult(), f.text);
-  else if (f.preempted) gh.setCanceled(move_base_msgs::MoveBaseResult(), f.text);
-  else gh.setAborted(move_base_msgs::MoveBaseResult(), f.text);
+std::vector<FollowerRos::Finished> FollowerRos::claim(const std::vector<GoalOutcome>& ended) {
+  std::vector<Finished> out;
+  for (const GoalOutcome& o : ended) {
+    const auto it = handles_.find(o.id);
+    if (it == handles_.end()) continue;  // nobody waits on it
+    out.push_back({it->second, o});
+    handles_.erase(it);
+  }
+  return out;
+}
+
+void FollowerRos::log(const std::vector<GoalNotice>& notices) {
+  for (const GoalNotice& n : notices) {
+    if (n.level == GoalNotice::Level::Error) ROS_ERROR("follower: %s", n.text.c_str());
+    else if (n.level == GoalNotice::Level::Warn) ROS_WARN("follower: %s", n.text.c_str());
+    else ROS_INFO("follower: %s", n.text.c_str());
+  }
+}
+
+// Ends action goals outside our lock (actionlib takes its own).
+void FollowerRos::finish(const std::vector<Finished>& ended) {
+  for (const Finished& f : ended) {
+    GoalHandle gh = f.handle;
+    const auto status = gh.getGoalStatus().status;
+    const bool live = status == actionlib_msgs::GoalStatus::ACTIVE || status == actionlib_msgs::GoalStatus::PENDING ||
+                      status == actionlib_msgs::GoalStatus::PREEMPTING || status == actionlib_msgs::GoalStatus::RECALLING;
+    if (!live) continue;
+    if (f.outcome.status == GoalStatus::Succeeded) gh.setSucceeded(move_base_msgs::MoveBaseResult(), f.outcome.text);
+    else if (f.outcome.status == GoalStatus::Preempted) gh.setCanceled(move_base_msgs::MoveBaseResult(), f.outcome.text);
+    else gh.setAborted(move_base_msgs::MoveBaseResult(), f.outcome.text);
+  }
 }
 
 // ---- the control step ----
@@ -513,6 +458,7 @@ void FollowerRos::finish(const Finished& f) {
 void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   const double now = stamp.toSec();
   std::vector<Finished> ended;
+  std::vector<GoalNotice> notices;
   std::optional<Twist2D> command;
   std::optional<move_base_msgs::MoveBaseFeedback> feedback;
   std::optional<GoalHandle> feedback_handle;
@@ -521,102 +467,43 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++ticks_;
-    if (start_goal_ && poseFresh(now) && !pending_goal_ && !follower_.busy()) {
-      // Checked again: the camera's footprint may have come since the parameters were read.
-      const std::string why = hardware_.faulted() ? hardware_.reason() : area_.check(*start_goal_);
-      if (!why.empty()) {
-        ++goals_refused_;
-        last_refusal_ = why;
-        force_diagnostics_ = true;
-        ROS_ERROR("follower: goal from parameters refused: %s", why.c_str());
-        start_goal_.reset();
-      }
-    }
-    if (start_goal_ && poseFresh(now) && !pending_goal_ && !follower_.busy()) {
-      pending_goal_ = start_goal_;
-      start_goal_.reset();
-      goal_source_ = "parameters";
-      ++goals_accepted_;
-      ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from parameters", pending_goal_->x, pending_goal_->y,
-               pending_goal_->yaw * 180.0 / M_PI);
-    }
-    if (pending_goal_) {
-      if (hardware_.faulted()) {
-        // Queued just before the fault came.
-        ended.push_back({pending_handle_, false, false, hardware_.reason()});
-        last_outcome_ = "aborted: " + hardware_.reason();
-      } else if (poseFresh(now)) {
-        if (active_handle_ && follower_.busy())
-          ended.push_back({active_handle_, false, true, "preempted by a newer goal (" + goal_source_ + ")"});
-        follower_.start(*pose_, *pending_goal_, now);
-        goal_msg = toPoseStamped(*pending_goal_, world_frame_, stamp);
-        active_handle_ = pending_handle_;
-        actual_path_.poses.clear();
-        new_plan = true;
-      } else {
-        ended.push_back({pending_handle_, false, false, "no fresh pose of the robot when the goal was due to start"});
-        last_outcome_ = "aborted: " + ended.back().text;
-      }
-      pending_goal_.reset();
-      pending_handle_.reset();
-    }
-    const unsigned plans_before = follower_.planCount();
-    const FollowerState before = follower_.state();
-    last_output_ = follower_.update(now, pose_, pose_stamp_);
-    if (follower_.planCount() != plans_before) new_plan = true;  // resumed after a hold
-    const FollowerState after = follower_.state();
-
-    // Teleop in control while a goal runs: the driver takes over, the goal ends.
     const std::optional<std::size_t> in_control = mux_.active(now);
-    if (follower_.busy() && in_control && *in_control == teleop_input_) {
-      follower_.cancel();
-      ended.push_back({active_handle_, false, false, "overridden by teleop"});
-      active_handle_.reset();
-      last_outcome_ = "aborted: overridden by teleop";
-      force_diagnostics_ = true;
-    } else if (before != after) {
-      force_diagnostics_ = true;
-      if (after == FollowerState::Succeeded) {
-        char text[128];
-        std::snprintf(text, sizeof text, "reached: %.1f mm, %.2f deg off, %.1f mm max off the line",
-                      last_output_.goal_distance * 1e3, std::abs(wrapAngle(follower_.goal().yaw - pose_->yaw)) * 180.0 / M_PI,
-                      follower_.maxLineDeviation() * 1e3);
-        ended.push_back({active_handle_, true, false, text});
-        last_outcome_ = std::string("succeeded: ") + text;
-        active_handle_.reset();
-        ROS_INFO("follower: goal %s", text);
-      } else if (after == FollowerState::Aborted) {
-        ended.push_back({active_handle_, false, false, follower_.abortReason()});
-        last_outcome_ = "aborted: " + follower_.abortReason();
-        active_handle_.reset();
-        ROS_WARN("follower: goal aborted: %s", follower_.abortReason().c_str());
-      } else if (after == FollowerState::Holding) {
-        ROS_WARN("follower: pose stale (%.2f s old); stopped, holding the goal", now - pose_stamp_);
-      }
+    GoalLifecycle::Step step = goals_.step(now, pose_, in_control && *in_control == teleop_input_);
+    last_output_ = step.output;
+    new_plan = step.new_plan;
+    notices = std::move(step.notices);
+    ended = claim(step.ended);
+    if (step.notable) force_diagnostics_ = true;
+    if (step.started) {
+      goal_msg = toPoseStamped(*step.started, world_frame_, stamp);
+      actual_path_.poses.clear();
     }
 
     if (last_output_.active) mux_.command(follower_input_, last_output_.body, now);
     else mux_.release(follower_input_);
     command = mux_.update(now);
 
-    if (follower_.busy() && pose_) {
+    const bool busy = goals_.follower().busy();
+    if (busy && pose_.pose) {
       if (ticks_ % 5 == 0) {
         actual_path_.header.stamp = stamp;
-        actual_path_.poses.push_back(toPoseStamped(*pose_, world_frame_, ros::Time(pose_stamp_)));
+        actual_path_.poses.push_back(toPoseStamped(*pose_.pose, world_frame_, ros::Time(pose_.stamp)));
         publish_actual = true;
       }
-      if (active_handle_ && ticks_ % 5 == 0) {
+      const auto active = handles_.find(goals_.activeId());
+      if (active != handles_.end() && ticks_ % 5 == 0) {
         move_base_msgs::MoveBaseFeedback fb;
-        fb.base_position = toPoseStamped(*pose_, world_frame_, ros::Time(pose_stamp_));
+        fb.base_position = toPoseStamped(*pose_.pose, world_frame_, ros::Time(pose_.stamp));
         feedback = fb;
-        feedback_handle = active_handle_;
+        feedback_handle = active->second;
       }
-    } else if (before != after && pose_) {
-      actual_path_.poses.push_back(toPoseStamped(*pose_, world_frame_, ros::Time(pose_stamp_)));
+    } else if (step.state_changed && pose_.pose) {
+      actual_path_.poses.push_back(toPoseStamped(*pose_.pose, world_frame_, ros::Time(pose_.stamp)));
       publish_actual = true;
     }
     if (command) ++published_;
   }
+  log(notices);
   if (command) {
     geometry_msgs::Twist msg;
     msg.linear.x = command->vx;
@@ -633,7 +520,7 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
     std::lock_guard<std::mutex> lock(mutex_);
     actual_pub_.publish(actual_path_);
   }
-  for (const Finished& f : ended) finish(f);
+  finish(ended);
   if (feedback && feedback_handle) feedback_handle->publishFeedback(*feedback);
   bool force = false;
   {
@@ -645,15 +532,12 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
 }
 
 void FollowerRos::sendSync(double until) {
-  omni_msgs::SimSync msg;
-  msg.client = name_;
-  msg.publisher = ros::this_node::getName();  // the caller id the simulator sees on /cmd_vel
-  msg.until = ros::Time(std::max(0.0, until));
+  std::uint64_t published = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    msg.published = published_;
+    published = published_;
   }
-  sync_pub_.publish(msg);
+  sync_.send(until, published);
 }
 
 // In simulation: step k runs at exactly t_k = k / rate of simulated time, with the pose
@@ -664,7 +548,6 @@ void FollowerRos::runLockstep() {
   while (running_ && ros::ok() && ros::Time::now().isZero())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::int64_t k = static_cast<std::int64_t>(std::floor(ros::Time::now().toSec() * rate_ + kTimeEps)) + 1;
-  double last_sync_wall = wallNow();
   double last_clock = ros::Time::now().toSec();
   sendSync(k * period);
   while (running_ && ros::ok()) {
@@ -690,28 +573,24 @@ void FollowerRos::runLockstep() {
     bool ready = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const bool have_pose_of_t = pose_ && pose_stamp_ >= t - kTimeEps;
+      const bool have_pose_of_t = pose_.pose && pose_.stamp >= t - kTimeEps;
       // No pose to wait for if the source is dead, or its next one is not due by t.
       const bool source_dead = !poseFresh(t);
-      const bool none_due = pose_ && pose_period_ > 0.0 && pose_stamp_ + 0.5 * pose_period_ > t + kTimeEps;
+      const bool none_due = pose_.pose && pose_period_ > 0.0 && pose_.stamp + 0.5 * pose_period_ > t + kTimeEps;
       ready = have_pose_of_t || (clock >= t - kTimeEps && (source_dead || none_due));
     }
-    if (!ready && clock >= t - kTimeEps && wallNow() - last_sync_wall > 0.2) ready = true;  // late pose: go on
+    if (!ready && clock >= t - kTimeEps && sync_.sinceSent() > 0.2) ready = true;  // late pose: go on
     if (ready) {
       ++k;
       tick(ros::Time(t), k * period);
-      last_sync_wall = wallNow();
       continue;
     }
-    if (wallNow() - last_sync_wall > 1.0) {
+    if (sync_.sinceSent() > 1.0) {
       std::lock_guard<std::mutex> lock(mutex_);
       ROS_WARN_THROTTLE(5.0, "follower: step at %.3f s waits for the simulator (clock %.3f s, pose of %.3f s)", t,
-                        clock, pose_stamp_);
+                        clock, pose_.stamp);
     }
-    if (wallNow() - last_sync_wall > 0.1 && clock < t - kTimeEps) {
-      sendSync(k * period);  // a sync lost while connections were being made
-      last_sync_wall = wallNow();
-    }
+    if (sync_.sinceSent() > 0.1 && clock < t - kTimeEps) sendSync(k * period);  // a sync lost while connections were being made
     // Until a pose, or the clock at t (a dead pose source), came since the check above. The
     // timeout is for the wall-time rules above: a late pose, a lost sync.
     std::unique_lock<std::mutex> lock(mutex_);
@@ -730,8 +609,8 @@ void FollowerRos::publishPlannedPath() {
   nav_msgs::Path path;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const LineTrajectory& traj = follower_.trajectory();
-    const double t0 = follower_.trajectoryStart();
+    const LineTrajectory& traj = goals_.follower().trajectory();
+    const double t0 = goals_.follower().trajectoryStart();
     path.header.frame_id = world_frame_;
     path.header.stamp = ros::Time(t0);
     const int n = std::max(2, static_cast<int>(std::ceil(traj.duration() / 0.05)) + 1);
@@ -749,7 +628,7 @@ void FollowerRos::publishWorkspace() {
   std::vector<Eigen::Vector2d> allowed;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    allowed = area_.allowed();
+    allowed = goals_.area().allowed();
   }
   visualization_msgs::Marker m;
   m.header.frame_id = world_frame_;
@@ -774,37 +653,38 @@ void FollowerRos::publishWorkspace() {
 void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(mutex_);
   const double now = ros::Time::now().toSec();
-  const FollowerState state = follower_.state();
+  const PoseFollower& follower = goals_.follower();
+  const FollowerState state = follower.state();
   using diagnostic_msgs::DiagnosticStatus;
   if (state == FollowerState::Holding)
     stat.summary(DiagnosticStatus::WARN, "pose stale: stopped, holding the goal");
-  else if (hardware_.faulted())
-    stat.summary(DiagnosticStatus::WARN, hardware_.reason() + ": goals refused");
+  else if (goals_.hardware().faulted())
+    stat.summary(DiagnosticStatus::WARN, goals_.hardware().reason() + ": goals refused");
   else if (state == FollowerState::Aborted)
-    stat.summary(DiagnosticStatus::WARN, "goal aborted: " + follower_.abortReason());
+    stat.summary(DiagnosticStatus::WARN, "goal aborted: " + follower.abortReason());
   else
     stat.summary(DiagnosticStatus::OK, toString(state));
   stat.add("state", toString(state));
-  stat.add("last outcome", last_outcome_);
-  stat.add("pose age (s)", pose_ ? now - pose_stamp_ : -1.0);
-  stat.add("goals accepted", goals_accepted_);
-  stat.add("goals refused", goals_refused_);
-  stat.add("last refusal", last_refusal_);
+  stat.add("last outcome", goals_.lastOutcome());
+  stat.add("pose age (s)", pose_.pose ? now - pose_.stamp : -1.0);
+  stat.add("goals accepted", goals_.counters().accepted);
+  stat.add("goals refused", goals_.counters().refused);
+  stat.add("last refusal", goals_.lastRefusal());
   stat.add("camera footprint", footprint_status_);
   stat.add("poses refused", bad_poses_);
   stat.add("poses refused: from the future", future_poses_);
-  stat.add("hardware", hardware_status_.empty() ? std::string("not watched") : hardware_.status());
-  stat.add("goals aborted by hardware faults", hardware_aborts_);
+  stat.add("hardware", hardware_status_.empty() ? std::string("not watched") : goals_.hardware().status());
+  stat.add("goals aborted by hardware faults", goals_.counters().hardware_aborts);
   stat.add("hardware statuses refused", bad_diagnostics_);
   stat.add("teleop commands refused", bad_teleop_);
   const auto in_control = mux_.active(now);
   stat.add("in control", in_control ? mux_.inputs()[*in_control].name : std::string("none"));
-  if (follower_.busy()) {
-    stat.add("goal", std::to_string(follower_.goal().x) + ", " + std::to_string(follower_.goal().y));
+  if (follower.busy()) {
+    stat.add("goal", std::to_string(follower.goal().x) + ", " + std::to_string(follower.goal().y));
     stat.add("tracking error (m)", last_output_.position_error);
     stat.add("distance to goal (m)", last_output_.goal_distance);
   }
-  stat.add("max off the line (m)", follower_.maxLineDeviation());
+  stat.add("max off the line (m)", follower.maxLineDeviation());
   stat.add("lockstep", lockstep_);
 }
 

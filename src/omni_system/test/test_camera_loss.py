@@ -102,8 +102,8 @@ class CameraLossTest(unittest.TestCase):
         print('camera_manager (pid %d) killed at %.3f s, robot at (%.3f, %.3f) at %.0f mm/s' % (
             pid, t_kill, at_kill[1], at_kill[2], at_kill[4] * 1e3), flush=True)
 
-        # 2. At rest. The simulator waits sync_timeout (2 s of wall time) for the dead camera
-        # before it drops it; simulated time stands still meanwhile.
+        # 2. At rest. The simulator drops the dead camera as soon as its process's /clock link
+        # closes (test_lockstep_client_killed); simulated time goes on.
         def rest():
             with rec.lock:
                 after = [s for s in rec.truth if s[0] > t_kill]

@@ -41,6 +41,7 @@
 
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/lockstep_client.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/sim_camera_renderer.hpp"
@@ -116,7 +117,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     // process (a python test under load) fell 30 frames behind once and lost frames. 120 frames
     // of 320x240 are 28 MB at most, per such subscriber.
     camera_pub_ = it.advertiseCamera("camera/image_raw", 120);
-    sync_pub_ = nh.advertise<omni_msgs::SimSync>("/sim/sync", 100);
+    sync_.advertise(nh, getName());
     // Handled on roscpp's network thread as they arrive: they only store and wake the camera
     // thread, and at each frame the simulator waits for the ground truth to get here.
     // The simulator's clock itself, past any remapping of the nodelet's: its loader keeps off
@@ -293,19 +294,15 @@ class SimCameraNodelet : public nodelet::Nodelet {
     return kDefaultStep;
   }
 
-  // Lets the simulator run to the first cycle at or after `target`, and waits there for us.
+  // Lets the simulator run to the first cycle at or after `target`, and waits there for us
+  // (lock not held). The camera publishes no inputs of the simulator's.
   void sendSync(double target) {
-    omni_msgs::SimSync msg;
+    double cycle = 0.0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      sync_target_ = target;
-      msg.until = ros::Time(std::max(0.0, target + simStep() - 2.0 * kTimeEps));
-      last_sync_wall_ = wallNow();
+      cycle = simStep();
     }
-    msg.client = getName();
-    msg.published = 0;
-    msg.publisher = ros::this_node::getName();
-    sync_pub_.publish(msg);
+    sync_.send(target, 0, cycle);
   }
 
   // The pose at t, interpolated between the samples around it (lock held, truth_ not empty).
@@ -426,10 +423,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
       wake_at_ = std::min(t_cap, pending.empty() ? t_cap : pending.front().k / fps_ + latency_) - kTimeEps;
       cv_.wait_for(lock, std::chrono::milliseconds(20));
       wake_at_ = -1.0;
-      if (wallNow() - last_sync_wall_ > 0.1) {
-        const double target = sync_target_;
+      if (sync_.sinceSent() > 0.1) {
         lock.unlock();
-        sendSync(target);
+        sendSync(sync_.target());
         updater_->update();
         lock.lock();
       }
@@ -508,7 +504,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
 
   // ROS.
   image_transport::CameraPublisher camera_pub_;
-  ros::Publisher sync_pub_;
+  omni_description::LockstepClient<omni_msgs::SimSync> sync_;  // camera thread only
   omni_description::InlineCallbackQueue inline_queue_;  // outlives the subscribers
   ros::Subscriber clock_sub_, truth_sub_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
@@ -527,7 +523,6 @@ class SimCameraNodelet : public nodelet::Nodelet {
   std::deque<TruthSample> truth_;
   TruthSample start_pose_;
   bool start_pose_known_ = false;
-  double sync_target_ = 0.0, last_sync_wall_ = 0.0;
   std::uint64_t truth_received_ = 0, frames_rendered_ = 0, frames_published_ = 0, frames_skipped_ = 0,
                 frames_from_newest_ = 0;
   double render_last_ = 0.0, render_sum_ = 0.0, render_max_ = 0.0, last_stamp_ = 0.0;

@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -18,6 +17,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
+#include "omni_control/lockstep_barrier.hpp"
 #include "omni_control/safety_clock.hpp"
 #include "omni_description/inline_callback_queue.hpp"
 #include "omni_hw/loop_timing.hpp"
@@ -47,8 +47,8 @@ class ControlLoop {
   void commandZero();
   void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
   void onSync(const omni_msgs::SimSync& msg);
-  // Inputs the lockstep clients with this caller id have published (sync_mutex_ held).
-  std::uint64_t publishedBy(const std::string& publisher) const;
+  // A process stopped listening to /clock: its lockstep clients are gone with it.
+  void onClockUnsubscribed(const std::string& caller_id);
   // Lockstep: blocks until no sync client still has to react to a time before `t`.
   void waitForSyncClients(double t);
   bool clientWouldHold(double t);
@@ -96,17 +96,9 @@ class ControlLoop {
   ros::Subscriber sync_sub_;
 
   // Lockstep clients (omni_msgs/SimSync): what each allows and how many inputs it sent.
-  struct SyncClient {
-    double until = 0.0;
-    std::uint64_t published = 0;
-    std::string publisher;  // the caller id of its inputs
-    double heard_wall = 0.0;
-    double waited = 0.0;  // s of wall time the loop waited for this client, in all
-  };
   std::mutex sync_mutex_;
   std::condition_variable sync_cv_;
-  std::map<std::string, SyncClient> sync_clients_;
-  std::map<std::string, std::uint64_t> inputs_received_;
+  LockstepBarrier barrier_;
   std::vector<std::string> expected_clients_;
   double sync_timeout_ = 2.0;
   std::int64_t clock_divider_ = 1;  // loop cycles per /clock message

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -34,9 +35,11 @@
 
 #include "omni_control/FollowerParamsConfig.h"
 #include "omni_control/command_mux.hpp"
-#include "omni_control/follower.hpp"
-#include "omni_control/goal_validation.hpp"
+#include "omni_control/goal_lifecycle.hpp"
+#include <omni_msgs/SimSync.h>
+
 #include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/lockstep_client.hpp"
 
 namespace omni_control {
 
@@ -53,11 +56,9 @@ class FollowerRos {
   using ActionServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
   using GoalHandle = ActionServer::GoalHandle;
 
-  struct Finished {  // a goal outcome, sent to actionlib outside our lock
-    std::optional<GoalHandle> handle;
-    bool succeeded = false;
-    bool preempted = false;
-    std::string text;
+  struct Finished {  // a goal outcome with its action handle, sent to actionlib outside our lock
+    GoalHandle handle;
+    GoalOutcome outcome;
   };
 
   void onPose(const nav_msgs::Odometry::ConstPtr& msg);
@@ -68,27 +69,25 @@ class FollowerRos {
   void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
   void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
-  // Ends the running, queued and start goals with the hardware fault (lock held).
-  std::vector<Finished> abortForHardware();
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
 
-  // Checks and transforms a goal into world; empty reason when accepted (lock not held).
-  std::optional<Pose2D> checkGoal(const geometry_msgs::PoseStamped& goal, std::string& reason);
-  // Queues an accepted goal for the next control step (lock held); returns the goal it replaces.
-  Finished queueGoal(const Pose2D& goal, std::optional<GoalHandle> handle, const std::string& source);
-  void finish(const Finished& f);
+  // Transforms a goal into world and submits it; `reason` says why it was refused (lock not held).
+  bool submitGoal(const geometry_msgs::PoseStamped& goal, const std::optional<GoalHandle>& handle,
+                  const std::string& source, std::string& reason, std::vector<Finished>& replaced);
+  // The action handles of `ended` (lock held): goals nobody waits on have none.
+  std::vector<Finished> claim(const std::vector<GoalOutcome>& ended);
+  void log(const std::vector<GoalNotice>& notices);
+  void finish(const std::vector<Finished>& ended);
 
   // One control step at `now`; in lockstep, sync_until (>= 0) is sent right after the command.
   void tick(const ros::Time& now, double sync_until = -1.0);
   // A pose younger than pose_timeout and not beyond max_future at `now` (lock held).
-  bool poseFresh(double now) const {
-    return classifyPose(follower_.config(), now, pose_.has_value(), pose_stamp_) == PoseAge::Fresh;
-  }
+  bool poseFresh(double now) const { return goals_.poseFresh(now, pose_); }
   void runLockstep();
   // Sends a zero command and gives it time to leave (the step thread failed).
   void stopRobot();
-  void sendSync(double until);
+  void sendSync(double until);  // the lockstep thread only
   void publishPlannedPath();
   void publishWorkspace();
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -104,25 +103,16 @@ class FollowerRos {
   double wake_clock_ = -1.0;  // the lockstep step's time: a clock at it wakes the thread
   double sim_clock_ = 0.0;    // the newest /clock (lockstep only)
   std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
-  PoseFollower follower_;
-  HardwareGate hardware_;
+  GoalLifecycle goals_;  // the follower, the hardware gate and the area goals are allowed in
+  std::map<GoalId, GoalHandle> handles_;  // the action goals pending or running
+  GoalId next_id_ = 1;
   std::string hardware_status_;  // the DiagnosticStatus name watched; "" = none
-  GoalArea area_;  // the workspace, cut to the camera's floor footprint once it is known
   std::string footprint_status_ = "none received: the workspace alone applies";
   CommandMux mux_;
   std::size_t follower_input_ = 0, teleop_input_ = 1;
-  std::optional<Pose2D> pose_;
-  double pose_stamp_ = -1.0;
+  MeasuredPose pose_;
   double pose_period_ = 0.0;  // measured spacing of pose stamps
-  std::optional<GoalHandle> active_handle_;  // the action goal being run, if any
-  std::optional<Pose2D> pending_goal_;       // accepted, starts at the next step
-  std::optional<GoalHandle> pending_handle_;
-  std::optional<Pose2D> start_goal_;  // from parameters: run once the pose is fresh
-  std::string goal_source_;
-  std::string last_outcome_ = "none yet";
-  std::string last_refusal_;
-  std::uint64_t goals_accepted_ = 0, goals_refused_ = 0, bad_poses_ = 0, future_poses_ = 0, bad_teleop_ = 0;
-  std::uint64_t bad_diagnostics_ = 0, hardware_aborts_ = 0;
+  std::uint64_t bad_poses_ = 0, future_poses_ = 0, bad_teleop_ = 0, bad_diagnostics_ = 0;
   std::uint64_t published_ = 0;
   FollowerOutput last_output_;
   nav_msgs::Path actual_path_;
@@ -131,7 +121,8 @@ class FollowerRos {
 
   omni_description::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
   ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_, diagnostics_sub_;
-  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, sync_pub_;
+  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_;
+  omni_description::LockstepClient<omni_msgs::SimSync> sync_;  // its steps are the simulator's cycles
   ros::ServiceServer stop_srv_;
   ros::Timer timer_;
   std::unique_ptr<ActionServer> action_server_;
