@@ -32,8 +32,9 @@ from sensor_msgs.msg import JointState
 from omni_system.cunet_harness import CunetBench, TwistRepeater, UdpTap, free_udp_port, node_pid, wait_for
 HW_STATUS = 'control_loop: hardware'
 COMMAND = (0.2, 0.1, 0.5)  # m/s, m/s, rad/s: every wheel turns, none near zero
-# A wheel at rest: the drivers' speed estimate at standstill is within a few mrad/s.
-AT_REST = 0.05  # rad/s
+# A wheel at rest: under 5 mm/s at the 0.05 m rim. Braked from 5.5 rad/s, a driver is under
+# 0.2 rad/s within 40 ms; its PI loop then takes ~0.1 s more to settle the rest.
+AT_REST = 0.1  # rad/s
 TURNING = 0.3   # rad/s: COMMAND turns the slowest wheel at 0.5 rad/s
 
 
@@ -146,10 +147,11 @@ class CunetSafetyTest(unittest.TestCase):
             self.assertFalse(rospy.get_param('/use_sim_time'), 'robot.launch resets /use_sim_time')
             self.drive()
             self.twist.command = None
-            t_stop = time.monotonic()
-            # The last /cmd_vel went out up to 50 ms before; 0.25 s timeout; the stop brakes at
-            # 2.5 m/s^2 and 9 rad/s^2 (under 0.1 s here); the drivers follow within ~50 ms.
+            # Counted from the last /cmd_vel sent: the 0.25 s timeout, then the stop brakes at
+            # 2.5 m/s^2 and 9 rad/s^2 (under 0.1 s from this command), the drivers follow within
+            # ~30 ms, and the true speeds come at 50 Hz (up to 20 ms late).
             t_rest = self.wait_for(self.all_at_rest, 1.0, 'every wheel at rest after /cmd_vel stopped')
+            t_stop = self.twist.last_sent
             rospy.loginfo('at rest %.3f s after the last command', t_rest - t_stop)
             self.assertLess(t_rest - t_stop, 0.5)
         finally:

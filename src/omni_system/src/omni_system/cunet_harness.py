@@ -38,6 +38,7 @@ class TwistRepeater:
     def __init__(self):
         self.command = None
         self.stop = False
+        self.last_sent = None  # monotonic time of the last message
         self.pub = rospy.Publisher('/cmd_vel', Twist, queue_size=1)
         threading.Thread(target=self.run, daemon=True).start()
 
@@ -48,6 +49,7 @@ class TwistRepeater:
                 t = Twist()
                 t.linear.x, t.linear.y, t.angular.z = cmd
                 self.pub.publish(t)
+                self.last_sent = time.monotonic()
             time.sleep(0.05)
 
 
