@@ -22,7 +22,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/diagnostics_agg.test)
   # A lockstep client's process killed: simulated time goes on at once.
   add_rostest(test/lockstep_client_killed.test)
-  add_rostest(test/lockstep_client_killed.test ARGS kill:=rosnode)
+  # A clean shutdown closes the node's links only once roscpp has taken the request (it looks
+  # every 0.1 s) and unregistered; on a loaded machine that took 0.3 s. sync_timeout is 2 s.
+  add_rostest(test/lockstep_client_killed.test ARGS kill:=rosnode max_stall:=0.5)
   # The simulated base in lockstep (omni_system.sim_client): the manual patterns against the
   # ideal motion, the hard floor, the same run at any sim_speed, the follower's straight run,
   # the fusion with and without the camera.

@@ -204,6 +204,8 @@ class FollowerActions(unittest.TestCase):
         self.assertGreater(self.speed(), 0.1)
         with self.lock:
             type(self).relay = False
+        # The relay comes back whatever this test finds, so that the next one has a pose.
+        self.addCleanup(self.restore_relay)
         lost = rospy.Time.now()
         stop = self.wait_stopped(1.5)
         self.assertIsNotNone(stop)
@@ -219,6 +221,8 @@ class FollowerActions(unittest.TestCase):
         self.client.send_goal(make_goal(0.0, 1.5))
         self.assertEqual(self.wait_state(self.client, [GoalStatus.REJECTED, GoalStatus.ACTIVE], 5.0), GoalStatus.REJECTED)
         self.assertIn('no fresh pose', self.client.get_goal_status_text())
+
+    def restore_relay(self):
         with self.lock:
             type(self).relay = True
         rospy.sleep(0.3)
