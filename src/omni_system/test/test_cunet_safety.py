@@ -6,6 +6,7 @@ is what the simulated motors really do: /driver_sim/joint_states, their true whe
 - stalled clock: a stale /use_sim_time true on the master with /clock stopped is reset by
   robot.launch; after /cmd_vel stops, every wheel is at rest within 0.5 s of wall time;
 - a control loop on real hardware started under simulated time refuses, naming /use_sim_time;
+  one bound beyond loopback without cunet/udp/allow_network refuses, naming both parameters;
 - one deaf driver (it stops hearing the PC) while driving: every wheel at rest within 0.2 s and
   ERROR on /diagnostics;
 - replay: the PC's frames captured while driving and replayed, after the control loop is
@@ -157,28 +158,47 @@ class CunetSafetyTest(unittest.TestCase):
         finally:
             clock_pub.unregister()
 
+    def run_control_loop_by_hand(self, **params):
+        """Starts a control loop on `cunet` hardware outside any launch file, with a good key and
+        free ports plus `params` (relative to its private namespace); returns its exit code and
+        output once it has ended."""
+        bench = self.bench = CunetBench(self.robot_launch, self.driver_sim_launch)
+        exe = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
+        cunet_yaml = os.path.join(roslib.packages.get_pkg_dir('omni_hw'), 'config', 'cunet.yaml')
+        urdf = os.path.join(roslib.packages.get_pkg_dir('omni_description'), 'urdf', 'omni.urdf')
+        with open(urdf) as f:
+            rospy.set_param('/robot_description', f.read())
+        ns = '/control_loop_by_hand'
+        if rospy.has_param(ns):
+            rospy.delete_param(ns)
+        subprocess.run(['rosparam', 'load', cunet_yaml, ns], check=True)
+        rospy.set_param(ns + '/hardware', 'cunet')
+        rospy.set_param(ns + '/cunet/key_file', bench.key)
+        rospy.set_param(ns + '/cunet/udp/pc_port', free_udp_port())
+        rospy.set_param(ns + '/cunet/udp/drivers_port', free_udp_port())
+        for name, value in params.items():
+            rospy.set_param(ns + '/' + name, value)
+        proc = subprocess.run([exe, '__name:=control_loop_by_hand'], stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, timeout=30, text=True)
+        return proc.returncode, proc.stdout
+
     def test_control_loop_on_real_hardware_refuses_simulated_time(self):
         rospy.set_param('/use_sim_time', True)
         try:
-            bench = self.bench = CunetBench(self.robot_launch, self.driver_sim_launch)
-            exe = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
-            cunet_yaml = os.path.join(roslib.packages.get_pkg_dir('omni_hw'), 'config', 'cunet.yaml')
-            urdf = os.path.join(roslib.packages.get_pkg_dir('omni_description'), 'urdf', 'omni.urdf')
-            with open(urdf) as f:
-                rospy.set_param('/robot_description', f.read())
-            ns = '/control_loop_by_hand'
-            subprocess.run(['rosparam', 'load', cunet_yaml, ns], check=True)
-            rospy.set_param(ns + '/hardware', 'cunet')
-            rospy.set_param(ns + '/cunet/key_file', bench.key)
-            rospy.set_param(ns + '/cunet/udp/pc_port', free_udp_port())
-            rospy.set_param(ns + '/cunet/udp/drivers_port', free_udp_port())
-            proc = subprocess.run([exe, '__name:=control_loop_by_hand'], stdout=subprocess.PIPE,
-                                  stderr=subprocess.STDOUT, timeout=30, text=True)
-            self.assertNotEqual(proc.returncode, 0, proc.stdout)
-            self.assertIn('/use_sim_time', proc.stdout)
-            self.assertIn('not started', proc.stdout)
+            code, out = self.run_control_loop_by_hand()
+            self.assertNotEqual(code, 0, out)
+            self.assertIn('/use_sim_time', out)
+            self.assertIn('not started', out)
         finally:
             rospy.set_param('/use_sim_time', False)
+
+    def test_control_loop_refuses_a_network_bind_not_allowed(self):
+        # Any address but loopback exposes the bus port beyond this host: it must be asked for.
+        code, out = self.run_control_loop_by_hand(**{'cunet/udp/bind_address': '0.0.0.0'})
+        self.assertNotEqual(code, 0, out)
+        self.assertIn('cunet/udp/allow_network', out)
+        self.assertIn('bind_address', out)
+        self.assertIn('not started', out)
 
     def test_one_deaf_driver_stops_every_wheel(self):
         self.start()
