@@ -101,7 +101,6 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
   odometry_ = std::make_unique<WheelOdometry>(kinematics);
 
   const std::string hardware = readParam<std::string>(pnh_, "hardware", "loopback");
-  hardware_ = hardware;
   hw_ = omni_hw::createRobotHW(hardware, joint_names, sim_model, nh_, pnh_);
   bool use_sim_time = false;
   ros::param::get("/use_sim_time", use_sim_time);
@@ -162,8 +161,9 @@ void ControlLoop::stop() {
 }
 
 void ControlLoop::commandZero() {
+  // Runs once the loop thread has ended (stop()) or on it (its failure handler): never beside
+  // a cycle, so the hardware needs no lock of its own.
   if (hw_->simulated()) return;  // the simulation stops with its clock
-  std::lock_guard<std::mutex> lock(hw_mutex_);
   {
     std::lock_guard<std::mutex> controller_lock(controller_mutex_);
     controller_->halt();
@@ -190,10 +190,7 @@ void ControlLoop::run() {
     const double busy_start = omni_hw::monotonicNow();
     // A stall (a suspended process) is capped so that nothing integrates a huge step.
     const double period = std::clamp(wall_period, 0.0, 10.0 / loop_rate_);
-    {
-      std::lock_guard<std::mutex> lock(hw_mutex_);
-      cycle(ros::Time::now(), busy_start, period);
-    }
+    cycle(ros::Time::now(), busy_start, period);
     timing_.addCycle(wall_period, omni_hw::monotonicNow() - busy_start);
   }
 }

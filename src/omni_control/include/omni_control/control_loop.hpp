@@ -60,7 +60,6 @@ class ControlLoop {
 
   ros::NodeHandle nh_, pnh_;
   std::unique_ptr<omni_hw::RobotHW> hw_;
-  std::string hardware_;
   std::unique_ptr<SafetyClock> safety_;
   std::vector<omni_hw::VelocityJointHandle> joints_;
   std::unique_ptr<BaseController> controller_;
@@ -103,7 +102,6 @@ class ControlLoop {
   double sync_timeout_ = 2.0;
   std::int64_t clock_divider_ = 1;  // loop cycles per /clock message
   std::atomic<bool> running_{false};
-  std::mutex hw_mutex_;  // the loop thread against the final zero command
   std::thread thread_;
 };
 
