@@ -21,7 +21,9 @@ LAYERS = {
     'omni_control': {'omni_hw', 'omni_description', 'omni_msgs'},
     # The vision PC runs this package alone: no hardware, no physics, no control.
     'omni_vision': {'omni_description', 'omni_msgs'},
-    'omni_system': {'omni_control', 'omni_vision', 'omni_hw', 'omni_description', 'omni_msgs'},
+    # Everything that exists only for simulation, on top of what it simulates.
+    'omni_sim': {'omni_control', 'omni_hw', 'omni_description', 'omni_msgs'},
+    'omni_system': {'omni_sim', 'omni_control', 'omni_vision', 'omni_hw', 'omni_description', 'omni_msgs'},
 }
 
 DEPENDENCY_TAGS = (

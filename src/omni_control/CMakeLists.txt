@@ -30,7 +30,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
-  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/lockstep_barrier.cpp src/pid.cpp src/pose_fusion.cpp
+  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/pid.cpp src/pose_fusion.cpp
   src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
@@ -78,24 +78,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
-    test/test_lockstep_barrier.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp)
+    test/test_pose_fusion.cpp test/test_safety_clock.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
-
-  find_package(benchmark REQUIRED)
-
-  catkin_add_executable_with_gtest(bench_sim_real_time_factor test/bench_sim_real_time_factor.cpp
-    EXCLUDE_FROM_ALL)
-  target_link_libraries(bench_sim_real_time_factor ${PROJECT_NAME}_core ${catkin_LIBRARIES}
-    benchmark::benchmark)
-  target_compile_definitions(bench_sim_real_time_factor PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
-  add_dependencies(tests bench_sim_real_time_factor)
 
   add_rostest(test/control_loop.test)
   add_rostest(test/bad_parameters.test)
   add_rostest(test/joystick_fifo.test)
-  add_rostest(test/follower_actions.test)
-  add_rostest(test/follower_hardware_fault.test)
-  # The tests that drive the simulator in lockstep (omni_system.sim_client), and those of
-  # whole launch files, are omni_system's.
+  # The tests that run on the simulator (omni_sim), drive it in lockstep (omni_system.sim_client)
+  # or start whole launch files are omni_system's.
 endif()

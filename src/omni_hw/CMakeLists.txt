@@ -5,26 +5,24 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs nav_msgs omni_description omni_msgs roscpp
-  sensor_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_updater geometry_msgs nav_msgs omni_description omni_msgs pluginlib
+  roscpp sensor_msgs std_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(Boost REQUIRED)  # header-only: boost::crc for the CUnet checks
-# Bullet through its own pkg-config file: the float64 build, whose flags carry
-# BT_USE_DOUBLE_PRECISION, so that the headers always match the libraries.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(BULLET REQUIRED bullet-float64)
 # libsodium: the CUnet blocks' HMAC-SHA-256 tags, nonces and the key's locked memory.
 pkg_check_modules(SODIUM REQUIRED libsodium)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
-  CATKIN_DEPENDS diagnostic_updater geometry_msgs nav_msgs omni_description omni_msgs roscpp sensor_msgs std_msgs
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  CATKIN_DEPENDS diagnostic_updater geometry_msgs nav_msgs omni_description omni_msgs pluginlib roscpp sensor_msgs
+    std_msgs
   DEPENDS Boost EIGEN3
 )
 
 include_directories(include)
-include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 
 # ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model,
 # and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
@@ -37,22 +35,22 @@ add_library(${PROJECT_NAME}_core
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${SODIUM_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core rt ${SODIUM_LDFLAGS})
 
-# ROS-free Bullet simulation of the base, and the RobotHW over it.
-add_library(${PROJECT_NAME}_sim src/omni_physics.cpp src/sim_robot_hw.cpp)
-target_compile_options(${PROJECT_NAME}_sim PUBLIC ${BULLET_CFLAGS_OTHER})
-target_link_libraries(${PROJECT_NAME}_sim ${PROJECT_NAME}_core ${BULLET_LDFLAGS})
-
-# Thin ROS layer: picks the hardware from parameters.
-add_library(${PROJECT_NAME}_ros src/cunet_params.cpp src/hardware_factory.cpp)
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
+# Thin ROS layer: the CUnet and motor parameters.
+add_library(${PROJECT_NAME}_ros src/cunet_params.cpp src/motor_params_ros.cpp)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+
+# The loop-back fake and the CUnet hardware as plugins the control loop loads by name
+# (hardware_plugins.xml).
+add_library(${PROJECT_NAME}_plugins src/hardware_plugins.cpp)
+target_link_libraries(${PROJECT_NAME}_plugins ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
 # The four simulated motor-driver stations on the CUnet shim (launch/driver_sim.launch).
 add_executable(cunet_driver_sim src/cunet_driver_sim_node.cpp)
 target_link_libraries(cunet_driver_sim ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_dependencies(cunet_driver_sim ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_sim
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_plugins ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -64,6 +62,7 @@ install(TARGETS cunet_driver_sim cunet_keygen RUNTIME DESTINATION ${CATKIN_PACKA
 install(DIRECTORY doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES hardware_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # libFuzzer targets for the CUnet frame decoder and the authenticated blocks (`make fuzz`
 # configures a clang build with this option; see tools/fuzz.sh). Off by default: they need
@@ -93,9 +92,6 @@ if(CATKIN_ENABLE_TESTING)
     test/test_cunet.cpp test/test_cunet_robot_hw.cpp test/test_secure_session.cpp test/test_cunet_key.cpp
     test/test_shm_link.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
-
-  catkin_add_gtest(test_${PROJECT_NAME}_sim test/test_omni_physics.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_sim ${PROJECT_NAME}_sim gtest_main)
 
   # Benchmarks are built with the tests and run by `make bench`, never as tests.
   find_package(benchmark REQUIRED)

@@ -3,11 +3,11 @@
   <name>omni_hw</name>
   <version>0.1.0</version>
   <description>
-    Hardware interfaces of the four-omniwheel base in the shape of ros_control's RobotHW:
-    a ROS-free core (joint handles, loop pacing and timing, a loop-back fake, the Bullet
-    fake hardware, the CUnet shim with the motor-driver protocol and simulated driver
-    stations), the factory that the control-loop node uses to pick the hardware, and the
-    CUnet driver simulator node.
+    What talks to the real hardware of the four-omniwheel base, in the shape of ros_control's
+    RobotHW: a ROS-free core (joint handles, loop pacing and timing, a loop-back fake, the
+    motor model, the CUnet shim with the motor-driver protocol and simulated driver stations),
+    the hardware plugins the control loop loads by name (loopback, cunet), the CUnet driver
+    simulator node and the bus key tool.
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>
@@ -24,8 +24,11 @@
   <depend>sensor_msgs</depend>
   <depend>libsodium-dev</depend>
   <depend>eigen</depend>
-  <depend>bullet</depend>
+  <depend>pluginlib</depend>
   <build_depend>pkg-config</build_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
+  <export>
+    <omni_hw plugin="${prefix}/hardware_plugins.xml"/>
+  </export>
 </package>

@@ -32,6 +32,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_hard_floor.test)
   add_rostest(test/sim_speed_equivalence.test)
   add_rostest(test/follower_straight_run.test)
+  # The follower's goal outcomes (move_base action) and its stop on a hardware fault, on the
+  # simulated base with the ground truth as its pose.
+  add_rostest(test/follower_actions.test)
+  add_rostest(test/follower_hardware_fault.test)
   add_rostest(test/pose_fusion.test)
   add_rostest(test/pose_fusion_no_camera.test)
   # The tracker's accuracy over the workspace on simulated frames: clean at both sizes, and

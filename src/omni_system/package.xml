@@ -35,6 +35,7 @@
   <exec_depend>omni_hw</exec_depend>
   <exec_depend>omni_control</exec_depend>
   <exec_depend>omni_vision</exec_depend>
+  <exec_depend>omni_sim</exec_depend>
   <exec_depend>omni_description</exec_depend>
   <exec_depend>omni_msgs</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

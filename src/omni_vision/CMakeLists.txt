@@ -30,11 +30,6 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenC
 add_library(${PROJECT_NAME}_core src/camera_model.cpp src/marker_tracker.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
-# Simulated camera (ROS-free renderer): ray-cast images of the robot's marker balls and
-# chassis on a textured floor, with its own projection code (none of the tracker's).
-add_library(${PROJECT_NAME}_sim_camera src/sim_camera_renderer.cpp)
-target_link_libraries(${PROJECT_NAME}_sim_camera ${OpenCV_LIBRARIES})
-
 # Extrinsic calibration (ROS-free): camera pose in world from measured floor points.
 add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp)
 target_link_libraries(${PROJECT_NAME}_calibration ${OpenCV_LIBRARIES})
@@ -45,12 +40,9 @@ target_link_libraries(calibrate_extrinsics ${PROJECT_NAME}_calibration ${catkin_
 add_dependencies(calibrate_extrinsics ${catkin_EXPORTED_TARGETS})
 install(TARGETS calibrate_extrinsics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Thin ROS layer: every nodelet of the package (camera capture, simulated camera, tracker),
-# in one plugin library.
-add_library(${PROJECT_NAME}_nodelets
-  src/capture_nodelet.cpp src/sim_camera_nodelet.cpp src/tracker_nodelet.cpp)
-target_link_libraries(${PROJECT_NAME}_nodelets
-  ${PROJECT_NAME}_core ${PROJECT_NAME}_sim_camera ${catkin_LIBRARIES})
+# Thin ROS layer: every nodelet of the package (camera capture, tracker), in one plugin library.
+add_library(${PROJECT_NAME}_nodelets src/capture_nodelet.cpp src/tracker_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 # The camera -> world static transform from the extrinsics YAML.
@@ -58,7 +50,6 @@ add_executable(camera_tf_publisher src/camera_tf_publisher.cpp)
 target_link_libraries(camera_tf_publisher ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
 install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
-  ${PROJECT_NAME}_sim_camera
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -78,15 +69,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_executable_with_gtest(bench_tracker test/bench_tracker.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_tracker ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_tracker)
-
-  # Simulated camera: the renderer against cv::projectPoints; the render time beside a frame
-  # copy. The tests that need the simulator (accuracy, the nodelet in lockstep, rviz) are
-  # omni_system's: the simulator is below omni_control, which omni_vision must not use.
-  catkin_add_gtest(test_sim_camera_renderer test/test_sim_camera_renderer.cpp)
-  target_link_libraries(test_sim_camera_renderer ${PROJECT_NAME}_sim_camera ${OpenCV_LIBRARIES} gtest_main)
-  catkin_add_executable_with_gtest(bench_sim_camera test/bench_sim_camera.cpp EXCLUDE_FROM_ALL)
-  target_link_libraries(bench_sim_camera ${PROJECT_NAME}_sim_camera ${OpenCV_LIBRARIES} benchmark::benchmark)
-  add_dependencies(tests bench_sim_camera)
 
   catkin_add_gtest(test_${PROJECT_NAME}_calibration test/test_extrinsic_calibration.cpp
     test/test_calibrate_extrinsics_cli.cpp)

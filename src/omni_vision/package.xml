@@ -5,7 +5,7 @@
   <description>
     Pose of the omni base from an external camera: colour-marker tracking (HSV threshold,
     labelling, noise removal, centroids, exact pixel-to-world), the camera-to-world
-    transform and its calibration, camera capture and a simulated camera.
+    transform and its calibration, and camera capture.
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>

@@ -1,14 +1,9 @@
 <launch>
   <!-- The base: robot_description, the control loop (hardware read -> base controller ->
        hardware write) and robot_state_publisher. Shared by sim.launch and robot.launch. -->
-  <arg name="hardware" default="loopback" doc="loopback | bullet | cunet"/>
+  <arg name="hardware" default="loopback"
+       doc="a hardware plugin's name: loopback | cunet (omni_hw) | bullet (omni_sim: include omni_sim's sim_base.launch, which sets its parameters)"/>
   <arg name="config" default="$(find omni_control)/config/base_controller.yaml"/>
-  <!-- Simulation only (hardware:=bullet). -->
-  <arg name="floor" default="carpet"/>
-  <arg name="start_x" default="0.0"/>
-  <arg name="start_y" default="0.0"/>
-  <arg name="start_yaw" default="0.0"/>
-  <arg name="sim_speed" default="1.0"/>
   <!-- Real hardware only (hardware:=cunet). -->
   <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml"/>
   <!-- Overrides of cunet_config's values; empty: the file's. -->
@@ -25,15 +20,6 @@
     <rosparam command="load" file="$(find omni_hw)/config/motor.yaml"/>
     <param name="hardware" value="$(arg hardware)"/>
   </node>
-  <group if="$(eval hardware == 'bullet')" ns="control_loop">
-    <rosparam command="load" file="$(find omni_hw)/config/bullet.yaml"/>
-    <param name="floor" value="$(arg floor)"/>
-    <param name="start_x" value="$(arg start_x)"/>
-    <param name="start_y" value="$(arg start_y)"/>
-    <param name="start_yaw" value="$(arg start_yaw)"/>
-    <param name="sim_speed" value="$(arg sim_speed)"/>
-  </group>
-
   <group if="$(eval hardware == 'cunet')" ns="control_loop">
     <rosparam command="load" file="$(arg cunet_config)"/>
     <param if="$(eval cunet_key != '')" name="cunet/key_file" value="$(arg cunet_key)"/>

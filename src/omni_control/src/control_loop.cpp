@@ -5,13 +5,11 @@
 #include <cmath>
 
 #include <nav_msgs/Odometry.h>
-#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
-#include "omni_hw/hardware_factory.hpp"
 
 namespace omni_control {
 
@@ -60,11 +58,6 @@ BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
   return c;
 }
 
-// Node names as the master gives them (caller ids), whether or not a client wrote the slash.
-std::string globalName(const std::string& name) {
-  return !name.empty() && name[0] == '/' ? name : "/" + name;
-}
-
 const char* levelName(omni_hw::HardwareHealth::Level level) {
   switch (level) {
     case omni_hw::HardwareHealth::Level::Ok: return "ok";
@@ -77,7 +70,8 @@ const char* levelName(omni_hw::HardwareHealth::Level level) {
 }  // namespace
 
 ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), diagnostics_(nh, pnh), timing_(1.0) {
+    : nh_(nh), pnh_(pnh), hardware_loader_("omni_hw", "omni_hw::HardwarePlugin"), diagnostics_(nh, pnh),
+      timing_(1.0) {
   loop_rate_ = readRange(pnh_, "loop_rate", 500.0, 0.0, 5000.0);
   joint_states_period_ = 1.0 / readRange(pnh_, "joint_states_rate", 50.0, 0.0, loop_rate_);
   odom_period_ = 1.0 / readRange(pnh_, "odom_rate", 50.0, 0.0, loop_rate_);
@@ -100,33 +94,24 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
   controller_ = std::make_unique<BaseController>(kinematics, readControllerConfig(pnh_));
   odometry_ = std::make_unique<WheelOdometry>(kinematics);
 
+  // The hardware, loaded by name as ros_control loads a RobotHW.
   const std::string hardware = readParam<std::string>(pnh_, "hardware", "loopback");
-  hw_ = omni_hw::createRobotHW(hardware, joint_names, sim_model, nh_, pnh_);
+  if (!hardware_loader_.isClassAvailable(hardware)) {
+    std::string allowed;
+    for (const auto& t : hardware_loader_.getDeclaredClasses()) allowed += (allowed.empty() ? "" : ", ") + t;
+    throw ParameterError("parameter '" + pnh_.resolveName("hardware") + "' is '" + hardware +
+                         "'; allowed: " + allowed + " (the classes of every hardware_plugins.xml)");
+  }
+  hardware_plugin_ = hardware_loader_.createUniqueInstance(hardware);
+  omni_hw::Hardware built = hardware_plugin_->create({joint_names, sim_model, nh_, pnh_, loop_rate_});
+  hw_ = std::move(built.robot);
+  sim_clock_ = std::move(built.clock);
+  const bool simulated = sim_clock_ != nullptr;
   bool use_sim_time = false;
   ros::param::get("/use_sim_time", use_sim_time);
-  if (const std::string e = checkClockSetting(hardware, hw_->simulated(), use_sim_time, "/use_sim_time"); !e.empty())
+  if (const std::string e = checkClockSetting(hardware, simulated, use_sim_time, "/use_sim_time"); !e.empty())
     throw ParameterError(e);
-  safety_ = std::make_unique<SafetyClock>(hw_->simulated(), &omni_hw::monotonicNow);
-  if (hw_->simulated()) {
-    // The simulator owns time: everything else runs with use_sim_time on its /clock.
-    sim_speed_ = readRange(pnh_, "sim_speed", 1.0, 0.0, 1000.0, false);
-    sync_timeout_ = readRange(pnh_, "sync_timeout", 2.0, 0.0, 600.0);
-    expected_clients_ = readParam(pnh_, "sync_clients", std::vector<std::string>{});
-    for (auto& name : expected_clients_) name = globalName(name);
-    // Every lockstep client listens to /clock: when its process goes, so does its link, and
-    // the loop stops waiting for it at once rather than after sync_timeout.
-    ros::AdvertiseOptions clock_ops = ros::AdvertiseOptions::create<rosgraph_msgs::Clock>(
-        "/clock", 10, ros::SubscriberStatusCallback(),
-        [this](const ros::SingleSubscriberPublisher& link) { onClockUnsubscribed(link.getSubscriberName()); },
-        ros::VoidConstPtr(), nullptr);
-    clock_pub_ = nh_.advertise(clock_ops);
-    // /clock goes to every node with use_sim_time: at every 2 ms cycle it was most of the
-    // simulation's cost. Lockstep clients get it at the times they wait for; the others see
-    // now() up to a clock period late.
-    const double clock_rate = readRange(pnh_, "clock_rate", 100.0, 0.0, loop_rate_);
-    clock_divider_ = std::max<std::int64_t>(1, std::llround(loop_rate_ / clock_rate));
-    sync_sub_ = omni_description::subscribeInline(nh_, "/sim/sync", 100, &ControlLoop::onSync, this, inline_queue_);
-  }
+  safety_ = std::make_unique<SafetyClock>(simulated, &omni_hw::monotonicNow);
   for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
 
   diagnostics_.setHardwareID("omni_base/" + hardware);
@@ -147,7 +132,14 @@ void ControlLoop::start() {
   if (running_.exchange(true)) return;
   // A loop that dies must not leave the wheels on their last command.
   thread_ = omni_description::guardedThread(
-      "control_loop", [this] { hw_->simulated() ? runSimulated() : run(); },
+      "control_loop",
+      [this] {
+        if (sim_clock_)
+          sim_clock_->run([this](const ros::Time& stamp, double t, double period) { cycle(stamp, t, period); },
+                          running_, timing_);
+        else
+          run();
+      },
       [this] {
         running_ = false;
         commandZero();
@@ -163,7 +155,7 @@ void ControlLoop::stop() {
 void ControlLoop::commandZero() {
   // Runs once the loop thread has ended (stop()) or on it (its failure handler): never beside
   // a cycle, so the hardware needs no lock of its own.
-  if (hw_->simulated()) return;  // the simulation stops with its clock
+  if (sim_clock_) return;  // the simulation stops with its clock
   {
     std::lock_guard<std::mutex> controller_lock(controller_mutex_);
     controller_->halt();
@@ -195,121 +187,6 @@ void ControlLoop::run() {
   }
 }
 
-void ControlLoop::runSimulated() {
-  // Simulated time starts at one period: ros::Time(0) means "no time yet" to ROS.
-  const double period = 1.0 / loop_rate_;
-  std::int64_t cycle_index = 0;
-  double wall_start = omni_hw::monotonicNow();
-  double wall_last = wall_start;
-  double rtf_wall = wall_start, rtf_sim = 0.0;
-  // Clients named in sync_clients are waited for before simulated time starts, so that
-  // their runs start at the same simulated time at any speed.
-  if (!expected_clients_.empty()) {
-    rosgraph_msgs::Clock clock;
-    clock.clock = ros::Time(period);
-    std::unique_lock<std::mutex> lock(sync_mutex_);
-    const double give_up = omni_hw::monotonicNow() + std::max(sync_timeout_, 10.0);
-    for (const std::string& name : expected_clients_) {
-      while (running_ && ros::ok() && !barrier_.has(name) && omni_hw::monotonicNow() < give_up) {
-        lock.unlock();
-        clock_pub_.publish(clock);  // lets clients with use_sim_time start their clocks
-        lock.lock();
-        sync_cv_.wait_for(lock, std::chrono::milliseconds(50));
-      }
-      if (!barrier_.has(name))
-        ROS_WARN("sim: lockstep client '%s' never appeared; starting without it", name.c_str());
-    }
-    // sim_speed paces from here: the wait for the clients must not be made up at full speed.
-    wall_start = wall_last = rtf_wall = omni_hw::monotonicNow();
-  }
-  while (running_ && ros::ok()) {
-    ++cycle_index;
-    const double t = static_cast<double>(cycle_index) * period;  // no accumulated rounding
-    waitForSyncClients(t);
-    const double busy_start = omni_hw::monotonicNow();
-    const ros::Time now(t);
-    cycle(now, t, period);
-    // /clock goes out at clock_rate, and always just before a lockstep client would hold the
-    // loop, with the simulation's state, so that every client sees the time it asked for.
-    const bool hold_next = clientWouldHold(t + period);
-    if (hold_next) hw_->publishSimState(t);
-    if (cycle_index % clock_divider_ == 0 || hold_next) {
-      rosgraph_msgs::Clock clock;
-      clock.clock = now;
-      clock_pub_.publish(clock);
-    }
-    const double busy_end = omni_hw::monotonicNow();
-    timing_.addCycle(busy_start - wall_last, busy_end - busy_start);
-    wall_last = busy_start;
-    if (busy_end - rtf_wall >= 1.0) {
-      real_time_factor_ = (t - rtf_sim) / (busy_end - rtf_wall);
-      lockstep_wait_share_ = lockstep_wait_ / (busy_end - rtf_wall);
-      lockstep_wait_ = 0.0;
-      rtf_wall = busy_end;
-      rtf_sim = t;
-    }
-    if (sim_speed_ > 0.0) {
-      // Keep simulated time at sim_speed × wall time since the start.
-      const double due = wall_start + t / sim_speed_;
-      const double wait = due - omni_hw::monotonicNow();
-      if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
-    }
-  }
-}
-
-void ControlLoop::onSync(const omni_msgs::SimSync& msg) {
-  {
-    std::lock_guard<std::mutex> lock(sync_mutex_);
-    barrier_.sync(globalName(msg.client), msg.until.toSec(), msg.published,
-                  msg.publisher.empty() ? "" : globalName(msg.publisher), omni_hw::monotonicNow());
-  }
-  sync_cv_.notify_all();
-}
-
-void ControlLoop::onClockUnsubscribed(const std::string& caller_id) {
-  std::vector<std::string> dropped;
-  {
-    std::lock_guard<std::mutex> lock(sync_mutex_);
-    dropped = barrier_.dropPublisher(globalName(caller_id));
-  }
-  for (const std::string& name : dropped)
-    ROS_WARN("sim: lockstep client '%s' dropped: its process %s left /clock", name.c_str(), caller_id.c_str());
-  if (!dropped.empty()) sync_cv_.notify_all();
-}
-
-bool ControlLoop::clientWouldHold(double t) {
-  std::lock_guard<std::mutex> lock(sync_mutex_);
-  return barrier_.wouldHold(t);
-}
-
-void ControlLoop::waitForSyncClients(double t) {
-  std::unique_lock<std::mutex> lock(sync_mutex_);
-  const double wait_start = omni_hw::monotonicNow();
-  while (running_ && ros::ok()) {
-    const std::optional<std::string> blocking = barrier_.blocking(t);
-    if (!blocking) {
-      lockstep_wait_ += omni_hw::monotonicNow() - wait_start;
-      return;
-    }
-    const LockstepBarrier::Client& client = *barrier_.find(*blocking);
-    const auto received = static_cast<unsigned long>(barrier_.receivedFrom(client.publisher));
-    if (omni_hw::monotonicNow() - client.heard > sync_timeout_) {
-      ROS_WARN("sim: lockstep client '%s' silent for %.1f s of wall time at %.3f s (it allowed "
-               "%.3f s; %lu of its %lu inputs arrived); dropped",
-               blocking->c_str(), sync_timeout_, t, client.until, received,
-               static_cast<unsigned long>(client.published));
-      barrier_.drop(*blocking);
-      continue;
-    }
-    if (omni_hw::monotonicNow() - wait_start > 1.0)
-      ROS_WARN_THROTTLE(1.0, "sim: waiting at %.3f s for lockstep client '%s' (it allowed %.3f s; %lu of its %lu inputs arrived)",
-                      t, blocking->c_str(), client.until, received, static_cast<unsigned long>(client.published));
-    const double before = omni_hw::monotonicNow();
-    sync_cv_.wait_for(lock, std::chrono::milliseconds(20));
-    barrier_.addWait(*blocking, omni_hw::monotonicNow() - before);  // by name: it may have been dropped meanwhile
-  }
-}
-
 void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event) {
   const geometry_msgs::Twist& msg = *event.getConstMessage();
   CommandResult result;
@@ -319,13 +196,7 @@ void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>&
     // simulation), stamped with the cycle in progress.
     result = controller_->setCommand({msg.linear.x, msg.linear.y, msg.angular.z}, safety_->cycleTime());
   }
-  if (hw_->simulated()) {
-    {
-      std::lock_guard<std::mutex> lock(sync_mutex_);
-      barrier_.input(event.getPublisherName());
-    }
-    sync_cv_.notify_all();
-  }
+  if (sim_clock_) sim_clock_->commandFrom(event.getPublisherName());
   if (result == CommandResult::RejectedNonFinite || result == CommandResult::RejectedOutOfBounds) {
     ROS_WARN_THROTTLE(1.0, "cmd_vel (%g, %g, %g) %s", msg.linear.x, msg.linear.y, msg.angular.z,
                       toString(result));
@@ -421,7 +292,7 @@ void ControlLoop::publishOdometry(const ros::Time& now) {
 
 void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const double p99 = timing_.jitterQuantile(0.99);
-  if (hw_->simulated())
+  if (sim_clock_)
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "stepped on simulated time");
   else if (timing_.samples() == 0)
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "loop not started by the monotonic pacer");
@@ -436,13 +307,8 @@ void ControlLoop::diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("busy p99 (ms)", timing_.busyQuantile(0.99) * 1e3);
   stat.add("overruns", timing_.overruns());
   stat.add("cycles", timing_.cycles());
-  if (hw_->simulated()) {
-    stat.add("sim_speed (0 = as fast as possible)", sim_speed_);
-    stat.add("real-time factor", real_time_factor_);
-    stat.add("share of wall time waiting for lockstep clients", lockstep_wait_share_);
-    std::lock_guard<std::mutex> lock(sync_mutex_);
-    for (const auto& [name, client] : barrier_.clients()) stat.add("wall time waited for " + name + " (s)", client.waited);
-  }
+  if (sim_clock_)
+    for (const auto& [key, value] : sim_clock_->diagnosticValues()) stat.add(key, value);
 }
 
 void ControlLoop::diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& stat) {

@@ -19,7 +19,7 @@
 #include "omni_description/ros_params.hpp"
 #include "omni_hw/cunet_params.hpp"
 #include "omni_hw/driver_station.hpp"
-#include "omni_hw/hardware_factory.hpp"
+#include "omni_hw/motor_params_ros.hpp"
 #include "omni_hw/loop_timing.hpp"
 
 using omni_description::ParameterError;

@@ -34,7 +34,7 @@
   <param name="/use_sim_time" value="$(eval hardware == 'bullet')"/>
 
   <group if="$(eval pc != 'vision')">
-  <include file="$(find omni_control)/launch/base.launch">
+  <include file="$(find omni_sim)/launch/sim_base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
     <arg name="floor" value="$(arg floor)"/>
     <arg name="start_x" value="$(arg start_x)"/>
@@ -60,7 +60,7 @@
   <group if="$(eval pc != 'control')">
   <node pkg="nodelet" type="nodelet" name="camera_manager" clear_params="true" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="sim_camera" clear_params="true" output="screen"
-        args="load omni_vision/SimCamera camera_manager">
+        args="load omni_sim/SimCamera camera_manager">
     <param name="camera_info_url" value="$(arg camera_info_url)"/>
     <param name="true_camera_height" value="$(arg true_camera_height)"/>
     <param name="true_camera_tilt_deg" value="$(arg true_camera_tilt_deg)"/>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest: the simulated camera (omni_vision/SimCamera) in lockstep with the simulator.
+"""rostest: the simulated camera (omni_sim/SimCamera) in lockstep with the simulator.
 
 The test is a lockstep client of the simulator itself (omni_system.sim_client), and so is
 the camera. It checks:
@@ -294,7 +294,7 @@ class SimCameraTest(unittest.TestCase):
         # After test_sim_camera (alphabetical order): the simulator waits for that one's client.
         nodelet = roslib.packages.find_node('nodelet', 'nodelet')[0]
         for value, shown in (('20.0', '20'), ('-10.5', '-10.5')):
-            proc = subprocess.run([nodelet, 'standalone', 'omni_vision/SimCamera', '__name:=bad_offset',
+            proc = subprocess.run([nodelet, 'standalone', 'omni_sim/SimCamera', '__name:=bad_offset',
                                    '_camera_clock_offset:=' + value], capture_output=True, text=True, timeout=30)
             out = proc.stdout + proc.stderr
             self.assertNotEqual(proc.returncode, 0, out)

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -12,14 +11,14 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
-#include <omni_msgs/SimSync.h>
+#include <pluginlib/class_loader.hpp>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
-#include "omni_control/lockstep_barrier.hpp"
 #include "omni_control/safety_clock.hpp"
 #include "omni_description/inline_callback_queue.hpp"
+#include "omni_hw/hardware_plugin.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_hw/robot_hw.hpp"
 
@@ -41,17 +40,10 @@ class ControlLoop {
   void cycle(const ros::Time& stamp, double safety_time, double period);
 
  private:
-  void run();           // paced on the monotonic clock, stamped with ROS time
-  void runSimulated();  // steps simulated time, publishes /clock, paced by sim_speed
+  void run();  // real hardware: paced on the monotonic clock, stamped with ROS time
   // Real hardware: zero to every wheel for a few cycles (shutdown, a failed loop thread).
   void commandZero();
   void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
-  void onSync(const omni_msgs::SimSync& msg);
-  // A process stopped listening to /clock: its lockstep clients are gone with it.
-  void onClockUnsubscribed(const std::string& caller_id);
-  // Lockstep: blocks until no sync client still has to react to a time before `t`.
-  void waitForSyncClients(double t);
-  bool clientWouldHold(double t);
   void publishJointStates(const ros::Time& now);
   void publishOdometry(const ros::Time& now);
   void diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -59,7 +51,11 @@ class ControlLoop {
   void diagnoseHardware(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
+  // The loader and the plugin outlive the hardware they built: its code is in their library.
+  pluginlib::ClassLoader<omni_hw::HardwarePlugin> hardware_loader_;
+  pluginlib::UniquePtr<omni_hw::HardwarePlugin> hardware_plugin_;
   std::unique_ptr<omni_hw::RobotHW> hw_;
+  std::unique_ptr<omni_hw::SimulationClock> sim_clock_;  // null on real time
   std::unique_ptr<SafetyClock> safety_;
   std::vector<omni_hw::VelocityJointHandle> joints_;
   std::unique_ptr<BaseController> controller_;
@@ -74,8 +70,8 @@ class ControlLoop {
   double inconsistency_warn_;
   std::vector<double> pose_covariance_, twist_covariance_;
 
-  // cmd_vel and the lockstep syncs are handled on roscpp's network thread (declared before
-  // the subscribers, which it outlives).
+  // cmd_vel is handled on roscpp's network thread (declared before the subscriber, which it
+  // outlives).
   omni_description::InlineCallbackQueue inline_queue_;
   ros::Subscriber cmd_sub_;
   ros::Publisher joint_state_pub_, odom_pub_;
@@ -87,20 +83,6 @@ class ControlLoop {
   std::atomic<bool> force_diagnostics_{false};
   omni_hw::HardwareHealth::Level last_health_ = omni_hw::HardwareHealth::Level::Ok;
   CommandResult last_refusal_ = CommandResult::Accepted;
-  double sim_speed_ = 1.0;
-  double real_time_factor_ = 0.0;
-  double lockstep_wait_ = 0.0;        // s of wall time waited for clients since the last report
-  double lockstep_wait_share_ = 0.0;  // of the last report's wall time
-  ros::Publisher clock_pub_;
-  ros::Subscriber sync_sub_;
-
-  // Lockstep clients (omni_msgs/SimSync): what each allows and how many inputs it sent.
-  std::mutex sync_mutex_;
-  std::condition_variable sync_cv_;
-  LockstepBarrier barrier_;
-  std::vector<std::string> expected_clients_;
-  double sync_timeout_ = 2.0;
-  std::int64_t clock_divider_ = 1;  // loop cycles per /clock message
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

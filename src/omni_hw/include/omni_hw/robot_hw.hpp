@@ -60,13 +60,6 @@ class RobotHW {
   virtual HardwareHealth health() const { return {}; }
   // Key/value detail for /diagnostics (counters, per-device state); called at its 1 Hz.
   virtual DiagnosticValues diagnosticValues() const { return {}; }
-  // True for a simulation that owns time: the control loop then steps it on simulated time
-  // (and publishes /clock) instead of pacing itself on the monotonic clock.
-  virtual bool simulated() const { return false; }
-  // A simulation publishes its state (the ground truth) of `time` here if it has not yet.
-  // The control loop calls it after each cycle at which a lockstep client will wait, so the
-  // client has the state of the time it waits at.
-  virtual void publishSimState(double /*time*/) {}
 
   const std::vector<std::string>& jointNames() const { return names_; }
   std::size_t size() const { return names_.size(); }

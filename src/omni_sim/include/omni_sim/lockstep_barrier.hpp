@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace omni_control {
+namespace omni_sim {
 
 class LockstepBarrier {
  public:
@@ -51,4 +51,4 @@ class LockstepBarrier {
   std::map<std::string, std::uint64_t> received_;
 };
 
-}  // namespace omni_control
+}  // namespace omni_sim

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "omni_hw/omni_physics.hpp"
+#include "omni_sim/omni_physics.hpp"
 
-namespace omni_hw::test {
+namespace omni_sim::test {
 
 inline SimRobotModel defaultModel() {
   SimRobotModel m;
@@ -33,4 +33,4 @@ inline std::vector<double> paperJointSpeeds(double vx, double vy, double wz) {
   return {(vx + l * wz) / r, (-vx + l * wz) / r, (-vy + l * wz) / r, (vy + l * wz) / r};
 }
 
-}  // namespace omni_hw::test
+}  // namespace omni_sim::test

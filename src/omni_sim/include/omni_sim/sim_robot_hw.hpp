@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "omni_hw/omni_physics.hpp"
+#include "omni_sim/omni_physics.hpp"
 #include "omni_hw/robot_hw.hpp"
 
-namespace omni_hw {
+namespace omni_sim {
 
-class SimRobotHW : public RobotHW {
+class SimRobotHW : public omni_hw::RobotHW {
  public:
   // The joints must be the physics model's wheels, in the same order.
   SimRobotHW(std::vector<std::string> joint_names, std::unique_ptr<OmniPhysics> physics);
@@ -20,7 +20,6 @@ class SimRobotHW : public RobotHW {
   // driving the motors with the commands of the last write().
   void read(double time, double period) override;
   void write(double time, double period) override;
-  bool simulated() const override { return true; }
 
   OmniPhysics& physics() { return *physics_; }
   const OmniPhysics& physics() const { return *physics_; }
@@ -31,4 +30,4 @@ class SimRobotHW : public RobotHW {
   double pending_ = 0.0;
 };
 
-}  // namespace omni_hw
+}  // namespace omni_sim

@@ -7,7 +7,7 @@
 // (from cv::projectPoints of their bounding boxes) rays are cast: 4×4 per pixel in the boxes
 // of the balls and masts, and in the chassis' box one ray per pixel corner, with 4×4 only
 // where the corners disagree (its edges). Then blur (redone only around the robot) and noise.
-#include "omni_vision/sim_camera_renderer.hpp"
+#include "omni_sim/sim_camera_renderer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +20,7 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace omni_vision {
+namespace omni_sim {
 
 namespace {
 
@@ -800,4 +800,4 @@ cv::Point2d SimCameraRenderer::project(const Eigen::Vector3d& world_point) const
   return q.front();
 }
 
-}  // namespace omni_vision
+}  // namespace omni_sim

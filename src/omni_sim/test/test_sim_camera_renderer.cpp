@@ -10,16 +10,16 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "omni_vision/sim_camera_renderer.hpp"
+#include "omni_sim/sim_camera_renderer.hpp"
 
 namespace {
 
-using omni_vision::SimBall;
-using omni_vision::SimCameraIntrinsics;
-using omni_vision::SimCameraPose;
-using omni_vision::SimCameraRenderer;
-using omni_vision::SimRenderSettings;
-using omni_vision::SimRobotScene;
+using omni_sim::SimBall;
+using omni_sim::SimCameraIntrinsics;
+using omni_sim::SimCameraPose;
+using omni_sim::SimCameraRenderer;
+using omni_sim::SimRenderSettings;
+using omni_sim::SimRobotScene;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTilt = 45.47 * kPi / 180.0;

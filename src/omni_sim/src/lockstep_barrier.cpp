@@ -1,6 +1,6 @@
-#include "omni_control/lockstep_barrier.hpp"
+#include "omni_sim/lockstep_barrier.hpp"
 
-namespace omni_control {
+namespace omni_sim {
 
 namespace {
 constexpr double kTimeEps = 1e-6;  // stamps are whole nanoseconds
@@ -67,4 +67,4 @@ std::vector<std::string> LockstepBarrier::dropPublisher(const std::string& publi
   return dropped;
 }
 
-}  // namespace omni_control
+}  // namespace omni_sim

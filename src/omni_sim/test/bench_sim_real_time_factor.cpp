@@ -9,7 +9,7 @@
 
 #include "omni_control/base_controller.hpp"
 #include "omni_description/urdf_geometry.hpp"
-#include "omni_hw/sim_robot_hw.hpp"
+#include "omni_sim/sim_robot_hw.hpp"
 
 using omni_description::wheelGeometryFromUrdf;
 using omni_description::simModelFromUrdf;
@@ -63,12 +63,12 @@ void BM_ControlLoopOnBulletPhysics(benchmark::State& state) {
   const std::string xml = urdf();
   const auto joints = defaultWheelJoints();
   const OmniKinematics kin(wheelGeometryFromUrdf(xml, joints));
-  auto physics = std::make_unique<omni_hw::OmniPhysics>(simModelFromUrdf(xml, joints),
-                                                        omni_hw::floorByName("carpet"),
-                                                        omni_hw::PhysicsParams{},
+  auto physics = std::make_unique<omni_sim::OmniPhysics>(simModelFromUrdf(xml, joints),
+                                                        omni_sim::floorByName("carpet"),
+                                                        omni_sim::PhysicsParams{},
                                                         omni_hw::MotorParams{}, omni_hw::DriverParams{});
   physics->reset(0.0, 1.2, 0.0);
-  omni_hw::SimRobotHW hw(joints, std::move(physics));
+  omni_sim::SimRobotHW hw(joints, std::move(physics));
   runLoop(state, hw, kin);
 }
 }  // namespace

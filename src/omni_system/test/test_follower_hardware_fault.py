@@ -23,7 +23,7 @@ from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 
-from goal_helpers import GOAL_STATUS_NAMES as NAMES, make_goal
+from omni_system.sim_client import GOAL_STATUS_NAMES as NAMES, make_goal
 
 STATUS = 'test_hw: hardware'
 
@@ -135,4 +135,4 @@ class FollowerHardwareFault(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_follower_hardware_fault')
-    rostest.rosrun('omni_control', 'test_follower_hardware_fault', FollowerHardwareFault)
+    rostest.rosrun('omni_system', 'test_follower_hardware_fault', FollowerHardwareFault)

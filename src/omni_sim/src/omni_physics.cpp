@@ -1,4 +1,4 @@
-#include "omni_hw/omni_physics.hpp"
+#include "omni_sim/omni_physics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 // BT_USE_DOUBLE_PRECISION: a mismatch would break the ABI silently.
 static_assert(sizeof(btScalar) == sizeof(double), "build against bullet-float64");
 
-namespace omni_hw {
+namespace omni_sim {
 namespace {
 
 btVector3 toBt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -294,4 +294,4 @@ GroundTruth OmniPhysics::groundTruth() const {
   return gt;
 }
 
-}  // namespace omni_hw
+}  // namespace omni_sim

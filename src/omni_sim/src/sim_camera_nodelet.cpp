@@ -1,4 +1,4 @@
-// omni_vision/SimCamera: the simulated overhead camera, a lockstep client of the simulator.
+// omni_sim/SimCamera: the simulated overhead camera, a lockstep client of the simulator.
 //
 // Frame k is captured at the simulated time t_k = k / fps, rendered from the ground truth
 // (/sim/ground_truth, interpolated between the two samples around t_k) and published on
@@ -44,9 +44,11 @@
 #include "omni_description/lockstep_client.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
-#include "omni_vision/sim_camera_renderer.hpp"
+#include "omni_hw/loop_timing.hpp"
+#include "omni_sim/frame_scheduler.hpp"
+#include "omni_sim/sim_camera_renderer.hpp"
 
-namespace omni_vision {
+namespace omni_sim {
 
 using omni_description::ParameterError;
 using omni_description::readParam;
@@ -56,10 +58,6 @@ namespace {
 
 constexpr double kTimeEps = 1e-6;  // s: stamps are whole nanoseconds, frame times are not
 constexpr double kDefaultStep = 0.002;  // the control loop's default period, until measured
-
-double wallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::string quoted(const ros::NodeHandle& nh, const std::string& name) {
   return "parameter '" + nh.resolveName(name) + "'";
@@ -182,6 +180,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     latency_ = readRange(pnh, "latency", 0.0, 0.0, 10.0, false);
     // Beyond +-10 s a clock is not "off", it is unset; the fusion refuses fixes far sooner.
     clock_offset_ = readRange(pnh, "camera_clock_offset", 0.0, -10.0, 10.0, false);
+    schedule_ = std::make_unique<FrameScheduler>(FrameScheduler::Config{fps_, latency_, clock_offset_});
     settings_.noise = readRange(pnh, "noise", 1.0, 0.0, 25.0, false);
     settings_.blur = readRange(pnh, "blur", 0.0, 0.0, 20.0, false);
     settings_.light = readRange(pnh, "light", 1.0, 0.0, 10.0, false);
@@ -330,104 +329,82 @@ class SimCameraNodelet : public nodelet::Nodelet {
   }
 
   void run() {
+    using Action = FrameScheduler::Action;
+    FrameScheduler& schedule = *schedule_;
     std::unique_lock<std::mutex> lock(mutex_);
-    std::uint64_t k = 0;        // next frame to capture
-    bool started = false;
-    double capture_blocked_since = -1.0;  // wall time the clock passed t_k without a pose
-    std::deque<Pending> pending;          // captured, waiting for t_k + latency
+    std::deque<Pending> pending;  // rendered, waiting for their publication time
     while (!stop_ && ros::ok()) {
       if (restart_) {
         restart_ = false;
-        started = false;
+        schedule.restart();
         pending.clear();
         NODELET_WARN("sim camera: simulated time went back; starting again");
       }
-      if (!started) {
-        if (simNow() < 0.0) {
-          cv_.wait_for(lock, std::chrono::milliseconds(50));
-          continue;
-        }
-        // The first frame after the time we joined at (and with a stamp after time 0: a
-        // clock behind would give early frames a negative stamp).
-        k = static_cast<std::uint64_t>(std::floor(simNow() * fps_ + kTimeEps)) + 1;
-        if (clock_offset_ < 0.0)
-          k = std::max(k, static_cast<std::uint64_t>(std::floor(-clock_offset_ * fps_ + kTimeEps)) + 1);
-        started = true;
-        lock.unlock();
-        sendSync(k / fps_ + latency_);
-        lock.lock();
-        continue;
-      }
-
-      const double t_cap = k / fps_;
-      // Capture: once the ground truth at t_k is in, or the clock is past t_k and no newer
-      // sample is due (or none came within a grace period).
-      bool capture = false;
-      if (!truth_.empty() && truth_.back().stamp >= t_cap - kTimeEps) {
-        capture = true;
-      } else if (clock_ >= t_cap - kTimeEps) {
-        const bool none_due = truth_step_ > 0.0 && !truth_.empty() && truth_.back().stamp + truth_step_ > clock_ + kTimeEps;
-        if (capture_blocked_since < 0.0) capture_blocked_since = wallNow();
-        capture = none_due || wallNow() - capture_blocked_since > 0.2;
-      }
-      if (capture) {
-        capture_blocked_since = -1.0;
-        if (truth_.empty()) {
+      FrameScheduler::Inputs in;
+      in.sim_now = simNow();
+      in.clock = clock_;
+      in.have_truth = !truth_.empty();
+      in.newest_truth = truth_.empty() ? 0.0 : truth_.back().stamp;
+      in.truth_step = truth_step_;
+      in.wall_now = omni_hw::monotonicNow();
+      const FrameScheduler::Decision d = schedule.next(in);
+      switch (d.action) {
+        case Action::Start:
+          lock.unlock();
+          sendSync(d.sync_until);
+          lock.lock();
+          break;
+        case Action::Skip:
           ++frames_skipped_;
-          ++k;
           NODELET_WARN_THROTTLE(5.0, "sim camera: no ground truth on /sim/ground_truth; frame at %.3f s skipped",
-                                t_cap);
-          if (pending.empty()) {
+                                schedule.captureTime(d.frame));
+          if (d.sync) {
             lock.unlock();
-            sendSync(k / fps_ + latency_);
+            sendSync(d.sync_until);
             lock.lock();
           }
-          continue;
+          break;
+        case Action::Capture: {
+          bool interpolated = false;
+          const Eigen::Isometry3d pose = poseAt(schedule.captureTime(d.frame), interpolated);
+          if (!interpolated) ++frames_from_newest_;
+          // The oldest sample still needed is the last one at or before the next capture.
+          const double next_cap = schedule.captureTime(d.frame + 1);
+          while (truth_.size() >= 2 && truth_[1].stamp <= next_cap) truth_.pop_front();
+          const Eigen::Vector2d start = start_pose_.position.head<2>();
+          lock.unlock();
+          Pending p{d.frame, renderFrame(pose, d.frame, start)};
+          lock.lock();
+          pending.push_back(std::move(p));
+          break;
         }
-        bool interpolated = false;
-        const Eigen::Isometry3d pose = poseAt(t_cap, interpolated);
-        if (!interpolated) ++frames_from_newest_;
-        // The oldest sample still needed is the last one at or before the next capture.
-        const double next_cap = (k + 1) / fps_;
-        while (truth_.size() >= 2 && truth_[1].stamp <= next_cap) truth_.pop_front();
-        const Eigen::Vector2d start = start_pose_.position.head<2>();
-        lock.unlock();
-        Pending p;
-        p.k = k;
-        p.image = renderFrame(pose, k, start);
-        lock.lock();
-        pending.push_back(std::move(p));
-        ++k;
-        continue;
-      }
-
-      // Publish: once the simulation has reached t_k + latency.
-      if (!pending.empty() && simNow() >= pending.front().k / fps_ + latency_ - kTimeEps) {
-        Pending p = std::move(pending.front());
-        pending.pop_front();
-        const double next = (pending.empty() ? k : pending.front().k) / fps_ + latency_;
-        ++frames_published_;
-        lock.unlock();
-        auto info = boost::make_shared<sensor_msgs::CameraInfo>(info_);
-        info->header = p.image->header;
-        camera_pub_.publish(p.image, info);
-        sendSync(next);
-        updater_->update();
-        lock.lock();
-        continue;
-      }
-
-      // Nothing to do until the simulation reaches the next capture or publication. A sync
-      // lost while the connection was being set up (or a changed estimate of the cycle
-      // period) is made good by resending.
-      wake_at_ = std::min(t_cap, pending.empty() ? t_cap : pending.front().k / fps_ + latency_) - kTimeEps;
-      cv_.wait_for(lock, std::chrono::milliseconds(20));
-      wake_at_ = -1.0;
-      if (sync_.sinceSent() > 0.1) {
-        lock.unlock();
-        sendSync(sync_.target());
-        updater_->update();
-        lock.lock();
+        case Action::Publish: {
+          Pending p = std::move(pending.front());
+          pending.pop_front();
+          ++frames_published_;
+          lock.unlock();
+          auto info = boost::make_shared<sensor_msgs::CameraInfo>(info_);
+          info->header = p.image->header;
+          camera_pub_.publish(p.image, info);
+          sendSync(d.sync_until);
+          updater_->update();
+          lock.lock();
+          break;
+        }
+        case Action::Wait:
+          // Nothing to do until the simulation reaches the next capture or publication (or
+          // it was not started yet). A sync lost while the connection was being set up (or a
+          // changed estimate of the cycle period) is made good by resending.
+          wake_at_ = d.wake_at;
+          cv_.wait_for(lock, std::chrono::milliseconds(schedule.started() ? 20 : 50));
+          wake_at_ = -1.0;
+          if (schedule.started() && sync_.sinceSent() > 0.1) {
+            lock.unlock();
+            sendSync(sync_.target());
+            updater_->update();
+            lock.lock();
+          }
+          break;
       }
     }
   }
@@ -437,9 +414,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
       // Built at the first frame: the distractors keep away from where the robot starts.
       SimRenderSettings s = settings_;
       s.robot_start = start;
-      const double t0 = wallNow();
+      const double t0 = omni_hw::monotonicNow();
       renderer_ = std::make_unique<SimCameraRenderer>(intrinsics_, pose_, scene_, s);
-      NODELET_INFO("sim camera: scene ready in %.0f ms (robot starts at %.3f, %.3f)", (wallNow() - t0) * 1e3,
+      NODELET_INFO("sim camera: scene ready in %.0f ms (robot starts at %.3f, %.3f)", (omni_hw::monotonicNow() - t0) * 1e3,
                    start.x(), start.y());
     }
     auto image = boost::make_shared<sensor_msgs::Image>();
@@ -452,9 +429,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
     image->step = static_cast<std::uint32_t>(3 * intrinsics_.width);
     image->data.resize(static_cast<std::size_t>(image->step) * image->height);
     cv::Mat view(intrinsics_.height, intrinsics_.width, CV_8UC3, image->data.data(), image->step);
-    const double t0 = wallNow();
+    const double t0 = omni_hw::monotonicNow();
     renderer_->render(pose, k, view);
-    const double dt = wallNow() - t0;
+    const double dt = omni_hw::monotonicNow() - t0;
     std::lock_guard<std::mutex> lock(mutex_);
     ++frames_rendered_;
     render_last_ = dt;
@@ -464,8 +441,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     return image;
   }
 
-  // The camera computer's stamp of frame k: its capture time on a clock ahead by the offset.
-  double stampOf(std::uint64_t k) const { return k / fps_ + clock_offset_; }
+  double stampOf(std::uint64_t k) const { return schedule_->stampOf(k); }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -510,6 +486,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   std::unique_ptr<diagnostic_updater::Updater> updater_;
 
   // Camera thread only.
+  std::unique_ptr<FrameScheduler> schedule_;
   std::unique_ptr<SimCameraRenderer> renderer_;
   std::thread thread_;
 
@@ -528,6 +505,6 @@ class SimCameraNodelet : public nodelet::Nodelet {
   double render_last_ = 0.0, render_sum_ = 0.0, render_max_ = 0.0, last_stamp_ = 0.0;
 };
 
-}  // namespace omni_vision
+}  // namespace omni_sim
 
-PLUGINLIB_EXPORT_CLASS(omni_vision::SimCameraNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(omni_sim::SimCameraNodelet, nodelet::Nodelet)

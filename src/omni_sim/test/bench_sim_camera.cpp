@@ -5,11 +5,11 @@
 
 #include <opencv2/core.hpp>
 
-#include "omni_vision/sim_camera_renderer.hpp"
+#include "omni_sim/sim_camera_renderer.hpp"
 
 namespace {
 
-using namespace omni_vision;
+using namespace omni_sim;
 
 SimCameraIntrinsics seedCamera(int scale) {
   SimCameraIntrinsics in;

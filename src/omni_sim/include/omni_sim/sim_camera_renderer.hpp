@@ -21,7 +21,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-namespace omni_vision {
+namespace omni_sim {
 
 struct SimCameraIntrinsics {
   int width = 0;
@@ -140,4 +140,4 @@ class SimCameraRenderer {
   std::unique_ptr<Scratch> scratch_;
 };
 
-}  // namespace omni_vision
+}  // namespace omni_sim

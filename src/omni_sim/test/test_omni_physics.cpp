@@ -5,13 +5,13 @@
 #include <cstdio>
 #include <numeric>
 
-#include "omni_hw/omni_physics.hpp"
-#include "omni_hw/sim_robot_hw.hpp"
+#include "omni_sim/omni_physics.hpp"
+#include "omni_sim/sim_robot_hw.hpp"
 #include "sim_test_model.hpp"
 
-using namespace omni_hw;
-using omni_hw::test::defaultModel;
-using omni_hw::test::paperJointSpeeds;
+using namespace omni_sim;
+using omni_sim::test::defaultModel;
+using omni_sim::test::paperJointSpeeds;
 
 namespace {
 
@@ -188,7 +188,6 @@ TEST(OmniPhysics, SameInputsGiveTheSameRun) {
 
 TEST(SimRobotHW, StepsPhysicsInWholeStepsFromCommands) {
   SimRobotHW hw({"wheel_0_joint", "wheel_1_joint", "wheel_2_joint", "wheel_3_joint"}, makePhysics());
-  EXPECT_TRUE(hw.simulated());
   auto cmd = hw.velocityHandle("wheel_0_joint");
   auto cmd1 = hw.velocityHandle("wheel_1_joint");
   cmd.setCommand(4.0);

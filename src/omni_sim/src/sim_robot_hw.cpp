@@ -1,9 +1,9 @@
-#include "omni_hw/sim_robot_hw.hpp"
+#include "omni_sim/sim_robot_hw.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace omni_hw {
+namespace omni_sim {
 
 SimRobotHW::SimRobotHW(std::vector<std::string> joint_names, std::unique_ptr<OmniPhysics> physics)
     : RobotHW(std::move(joint_names)), physics_(std::move(physics)) {
@@ -35,4 +35,4 @@ void SimRobotHW::write(double /*time*/, double /*period*/) {
     targets_[i] = std::isfinite(command_[i]) ? command_[i] : 0.0;
 }
 
-}  // namespace omni_hw
+}  // namespace omni_sim

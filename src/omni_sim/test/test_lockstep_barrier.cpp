@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "omni_control/lockstep_barrier.hpp"
+#include "omni_sim/lockstep_barrier.hpp"
 
-using namespace omni_control;
+using namespace omni_sim;
 
 TEST(LockstepBarrier, NoClientsHoldNothing) {
   LockstepBarrier b;

@@ -21,7 +21,7 @@ from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
 
-from goal_helpers import GOAL_STATUS_NAMES as NAMES, make_goal, yaw_of
+from omni_system.sim_client import GOAL_STATUS_NAMES as NAMES, make_goal, yaw_of
 
 POSE_TIMEOUT = 0.05  # s, config/follower.yaml
 
@@ -253,4 +253,4 @@ class FollowerActions(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_follower_actions')
-    rostest.rosrun('omni_control', 'test_follower_actions', FollowerActions)
+    rostest.rosrun('omni_system', 'test_follower_actions', FollowerActions)

@@ -26,11 +26,15 @@
 class btDiscreteDynamicsWorld;
 class btRigidBody;
 
-namespace omni_hw {
+namespace omni_sim {
 
 // The robot as the URDF describes it (omni_description reads it).
 using omni_description::SimRobotModel;
 using omni_description::SimWheel;
+// The motors and their drivers are the hardware's model (omni_hw), shared with the CUnet drivers.
+using omni_hw::DriverParams;
+using omni_hw::MotorDriver;
+using omni_hw::MotorParams;
 
 struct FloorParams {
   std::string name = "carpet";
@@ -111,4 +115,4 @@ class OmniPhysics {
   std::unique_ptr<Bullet> bullet_;
 };
 
-}  // namespace omni_hw
+}  // namespace omni_sim

@@ -1,0 +1,22 @@
+<launch>
+  <!-- The base on simulated hardware: omni_control's base.launch with the Bullet world
+       (hardware bullet), which owns /clock, and the simulator's parameters. -->
+  <arg name="hardware" default="bullet" doc="bullet (the Bullet world) | loopback (ideal wheels, real time)"/>
+  <arg name="floor" default="carpet" doc="carpet | hard"/>
+  <arg name="start_x" default="0.0"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0"/>
+  <arg name="sim_speed" default="1.0" doc="1 = real time, 0 = as fast as the CPU allows"/>
+
+  <include file="$(find omni_control)/launch/base.launch">
+    <arg name="hardware" value="$(arg hardware)"/>
+  </include>
+  <group if="$(eval hardware == 'bullet')" ns="control_loop">
+    <rosparam command="load" file="$(find omni_sim)/config/bullet.yaml"/>
+    <param name="floor" value="$(arg floor)"/>
+    <param name="start_x" value="$(arg start_x)"/>
+    <param name="start_y" value="$(arg start_y)"/>
+    <param name="start_yaw" value="$(arg start_yaw)"/>
+    <param name="sim_speed" value="$(arg sim_speed)"/>
+  </group>
+</launch>
