@@ -24,12 +24,12 @@ catkin_package(
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${Boost_INCLUDE_DIRS})
 
-# ROS-free core: handles, loop-back fake, pacing and timing, the motor and driver model,
-# and the CUnet shim: memory, frames, links, the motor-driver protocol, the hardware
-# interface and the simulated driver stations.
+# ROS-free core: handles, loop-back fake, pacing and timing, the motor model, and the CUnet
+# shim: memory, frames, links, the motor-driver protocol, authentication and the hardware
+# interface.
 add_library(${PROJECT_NAME}_core
   src/cunet_bus.cpp src/cunet_endpoint.cpp src/cunet_frame.cpp src/cunet_key.cpp src/cunet_memory.cpp
-  src/cunet_robot_hw.cpp src/driver_station.cpp src/faulty_link.cpp src/in_process_bus.cpp src/loop_timing.cpp
+  src/cunet_robot_hw.cpp src/faulty_link.cpp src/in_process_bus.cpp src/loop_timing.cpp
   src/motor_model.cpp src/motor_protocol.cpp src/robot_hw.cpp src/secure_session.cpp src/shm_link.cpp
   src/udp_link.cpp)
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${SODIUM_INCLUDE_DIRS})
@@ -45,11 +45,6 @@ add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_plugins src/hardware_plugins.cpp)
 target_link_libraries(${PROJECT_NAME}_plugins ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-# The four simulated motor-driver stations on the CUnet shim (launch/driver_sim.launch).
-add_executable(cunet_driver_sim src/cunet_driver_sim_node.cpp)
-target_link_libraries(cunet_driver_sim ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-add_dependencies(cunet_driver_sim ${catkin_EXPORTED_TARGETS})
-
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_plugins ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -58,7 +53,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_plugins ${PROJECT_NAME}_ros
 add_executable(cunet_keygen src/cunet_keygen.cpp)
 target_link_libraries(cunet_keygen ${PROJECT_NAME}_core)
 
-install(TARGETS cunet_driver_sim cunet_keygen RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS cunet_keygen RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY doc DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -89,8 +84,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core
     test/test_loop_timing.cpp test/test_motor_model.cpp test/test_robot_hw.cpp
-    test/test_cunet.cpp test/test_cunet_robot_hw.cpp test/test_secure_session.cpp test/test_cunet_key.cpp
-    test/test_shm_link.cpp)
+    test/test_cunet.cpp test/test_secure_session.cpp test/test_cunet_key.cpp test/test_shm_link.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
 
   # Benchmarks are built with the tests and run by `make bench`, never as tests.
@@ -98,7 +92,4 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_executable_with_gtest(bench_loop_jitter test/bench_loop_jitter.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_loop_jitter ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_loop_jitter)
-  catkin_add_executable_with_gtest(bench_cunet test/bench_cunet.cpp EXCLUDE_FROM_ALL)
-  target_link_libraries(bench_cunet ${PROJECT_NAME}_core benchmark::benchmark)
-  add_dependencies(tests bench_cunet)
 endif()

@@ -5,9 +5,8 @@
   <description>
     What talks to the real hardware of the four-omniwheel base, in the shape of ros_control's
     RobotHW: a ROS-free core (joint handles, loop pacing and timing, a loop-back fake, the
-    motor model, the CUnet shim with the motor-driver protocol and simulated driver stations),
-    the hardware plugins the control loop loads by name (loopback, cunet), the CUnet driver
-    simulator node and the bus key tool.
+    motor model, the CUnet shim with the motor-driver protocol and its authentication), the
+    hardware plugins the control loop loads by name (loopback, cunet) and the bus key tool.
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>

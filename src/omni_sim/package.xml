@@ -6,7 +6,8 @@
     Everything that exists only for simulation, around one world: the Bullet world with the
     omni base on its floor, as hardware the control loop loads by name (bullet); the
     simulator's clock and lockstep barrier; /sim/ground_truth and wheel faults; the simulated
-    camera that renders the same world.
+    camera that renders the same world; the motor driver model and the CUnet driver simulator
+    (driver_sim.launch).
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>
@@ -15,6 +16,7 @@
   <build_depend>pkg-config</build_depend>
   <depend>bullet</depend>
   <depend>camera_info_manager</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>image_transport</depend>
@@ -32,6 +34,10 @@
   <exec_depend>omni_control</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>roslib</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>python3-yaml</test_depend>
   <!-- the real-time-factor benchmark runs the base controller on the simulated base -->
   <test_depend>omni_control</test_depend>
 

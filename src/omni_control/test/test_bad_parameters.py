@@ -87,14 +87,6 @@ class BadParameters(unittest.TestCase):
         self.assertNotEqual(code, 0)
         self.assertIn('cunet/joints', out)
 
-    def test_driver_sim_bad_fraction(self):
-        self.load_cunet('/ds_bad')
-        sim = roslib.packages.find_node('omni_hw', 'cunet_driver_sim')[0]
-        code, out = run_with('ds_bad', '_driver_sim/drop_fraction:=2.0', node=sim)
-        self.assertNotEqual(code, 0)
-        self.assertIn('driver_sim/drop_fraction', out)
-        self.assertIn('[0, 1]', out)
-
     def test_follower_negative_gain(self):
         code, out = run_with('f_gain', '_linear/kp:=-1.0', node=FOLLOWER)
         self.assertNotEqual(code, 0)

@@ -19,14 +19,4 @@ MotorParams readMotorParams(const ros::NodeHandle& nh) {
   return p;
 }
 
-DriverParams readDriverParams(const ros::NodeHandle& nh) {
-  DriverParams p;
-  p.rate = readRange(nh, "driver/rate", p.rate, 0.0, 100000.0);
-  p.kp = readRange(nh, "driver/kp", p.kp, 0.0, 1000.0, false);
-  p.ki = readRange(nh, "driver/ki", p.ki, 0.0, 100000.0, false);
-  p.encoder_cpr = readRange(nh, "driver/encoder_cpr", p.encoder_cpr, 0.0, 1e7);
-  p.speed_filter = readRange(nh, "driver/speed_filter", p.speed_filter, 0.0, 1.0, false);
-  return p;
-}
-
 }  // namespace omni_hw

@@ -6,6 +6,7 @@
 #include "omni_description/ros_params.hpp"
 #include "omni_hw/hardware_plugin.hpp"
 #include "omni_hw/motor_params_ros.hpp"
+#include "omni_sim/driver_params_ros.hpp"
 #include "omni_sim/ground_truth_robot_hw.hpp"
 #include "omni_sim/lockstep_clock.hpp"
 
@@ -39,7 +40,7 @@ class BulletHardware : public omni_hw::HardwarePlugin {
     const double gt_rate = readRange(pnh, "ground_truth_rate", 100.0, 0.0, 1000.0);
 
     auto world = std::make_unique<OmniPhysics>(setup.model, floor, physics, omni_hw::readMotorParams(pnh),
-                                               omni_hw::readDriverParams(pnh));
+                                               readDriverParams(pnh));
     world->reset(start_x, start_y, start_yaw);
     ros::NodeHandle nh = setup.nh;
     auto robot = std::make_unique<GroundTruthRobotHW>(setup.joints, std::move(world), nh, gt_rate);

@@ -66,7 +66,7 @@ void BM_ControlLoopOnBulletPhysics(benchmark::State& state) {
   auto physics = std::make_unique<omni_sim::OmniPhysics>(simModelFromUrdf(xml, joints),
                                                         omni_sim::floorByName("carpet"),
                                                         omni_sim::PhysicsParams{},
-                                                        omni_hw::MotorParams{}, omni_hw::DriverParams{});
+                                                        omni_hw::MotorParams{}, omni_sim::DriverParams{});
   physics->reset(0.0, 1.2, 0.0);
   omni_sim::SimRobotHW hw(joints, std::move(physics));
   runLoop(state, hw, kin);

@@ -13,7 +13,7 @@
   <arg name="cunet_drivers_port" default="" doc="UDP port of the driver stations; empty: cunet.yaml's"/>
   <arg name="cunet_shm_name" default="" doc="shared-memory segment (transport shm); empty: cunet.yaml's"/>
 
-  <node pkg="omni_hw" type="cunet_driver_sim" name="driver_sim" output="screen" clear_params="true">
+  <node pkg="omni_sim" type="cunet_driver_sim" name="driver_sim" output="screen" clear_params="true">
     <rosparam command="load" file="$(arg cunet_config)"/>
     <rosparam command="load" file="$(find omni_hw)/config/motor.yaml"/>
     <param if="$(eval transport != '')" name="cunet/transport" value="$(arg transport)"/>

@@ -1,6 +1,5 @@
-// ROS layer: the motor and driver model's parameters (motor/*, driver/*), read the same way
-// by the CUnet hardware, the simulated base and the CUnet driver simulator, so that all of
-// them run the same component with the same values.
+// ROS layer: the motor's parameters (motor/*), read the same way by the CUnet hardware, the
+// simulated base and the CUnet driver simulator, so that all of them model the same motor.
 #pragma once
 
 #include <ros/node_handle.h>
@@ -9,8 +8,7 @@
 
 namespace omni_hw {
 
-// Throw ParameterError naming the parameter, its value and what is allowed.
+// Throws ParameterError naming the parameter, its value and what is allowed.
 MotorParams readMotorParams(const ros::NodeHandle& nh);
-DriverParams readDriverParams(const ros::NodeHandle& nh);
 
 }  // namespace omni_hw

@@ -21,7 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "omni_description/sim_model.hpp"
-#include "omni_hw/motor_model.hpp"
+#include "omni_sim/motor_driver.hpp"
 
 class btDiscreteDynamicsWorld;
 class btRigidBody;
@@ -31,10 +31,6 @@ namespace omni_sim {
 // The robot as the URDF describes it (omni_description reads it).
 using omni_description::SimRobotModel;
 using omni_description::SimWheel;
-// The motors and their drivers are the hardware's model (omni_hw), shared with the CUnet drivers.
-using omni_hw::DriverParams;
-using omni_hw::MotorDriver;
-using omni_hw::MotorParams;
 
 struct FloorParams {
   std::string name = "carpet";

@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "omni_hw/cunet_endpoint.hpp"
-#include "omni_hw/driver_station.hpp"
+#include "omni_sim/driver_station.hpp"
 #include "omni_hw/in_process_bus.hpp"
 #include "omni_hw/udp_link.hpp"
 #include "omni_hw/loop_timing.hpp"
@@ -27,6 +27,7 @@
 #include "cunet_test_bus.hpp"
 
 using namespace omni_hw;
+using namespace omni_sim;
 using omni_hw::cunet::SecureSession;
 
 namespace {

@@ -11,11 +11,16 @@
 #include "omni_hw/cunet_bus.hpp"
 #include "omni_hw/cunet_endpoint.hpp"
 #include "omni_hw/faulty_link.hpp"
-#include "omni_hw/motor_model.hpp"
+#include "omni_sim/motor_driver.hpp"
 #include "omni_hw/motor_protocol.hpp"
 #include "omni_hw/secure_session.hpp"
 
-namespace omni_hw {
+namespace omni_sim {
+
+// The bus and its protocol are the real hardware's (omni_hw).
+namespace cunet = omni_hw::cunet;
+namespace motor_protocol = omni_hw::motor_protocol;
+using omni_hw::CunetBusConfig;
 
 struct DriverStationParams {
   // Wheel plus a quarter of the robot's mass at the rim (4 kg, r = 0.05 m), kg·m² at the wheel.
@@ -122,4 +127,4 @@ class DriverSimulator {
   std::vector<std::vector<std::uint8_t>> checked_pc_;
 };
 
-}  // namespace omni_hw
+}  // namespace omni_sim

@@ -1,4 +1,4 @@
-#include "omni_hw/driver_station.hpp"
+#include "omni_sim/driver_station.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 using omni_description::checkRange;
 using omni_description::firstError;
 
-namespace omni_hw {
+namespace omni_sim {
 
 std::string validate(const DriverStationParams& p) {
   if (p.substeps < 1 || p.substeps > 100)
@@ -148,4 +148,4 @@ void DriverSimulator::cycle(double now, double dt) {
   endpoint_.nextCycle();
 }
 
-}  // namespace omni_hw
+}  // namespace omni_sim

@@ -5,15 +5,15 @@
 
 #include "omni_hw/cunet_bus.hpp"
 
-namespace omni_hw {
+namespace omni_sim {
 namespace test {
 
 // Joint i's driver at station 2 + i owning blocks 8 + 6i .. 13 + 6i (status, then trailer); `reversed` is the
 // index of a motor mounted the other way round (-1: none).
-inline CunetBusConfig fourDriverBus(int reversed = -1) {
-  CunetBusConfig b;
+inline omni_hw::CunetBusConfig fourDriverBus(int reversed = -1) {
+  omni_hw::CunetBusConfig b;
   for (int i = 0; i < 4; ++i) {
-    CunetDriverConfig d;
+    omni_hw::CunetDriverConfig d;
     d.joint = "wheel_" + std::to_string(i) + "_joint";
     d.address = static_cast<std::uint8_t>(2 + i);
     d.first_block = static_cast<std::uint8_t>(8 + 6 * i);
@@ -24,4 +24,4 @@ inline CunetBusConfig fourDriverBus(int reversed = -1) {
 }
 
 }  // namespace test
-}  // namespace omni_hw
+}  // namespace omni_sim

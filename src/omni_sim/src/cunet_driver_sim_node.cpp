@@ -18,17 +18,21 @@
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_hw/cunet_params.hpp"
-#include "omni_hw/driver_station.hpp"
 #include "omni_hw/motor_params_ros.hpp"
 #include "omni_hw/loop_timing.hpp"
+#include "omni_sim/driver_params_ros.hpp"
+#include "omni_sim/driver_station.hpp"
 
 using omni_description::ParameterError;
 using omni_description::readParam;
 using omni_description::readRange;
 using omni_description::guardedThread;
 
-namespace omni_hw {
+namespace omni_sim {
 namespace {
+
+// The bus, its links and keys, the motor: the real hardware's (omni_hw).
+using namespace omni_hw;
 
 class DriverSimNode {
  public:
@@ -232,13 +236,13 @@ class DriverSimNode {
 };
 
 }  // namespace
-}  // namespace omni_hw
+}  // namespace omni_sim
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "cunet_driver_sim");
   ros::NodeHandle nh, pnh("~");
   try {
-    omni_hw::DriverSimNode node(nh, pnh);
+    omni_sim::DriverSimNode node(nh, pnh);
     ros::spin();
   } catch (const omni_description::ParameterError& e) {
     ROS_FATAL("cunet_driver_sim: %s", e.what());

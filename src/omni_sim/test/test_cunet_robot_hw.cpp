@@ -6,11 +6,12 @@
 #include <cmath>
 
 #include "omni_hw/cunet_robot_hw.hpp"
-#include "omni_hw/driver_station.hpp"
+#include "omni_sim/driver_station.hpp"
 #include "omni_hw/in_process_bus.hpp"
 #include "cunet_test_bus.hpp"
 
 using namespace omni_hw;
+using namespace omni_sim;
 
 namespace {
 

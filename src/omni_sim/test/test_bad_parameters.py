@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""rostest: a bad parameter of the simulated base or of the CUnet driver simulator stops the
+node with a message that names the parameter, its value and what is allowed."""
+import subprocess
+import unittest
+
+import roslib.packages
+import rospy
+import rostest
+import yaml
+
+CONTROL_LOOP = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
+DRIVER_SIM = roslib.packages.find_node('omni_sim', 'cunet_driver_sim')[0]
+
+
+def run_with(node, name, *args):
+    # A fresh node name per case: private parameters stay on the server after a run.
+    proc = subprocess.run([node, '__name:=' + name] + list(args), capture_output=True, text=True, timeout=30)
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+class SimBadParameters(unittest.TestCase):
+
+    def test_unknown_floor(self):
+        code, out = run_with(CONTROL_LOOP, 'bullet_floor', '_hardware:=bullet', '_floor:=ice')
+        self.assertNotEqual(code, 0)
+        self.assertIn('ice', out)
+        self.assertIn('carpet', out)
+
+    def test_physics_step_out_of_range(self):
+        code, out = run_with(CONTROL_LOOP, 'bullet_step', '_hardware:=bullet', '_physics/step:=0.5')
+        self.assertNotEqual(code, 0)
+        self.assertIn('physics/step', out)
+        self.assertIn('0.5', out)
+
+    def test_clock_rate_above_the_loop_rate(self):
+        code, out = run_with(CONTROL_LOOP, 'bullet_clock', '_hardware:=bullet', '_clock_rate:=2000.0')
+        self.assertNotEqual(code, 0)
+        self.assertIn('clock_rate', out)
+
+    def test_driver_sim_bad_fraction(self):
+        path = roslib.packages.get_pkg_dir('omni_hw') + '/config/cunet.yaml'
+        rospy.set_param('/ds_bad', yaml.safe_load(open(path)))
+        code, out = run_with(DRIVER_SIM, 'ds_bad', '_driver_sim/drop_fraction:=2.0')
+        self.assertNotEqual(code, 0)
+        self.assertIn('driver_sim/drop_fraction', out)
+        self.assertIn('[0, 1]', out)
+
+    def test_driver_bad_gain(self):
+        path = roslib.packages.get_pkg_dir('omni_hw') + '/config/cunet.yaml'
+        rospy.set_param('/ds_gain', yaml.safe_load(open(path)))
+        code, out = run_with(DRIVER_SIM, 'ds_gain', '_driver/kp:=-2.0')
+        self.assertNotEqual(code, 0)
+        self.assertIn('driver/kp', out)
+        self.assertIn('-2', out)
+
+
+if __name__ == '__main__':
+    rospy.init_node('sim_bad_parameters')
+    rostest.rosrun('omni_sim', 'test_bad_parameters', SimBadParameters)
