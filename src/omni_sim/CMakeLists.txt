@@ -39,7 +39,8 @@ target_link_libraries(${PROJECT_NAME}_world ${PROJECT_NAME}_drivers ${BULLET_LDF
 # ROS-free simulated camera: when frames are taken, and ray-cast images of the robot's
 # marker balls and chassis on a textured floor, with its own projection code (none of the
 # tracker's).
-add_library(${PROJECT_NAME}_camera src/frame_scheduler.cpp src/sim_camera_renderer.cpp)
+add_library(${PROJECT_NAME}_camera src/floor_texture.cpp src/frame_scheduler.cpp src/image_noise.cpp
+  src/sim_camera_renderer.cpp)
 target_link_libraries(${PROJECT_NAME}_camera ${OpenCV_LIBRARIES})
 
 # Thin ROS layer: the drivers' parameters; the simulated base as the hardware plugin "bullet"
@@ -80,7 +81,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # The renderer against cv::projectPoints, the frame schedule. The tests of the camera in lockstep with the
   # simulator and the tracker's accuracy on its frames are omni_system's.
-  catkin_add_gtest(test_sim_camera_renderer test/test_sim_camera_renderer.cpp test/test_frame_scheduler.cpp)
+  catkin_add_gtest(test_sim_camera_renderer test/test_sim_camera_renderer.cpp test/test_frame_scheduler.cpp
+    test/test_image_noise.cpp)
   target_link_libraries(test_sim_camera_renderer ${PROJECT_NAME}_camera ${OpenCV_LIBRARIES} gtest_main)
 
   # Benchmarks are built with the tests and run by `make bench`, never as tests.

@@ -2,11 +2,13 @@
 //
 // Construction: a ray per pixel (normalized image coordinates from cv::undistortPoints, plus
 // their derivatives for sub-pixel rays), the lit floor texture seen through every pixel
-// (2×2 samples), the distractors drawn onto it, and the noise tables.
+// (2×2 samples; floor_texture), the distractors drawn onto it, and the noise tables
+// (image_noise).
 // Per frame: the background is copied, and only inside the image boxes of the robot's parts
 // (from cv::projectPoints of their bounding boxes) rays are cast: 4×4 per pixel in the boxes
 // of the balls and masts, and in the chassis' box one ray per pixel corner, with 4×4 only
-// where the corners disagree (its edges). Then blur (redone only around the robot) and noise.
+// where the corners disagree (its edges; ray_shapes). Then blur (redone only around the robot)
+// and noise.
 #include "omni_sim/sim_camera_renderer.hpp"
 
 #include <algorithm>
@@ -17,8 +19,10 @@
 #include <string>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "omni_sim/floor_texture.hpp"
+#include "omni_sim/seeded_hash.hpp"
 
 namespace omni_sim {
 
@@ -52,61 +56,6 @@ void checkRgb(const Eigen::Vector3d& rgb, const std::string& what) {
            ") is not RGB in [0, 1]");
 }
 
-// splitmix64's finalizer: a good 64-bit mix.
-inline std::uint64_t mix64(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-// A pseudo-random value in [-1, 1) for a lattice point.
-inline double lattice(std::uint64_t seed, std::int64_t i, std::int64_t j) {
-  const std::uint64_t h =
-      mix64(seed ^ mix64(static_cast<std::uint64_t>(i) * 0x632BE59BD9B4E019ULL +
-                         static_cast<std::uint64_t>(j) * 0x8CB92BA72F3D8DD7ULL));
-  return static_cast<double>(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
-}
-
-// Smooth value noise in [-1, 1], one lattice cell per unit.
-double valueNoise(std::uint64_t seed, double x, double y) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto i = static_cast<std::int64_t>(fx), j = static_cast<std::int64_t>(fy);
-  double tx = x - fx, ty = y - fy;
-  tx = tx * tx * (3.0 - 2.0 * tx);
-  ty = ty * ty * (3.0 - 2.0 * ty);
-  const double a = lattice(seed, i, j), b = lattice(seed, i + 1, j);
-  const double c = lattice(seed, i, j + 1), d = lattice(seed, i + 1, j + 1);
-  return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * ty;
-}
-
-// The carpet: 0.5 m tiles laid alternately (beige / grey-beige, the fibre direction turned a
-// quarter), a tone per tile, dark seams, blotches and fibres. Low saturation everywhere:
-// RGB albedo in [0, 1].
-Eigen::Vector3d carpetAlbedo(std::uint64_t seed, double x, double y) {
-  constexpr double tile = 0.5;
-  const double gx = x / tile, gy = y / tile;
-  const auto tx = static_cast<std::int64_t>(std::floor(gx));
-  const auto ty = static_cast<std::int64_t>(std::floor(gy));
-  const bool odd = ((tx + ty) & 1) != 0;
-  const Eigen::Vector3d beige(0.72, 0.65, 0.56), greige(0.64, 0.62, 0.58);
-  Eigen::Vector3d base = odd ? greige : beige;
-  double lum = 1.0 + 0.05 * lattice(seed + 11, tx, ty);
-  // Fibres: elongated fine noise, along x on one kind of tile and along y on the other.
-  const double fa = odd ? x / 0.004 : x / 0.013, fb = odd ? y / 0.013 : y / 0.004;
-  lum += 0.09 * valueNoise(seed + 12, fa, fb);
-  lum += 0.05 * valueNoise(seed + 13, x / 0.03, y / 0.03);
-  lum += 0.07 * valueNoise(seed + 14, x / 0.17, y / 0.17);
-  // Seams between tiles.
-  const double ex = std::min(gx - std::floor(gx), std::ceil(gx) - gx) * tile;
-  const double ey = std::min(gy - std::floor(gy), std::ceil(gy) - gy) * tile;
-  if (std::min(ex, ey) < 0.003) lum *= 0.8;
-  // A faint warm/cool drift over the room.
-  const double tint = 0.02 * valueNoise(seed + 15, x / 0.6, y / 0.6);
-  base += Eigen::Vector3d(tint, 0.0, -tint);
-  return (base * lum).cwiseMax(0.0).cwiseMin(1.0);
-}
-
 Eigen::Vector3d hsvToRgb(double hue_deg, double s, double v) {
   const double h = std::fmod(hue_deg, 360.0) / 60.0;
   const double c = v * s, xx = c * (1.0 - std::abs(std::fmod(h, 2.0) - 1.0)), m = v - c;
@@ -126,19 +75,6 @@ inline Eigen::Vector3d bgr255(const Eigen::Vector3d& rgb, double light) {
 
 }  // namespace
 
-// A shape the rays can hit. Spheres are in world; cylinders (vertical in base_link) in
-// base_link.
-struct SimCameraRenderer::Object {
-  enum class Shape { Sphere, Cylinder };
-  Shape shape = Shape::Sphere;
-  bool small = true;                       // sampled 4×4 everywhere in its box
-  Eigen::Vector3d centre{0.0, 0.0, 0.0};   // sphere centre (world) / axis x, y (base_link)
-  double radius = 0.0;
-  double z0 = 0.0, z1 = 0.0;               // cylinder ends (base_link)
-  Eigen::Vector3d bgr{0.0, 0.0, 0.0};      // albedo × light, 0..255
-  cv::Rect box;                            // pixels it may cover; empty when not seen
-};
-
 struct SimCameraRenderer::Scratch {
   std::vector<Object> objects;
   std::vector<cv::Point3d> corners;
@@ -148,75 +84,6 @@ struct SimCameraRenderer::Scratch {
   std::vector<int> corner_ids;
   cv::Mat blur_in, blur_out;
 };
-
-namespace {
-
-struct Hit {
-  double t = std::numeric_limits<double>::infinity();
-  int object = -1;
-  int face = 0;  // 0 sphere, 1 side, 2 top, 3 bottom
-  Eigen::Vector3d normal{0.0, 0.0, 1.0};  // world
-};
-
-// The frame's rigid transform, for the shapes in base_link.
-struct FrameGeometry {
-  Eigen::Vector3d camera;       // camera centre in world
-  Eigen::Matrix3d R_wo;         // world from optical
-  Eigen::Matrix3d R_bw;         // base from world
-  Eigen::Matrix3d R_wb;         // world from base
-  Eigen::Vector3d camera_base;  // camera centre in base_link
-};
-
-template <typename ObjectT>
-void intersect(const FrameGeometry& g, const ObjectT& o, int index, const Eigen::Vector3d& d,
-               const Eigen::Vector3d& d_base, Hit& hit) {
-  if (o.shape == ObjectT::Shape::Sphere) {
-    const Eigen::Vector3d oc = g.camera - o.centre;
-    const double a = d.squaredNorm(), b = oc.dot(d), c = oc.squaredNorm() - o.radius * o.radius;
-    const double disc = b * b - a * c;
-    if (disc < 0.0) return;
-    const double t = (-b - std::sqrt(disc)) / a;
-    if (t <= 0.0 || t >= hit.t) return;
-    hit.t = t;
-    hit.object = index;
-    hit.face = 0;
-    hit.normal = (g.camera + t * d - o.centre) / o.radius;
-    return;
-  }
-  const Eigen::Vector3d& p = g.camera_base;
-  const double ox = p.x() - o.centre.x(), oy = p.y() - o.centre.y();
-  const double r2 = o.radius * o.radius;
-  const double a = d_base.x() * d_base.x() + d_base.y() * d_base.y();
-  if (a > 0.0) {
-    const double b = ox * d_base.x() + oy * d_base.y(), c = ox * ox + oy * oy - r2;
-    const double disc = b * b - a * c;
-    if (disc >= 0.0) {
-      const double t = (-b - std::sqrt(disc)) / a;
-      const double z = p.z() + t * d_base.z();
-      if (t > 0.0 && t < hit.t && z >= o.z0 && z <= o.z1) {
-        hit.t = t;
-        hit.object = index;
-        hit.face = 1;
-        hit.normal = g.R_wb * Eigen::Vector3d(ox + t * d_base.x(), oy + t * d_base.y(), 0.0) / o.radius;
-      }
-    }
-  }
-  if (d_base.z() != 0.0) {
-    for (int end = 0; end < 2; ++end) {
-      const double zc = end == 0 ? o.z1 : o.z0;
-      const double t = (zc - p.z()) / d_base.z();
-      if (t <= 0.0 || t >= hit.t) continue;
-      const double x = ox + t * d_base.x(), y = oy + t * d_base.y();
-      if (x * x + y * y > r2) continue;
-      hit.t = t;
-      hit.object = index;
-      hit.face = end == 0 ? 2 : 3;
-      hit.normal = g.R_wb.col(2) * (end == 0 ? 1.0 : -1.0);
-    }
-  }
-}
-
-}  // namespace
 
 void SimCameraRenderer::validate(const SimCameraIntrinsics& in, const SimCameraPose& pose,
                                  const SimRobotScene& robot, const SimRenderSettings& s) {
@@ -289,22 +156,9 @@ SimCameraRenderer::SimCameraRenderer(const SimCameraIntrinsics& intrinsics, cons
   if (settings_.distractors) placeDistractors();
   buildBackground();
 
-  const std::size_t n = static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height * 3;
-  if (settings_.noise > 0.0) {
-    // Two tables of 2n values each; a frame adds a window of n from each, at offsets drawn
-    // from (seed, frame index): independent Gaussian noise per value, different per frame.
-    // Each table is clipped at ±62.5 grey levels (beyond 3.5 σ up to σ = 25).
-    const float sigma = static_cast<float>(settings_.noise * 256.0 / std::sqrt(2.0));
-    cv::RNG rng(mix64(settings_.seed ^ 0x5EEDULL));
-    for (auto* table : {&noise_a_, &noise_b_}) {
-      cv::Mat values(1, static_cast<int>(2 * n), CV_32F);
-      rng.fill(values, cv::RNG::NORMAL, 0.0, sigma);
-      table->resize(2 * n);
-      const float* v = values.ptr<float>();
-      for (std::size_t i = 0; i < 2 * n; ++i)
-        (*table)[i] = static_cast<std::int16_t>(std::clamp(std::lround(v[i]), -16000L, 16000L));
-    }
-  }
+  if (settings_.noise > 0.0)
+    noise_ = std::make_unique<ImageNoise>(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height * 3,
+                                          settings_.noise, settings_.seed);
 }
 
 SimCameraRenderer::~SimCameraRenderer() = default;
@@ -530,7 +384,7 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
   }
   const std::uint32_t stamp = sc.stamp;
 
-  FrameGeometry g;
+  RayFrame g;
   g.camera = world_from_optical_.translation();
   g.R_wo = world_from_optical_.linear();
   g.R_wb = world_from_base.linear();
@@ -541,10 +395,10 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
   std::vector<int> cand;
   cand.reserve(objects.size());
 
-  auto shade = [&](const Hit& hit) -> Eigen::Vector3d {
+  auto shade = [&](const RayHit& hit) -> Eigen::Vector3d {
     return objects[hit.object].bgr * (kAmbient + kDiffuse * std::max(0.0, hit.normal.dot(light)));
   };
-  auto cast = [&](const Eigen::Vector3d& d, Hit& hit) {
+  auto cast = [&](const Eigen::Vector3d& d, RayHit& hit) {
     bool need_base = false;
     for (int i : cand) need_base |= objects[i].shape == Object::Shape::Cylinder;
     const Eigen::Vector3d d_base = need_base ? Eigen::Vector3d(g.R_bw * d) : Eigen::Vector3d::Zero();
@@ -564,7 +418,7 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
     for (int j = 0; j < kSuper; ++j) {
       for (int i = 0; i < kSuper; ++i) {
         const double du = (i + 0.5) / kSuper - 0.5, dv = (j + 0.5) / kSuper - 0.5;
-        Hit hit;
+        RayHit hit;
         cast(rayDirection(m, g.R_wo, du, dv), hit);
         sum += hit.object >= 0 ? shade(hit) : floor_bgr;
       }
@@ -605,7 +459,7 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
         const int u = std::min(b.x + i, b.x + b.width - 1), v = std::min(b.y + j, b.y + b.height - 1);
         const double du = (b.x + i == u) ? -0.5 : 0.5, dv = (b.y + j == v) ? -0.5 : 0.5;
         candidates_at(u, v, false);
-        Hit hit;
+        RayHit hit;
         cast(rayDirection(&ray_map_[(static_cast<std::size_t>(v) * W + u) * 6], g.R_wo, du, dv), hit);
         sc.corner_ids[j * cw + i] = hit.object >= 0 ? 1 + 4 * hit.object + hit.face : 0;
       }
@@ -622,7 +476,7 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
         if (uniform && id == 0) continue;  // floor: the background is already there
         candidates_at(u, v, false);
         if (uniform) {
-          Hit hit;
+          RayHit hit;
           cast(rayDirection(&ray_map_[(static_cast<std::size_t>(v) * W + u) * 6], g.R_wo, 0.0, 0.0), hit);
           if (hit.object >= 0) {
             write(u, v, shade(hit));
@@ -740,42 +594,7 @@ void SimCameraRenderer::render(const Eigen::Isometry3d& world_from_base, std::ui
       sc.blur_out(changed - source.tl()).copyTo(out(changed));
     }
   }
-  addNoise(out, frame_index);
-}
-
-namespace {
-
-// One row: p += round((a + b) / 256), saturated to 0..255 (|a|, |b| < 2^14: no overflow).
-void addNoiseRow(std::uint8_t* p, const std::int16_t* a, const std::int16_t* b, int n) {
-  int i = 0;
-#if CV_SIMD128
-  const cv::v_int16x8 half = cv::v_setall_s16(128);
-  for (; i + 16 <= n; i += 16) {
-    cv::v_uint16x8 lo, hi;
-    cv::v_expand(cv::v_load(p + i), lo, hi);
-    const cv::v_int16x8 n_lo = cv::v_shr<8>(cv::v_load(a + i) + cv::v_load(b + i) + half);
-    const cv::v_int16x8 n_hi = cv::v_shr<8>(cv::v_load(a + i + 8) + cv::v_load(b + i + 8) + half);
-    cv::v_store(p + i, cv::v_pack_u(cv::v_reinterpret_as_s16(lo) + n_lo, cv::v_reinterpret_as_s16(hi) + n_hi));
-  }
-#endif
-  for (; i < n; ++i) {
-    const int value = p[i] + ((a[i] + b[i] + 128) >> 8);
-    p[i] = static_cast<std::uint8_t>(std::min(255, std::max(0, value)));
-  }
-}
-
-}  // namespace
-
-void SimCameraRenderer::addNoise(cv::Mat& image, std::uint64_t frame_index) const {
-  if (noise_a_.empty()) return;
-  const std::size_t n = static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height * 3;
-  const std::uint64_t h = mix64(mix64(settings_.seed) ^ (frame_index * 0xA24BAED4963EE407ULL + 0x9FB21C651E98DF25ULL));
-  const std::int16_t* a = noise_a_.data() + (h % n);
-  const std::int16_t* b = noise_b_.data() + (mix64(h) % n);
-  const int row_len = intrinsics_.width * 3;
-  for (int v = 0; v < intrinsics_.height; ++v)
-    addNoiseRow(image.ptr<std::uint8_t>(v), a + static_cast<std::size_t>(v) * row_len,
-                b + static_cast<std::size_t>(v) * row_len, row_len);
+  if (noise_) noise_->add(out, frame_index);
 }
 
 cv::Vec3d SimCameraRenderer::rvec() const {

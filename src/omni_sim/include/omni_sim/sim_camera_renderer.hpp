@@ -21,6 +21,9 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "omni_sim/image_noise.hpp"
+#include "omni_sim/ray_shapes.hpp"
+
 namespace omni_sim {
 
 struct SimCameraIntrinsics {
@@ -109,7 +112,7 @@ class SimCameraRenderer {
   const cv::Mat& background() const { return background_sharp_; }
 
  private:
-  struct Object;
+  using Object = RayShape;
   struct Scratch;
 
   void buildRayMap();
@@ -120,7 +123,6 @@ class SimCameraRenderer {
   void boundObjects(std::vector<Object>& objects, const std::vector<cv::Point3d>& corners) const;
   void renderObjects(const std::vector<Object>& objects, const Eigen::Isometry3d& world_from_base,
                      cv::Mat& target, const cv::Point& origin);
-  void addNoise(cv::Mat& image, std::uint64_t frame_index) const;
 
   SimCameraIntrinsics intrinsics_;
   SimCameraPose pose_;
@@ -136,7 +138,7 @@ class SimCameraRenderer {
   cv::Mat floor_;               // CV_32FC3 BGR 0..255, lit floor only (what a missed ray sees)
   cv::Mat background_sharp_;    // CV_8UC3 floor + distractors
   cv::Mat background_;          // the same, blurred when blur > 0
-  std::vector<std::int16_t> noise_a_, noise_b_;  // Gaussian noise tables, 1/256 grey level
+  std::unique_ptr<ImageNoise> noise_;  // none without noise
   std::unique_ptr<Scratch> scratch_;
 };
 
