@@ -34,7 +34,7 @@ add_library(${PROJECT_NAME}_core
   src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
-add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp)
+add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 

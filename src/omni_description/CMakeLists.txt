@@ -7,7 +7,7 @@ add_compile_options(-Wall -Wextra)
 
 # The bottom of the stack: the URDF and what every package reads from it, plus the small
 # roscpp helpers the nodes share. It depends on no package of ours.
-find_package(catkin REQUIRED COMPONENTS roscpp)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp)
 find_package(Eigen3 REQUIRED)
 # The rosdep key of urdfdom is liburdfdom-dev (as in ROS' own urdf package); catkin_lint
 # maps the two only with a rosdep database, which an offline machine does not have.
@@ -15,11 +15,12 @@ find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 
 # omni_description_urdf: the ROS-free URDF readers (wheels, markers, the simulator's model).
-# The ROS helpers (parameters, the inline callback queue, the thread guard) are header-only.
+# The ROS helpers (parameters, the inline callback queue, the thread guard, message
+# conversions) are header-only.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_urdf
-  CATKIN_DEPENDS roscpp
+  CATKIN_DEPENDS geometry_msgs roscpp
   DEPENDS EIGEN3
 )
 

@@ -5,7 +5,7 @@
   <description>
     Robot description of the four-omniwheel base: the URDF, the rviz config, the URDF readers
     every package shares (wheels, markers, the simulator's model; ROS-free) and small roscpp
-    helpers (parameters, the inline callback queue, the thread guard). It depends on no other
+    helpers (parameters, the inline callback queue, the thread guard, message conversions). It depends on no other
     package of the stack.
   </description>
 
@@ -14,6 +14,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <depend>geometry_msgs</depend>
   <depend>roscpp</depend>
   <depend>eigen</depend>
   <depend>liburdfdom-dev</depend>

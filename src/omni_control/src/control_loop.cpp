@@ -7,7 +7,9 @@
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/JointState.h>
 
+#include "omni_control/limit_params.hpp"
 #include "omni_description/guarded_thread.hpp"
+#include "omni_description/msg_conversions.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
 
@@ -43,13 +45,8 @@ void fillCovariance(boost::array<double, 36>& cov, const std::vector<double>& di
 BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
   const BaseControllerConfig d;
   BaseControllerConfig c;
-  auto axis = [&](const std::string& ns, const AxisLimits& def) {
-    return AxisLimits{readRange(pnh, ns + "/max_velocity", def.max_velocity, 0.0, 100.0),
-                      readRange(pnh, ns + "/max_acceleration", def.max_acceleration, 0.0, 1000.0),
-                      readRange(pnh, ns + "/max_deceleration", def.max_deceleration, 0.0, 1000.0)};
-  };
-  c.linear = axis("linear", d.linear);
-  c.angular = axis("angular", d.angular);
+  c.linear = readAxisLimits(pnh, "linear", d.linear);
+  c.angular = readAxisLimits(pnh, "angular", d.angular);
   c.linear_stop_deceleration = readRange(pnh, "linear/stop_deceleration", d.linear_stop_deceleration, 0.0, 1000.0);
   c.angular_stop_deceleration = readRange(pnh, "angular/stop_deceleration", d.angular_stop_deceleration, 0.0, 1000.0);
   c.max_wheel_speed = readRange(pnh, "max_wheel_speed", d.max_wheel_speed, 0.0, 1000.0);
@@ -270,8 +267,7 @@ void ControlLoop::publishOdometry(const ros::Time& now) {
   odom.child_frame_id = base_frame_;
   odom.pose.pose.position.x = odometry_->x();
   odom.pose.pose.position.y = odometry_->y();
-  odom.pose.pose.orientation.z = std::sin(0.5 * odometry_->yaw());
-  odom.pose.pose.orientation.w = std::cos(0.5 * odometry_->yaw());
+  odom.pose.pose.orientation = omni_description::quaternionOf(odometry_->yaw());
   odom.twist.twist.linear.x = odometry_->twist().vx;
   odom.twist.twist.linear.y = odometry_->twist().vy;
   odom.twist.twist.angular.z = odometry_->twist().wz;

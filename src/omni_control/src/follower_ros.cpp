@@ -2,12 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include <geometry_msgs/TransformStamped.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/Marker.h>
 
-#include "omni_control/msg_conversions.hpp"
+#include "omni_control/limit_params.hpp"
+#include "omni_description/msg_conversions.hpp"
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/ros_params.hpp"
 
@@ -15,16 +17,12 @@ namespace omni_control {
 
 namespace {
 using omni_description::ParameterError;
+using omni_description::quaternionOf;
+using omni_description::yawOf;
 using omni_description::readParam;
 using omni_description::readRange;
 
 constexpr double kTimeEps = 1e-6;  // stamps are whole nanoseconds
-
-AxisLimits readLimits(const ros::NodeHandle& pnh, const std::string& ns, const AxisLimits& d) {
-  return {readRange(pnh, ns + "/max_velocity", d.max_velocity, 0.0, 100.0),
-          readRange(pnh, ns + "/max_acceleration", d.max_acceleration, 0.0, 1000.0),
-          readRange(pnh, ns + "/max_deceleration", d.max_deceleration, 0.0, 1000.0)};
-}
 
 PidGains readGains(const ros::NodeHandle& pnh, const std::string& ns, const PidGains& d) {
   PidGains g;
@@ -60,6 +58,28 @@ Workspace readWorkspace(const ros::NodeHandle& pnh) {
   }
 }
 
+// The live-tunable values (cfg/FollowerParams.cfg) beside the configuration's: one list for
+// both directions. `f(value, tunable)` is called for each pair.
+template <typename F>
+void forEachTunable(FollowerConfig& c, omni_control::FollowerParamsConfig& d, F f) {
+  for (auto [gains, kp, ki, kd, integral_limit, output_limit, derivative_filter] :
+       {std::tie(c.linear, d.linear_kp, d.linear_ki, d.linear_kd, d.linear_integral_limit, d.linear_output_limit,
+                 d.linear_derivative_filter),
+        std::tie(c.angular, d.angular_kp, d.angular_ki, d.angular_kd, d.angular_integral_limit,
+                 d.angular_output_limit, d.angular_derivative_filter)}) {
+    f(gains.kp, kp);
+    f(gains.ki, ki);
+    f(gains.kd, kd);
+    f(gains.integral_limit, integral_limit);
+    f(gains.output_limit, output_limit);
+    f(gains.derivative_filter, derivative_filter);
+  }
+  f(c.xy_tolerance, d.xy_tolerance);
+  f(c.yaw_tolerance, d.yaw_tolerance);
+  f(c.settle_time, d.settle_time);
+  f(c.feedforward_lead, d.feedforward_lead);
+}
+
 geometry_msgs::PoseStamped toPoseStamped(const Pose2D& p, const std::string& frame, const ros::Time& stamp) {
   geometry_msgs::PoseStamped out;
   out.header.frame_id = frame;
@@ -79,8 +99,8 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   lockstep_ = readParam(pnh_, "lockstep", true) && ros::Time::isSimTime();
 
   FollowerConfig c;
-  c.limits.linear = readLimits(pnh_, "trajectory/linear", c.limits.linear);
-  c.limits.angular = readLimits(pnh_, "trajectory/angular", c.limits.angular);
+  c.limits.linear = readAxisLimits(pnh_, "trajectory/linear", c.limits.linear);
+  c.limits.angular = readAxisLimits(pnh_, "trajectory/angular", c.limits.angular);
   c.linear = readGains(pnh_, "linear", c.linear);
   c.angular = readGains(pnh_, "angular", c.angular);
   c.feedforward_lead = readRange(pnh_, "feedforward_lead", c.feedforward_lead, 0.0, 1.0, false);
@@ -153,16 +173,9 @@ void FollowerRos::start() {
       reconfigure_mutex_, pnh_);
   {
     // Start dynamic_reconfigure from the YAML values, not the .cfg defaults.
-    const FollowerConfig& c = goals_.config();
+    FollowerConfig c = goals_.config();
     omni_control::FollowerParamsConfig d;
-    d.linear_kp = c.linear.kp; d.linear_ki = c.linear.ki; d.linear_kd = c.linear.kd;
-    d.linear_integral_limit = c.linear.integral_limit; d.linear_output_limit = c.linear.output_limit;
-    d.linear_derivative_filter = c.linear.derivative_filter;
-    d.angular_kp = c.angular.kp; d.angular_ki = c.angular.ki; d.angular_kd = c.angular.kd;
-    d.angular_integral_limit = c.angular.integral_limit; d.angular_output_limit = c.angular.output_limit;
-    d.angular_derivative_filter = c.angular.derivative_filter;
-    d.xy_tolerance = c.xy_tolerance; d.yaw_tolerance = c.yaw_tolerance; d.settle_time = c.settle_time;
-    d.feedforward_lead = c.feedforward_lead;
+    forEachTunable(c, d, [](double& value, double& tunable) { tunable = value; });
     reconfigure_->updateConfig(d);
   }
   reconfigure_->setCallback([this](omni_control::FollowerParamsConfig& c, uint32_t l) { onReconfigure(c, l); });
@@ -408,14 +421,7 @@ bool FollowerRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Respons
 void FollowerRos::onReconfigure(omni_control::FollowerParamsConfig& d, uint32_t) {
   std::lock_guard<std::mutex> lock(mutex_);
   FollowerConfig c = goals_.config();
-  c.linear = {d.linear_kp, d.linear_ki, d.linear_kd, d.linear_integral_limit, d.linear_output_limit,
-              d.linear_derivative_filter};
-  c.angular = {d.angular_kp, d.angular_ki, d.angular_kd, d.angular_integral_limit, d.angular_output_limit,
-               d.angular_derivative_filter};
-  c.xy_tolerance = d.xy_tolerance;
-  c.yaw_tolerance = d.yaw_tolerance;
-  c.settle_time = d.settle_time;
-  c.feedforward_lead = d.feedforward_lead;
+  forEachTunable(c, d, [](double& value, double& tunable) { value = tunable; });
   const std::string error = goals_.setConfig(c);
   if (!error.empty()) ROS_WARN("follower: reconfigure refused: %s", error.c_str());
 }

@@ -19,12 +19,15 @@
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
-#include "omni_control/msg_conversions.hpp"
 #include "omni_control/pose_fusion.hpp"
 #include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/msg_conversions.hpp"
 #include "omni_description/ros_params.hpp"
 
 namespace omni_control {
+
+using omni_description::quaternionOf;
+using omni_description::yawOf;
 
 namespace {
 

@@ -1,4 +1,4 @@
-# Lockstep with the simulator (see omni_control's control loop, sim mode).
+# Lockstep with the simulator (omni_sim: LockstepBarrier, the rule; LockstepClock, the clock).
 # A client that wants the simulation to be the same run at any sim_speed sends this after
 # it has reacted to the simulated time it was woken for:
 #   client    its name (a node's, or a nodelet's);

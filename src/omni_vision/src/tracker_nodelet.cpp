@@ -17,6 +17,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/msg_conversions.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/TrackerParamsConfig.h"
@@ -165,8 +166,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       pose.header.frame_id = world_frame_;
       pose.pose.pose.position.x = d.x;
       pose.pose.pose.position.y = d.y;
-      pose.pose.pose.orientation.z = std::sin(0.5 * d.yaw);
-      pose.pose.pose.orientation.w = std::cos(0.5 * d.yaw);
+      pose.pose.pose.orientation = omni_description::quaternionOf(d.yaw);
       auto& cov = pose.pose.covariance;
       const int idx[3] = {0, 1, 5};  // x, y, yaw in the 6×6 (x y z roll pitch yaw)
       for (int r = 0; r < 3; ++r)

@@ -1,11 +1,11 @@
-// Planar conversions of geometry_msgs shared by the ROS layers (header only).
+// Planar conversions of geometry_msgs shared by the ROS layers of every package (header only).
 #pragma once
 
 #include <cmath>
 
 #include <geometry_msgs/Quaternion.h>
 
-namespace omni_control {
+namespace omni_description {
 
 // Yaw of a quaternion; NaN for one that is not a rotation (zero or non-finite), so that
 // callers refuse it. Scale-free: a quaternion that is not quite unit still gives its heading.
@@ -23,4 +23,4 @@ inline geometry_msgs::Quaternion quaternionOf(double yaw) {
   return q;
 }
 
-}  // namespace omni_control
+}  // namespace omni_description
