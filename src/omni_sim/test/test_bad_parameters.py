@@ -19,6 +19,12 @@ def run_with(node, name, *args):
     return proc.returncode, proc.stdout + proc.stderr
 
 
+def load_bus(ns):
+    """The bus of omni_hw's cunet.yaml under `ns`, as driver_sim.launch loads it."""
+    path = roslib.packages.get_pkg_dir('omni_hw') + '/config/cunet.yaml'
+    rospy.set_param(ns, yaml.safe_load(open(path)))
+
+
 class SimBadParameters(unittest.TestCase):
 
     def test_unknown_floor(self):
@@ -39,16 +45,14 @@ class SimBadParameters(unittest.TestCase):
         self.assertIn('clock_rate', out)
 
     def test_driver_sim_bad_fraction(self):
-        path = roslib.packages.get_pkg_dir('omni_hw') + '/config/cunet.yaml'
-        rospy.set_param('/ds_bad', yaml.safe_load(open(path)))
+        load_bus('/ds_bad')
         code, out = run_with(DRIVER_SIM, 'ds_bad', '_driver_sim/drop_fraction:=2.0')
         self.assertNotEqual(code, 0)
         self.assertIn('driver_sim/drop_fraction', out)
         self.assertIn('[0, 1]', out)
 
     def test_driver_bad_gain(self):
-        path = roslib.packages.get_pkg_dir('omni_hw') + '/config/cunet.yaml'
-        rospy.set_param('/ds_gain', yaml.safe_load(open(path)))
+        load_bus('/ds_gain')
         code, out = run_with(DRIVER_SIM, 'ds_gain', '_driver/kp:=-2.0')
         self.assertNotEqual(code, 0)
         self.assertIn('driver/kp', out)

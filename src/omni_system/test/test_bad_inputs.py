@@ -16,17 +16,15 @@ import math
 import time
 import unittest
 
-import actionlib
 import rosnode
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, Twist
-from move_base_msgs.msg import MoveBaseAction
 
 from omni_system.run_record import RunRecord
 
-from omni_system.sim_client import make_goal
+from omni_system.sim_client import make_goal, move_base_client
 
 START = (0.0, 1.2, 0.0)
 GOAL = (0.4, 2.0, 0.0)
@@ -49,8 +47,7 @@ class BadInputsTest(unittest.TestCase):
         cmd = rospy.Publisher('/cmd_vel', Twist, queue_size=10)
         teleop = rospy.Publisher('/teleop/cmd_vel', Twist, queue_size=10)
         simple = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=10)
-        action = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
-        self.assertTrue(action.wait_for_server(rospy.Duration(60.0)), 'no /move_base action server')
+        action = move_base_client(60.0)
         self.wait_for(lambda: len(rec.fused) > 10, 60.0, 'no fused pose (/omni_control/pose)')
         self.wait_for(lambda: cmd.get_num_connections() > 0 and teleop.get_num_connections() > 0
                       and simple.get_num_connections() > 0, 30.0, 'no subscribers for the inputs')

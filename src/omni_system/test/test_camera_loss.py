@@ -27,7 +27,6 @@ import time
 import unittest
 import xmlrpc.client
 
-import actionlib
 import rosgraph
 import rosnode
 import rospy
@@ -35,11 +34,10 @@ import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
-from move_base_msgs.msg import MoveBaseAction
 
 from omni_system.run_record import RunRecord
 
-from omni_system.sim_client import make_goal, yaw_of
+from omni_system.sim_client import make_goal, yaw_of, move_base_client
 
 START = (0.0, 1.2, 0.0)  # sim.launch's default start
 GOAL = (0.4, 2.0, 0.0)
@@ -78,8 +76,7 @@ class CameraLossTest(unittest.TestCase):
         # The seed goal through the /move_base action, once the fused pose is there: the test
         # may start seconds after the simulation (a loaded machine), the run must not.
         self.wait_for(lambda: rec.fused, 60.0, 'no fused pose (/omni_control/pose)')
-        action = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
-        self.assertTrue(action.wait_for_server(rospy.Duration(30.0)), 'no /move_base action server')
+        action = move_base_client()
         action.send_goal(make_goal(*GOAL))
 
         # 1. Mid-run: 1.2 s into the trajectory (it cruises from 0.5 s to 2.1 s).

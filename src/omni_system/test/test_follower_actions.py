@@ -8,20 +8,16 @@ aborted after lost_timeout 2 s more. "No motion" means the ground truth moved le
 the simulated base at rest drifts < 1 µm.
 """
 import math
-import threading
 import time
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point32, PolygonStamped, PoseStamped, Twist
-from move_base_msgs.msg import MoveBaseAction
-from nav_msgs.msg import Odometry
 from std_srvs.srv import Trigger
 
-from omni_system.sim_client import GOAL_STATUS_NAMES as NAMES, make_goal, yaw_of
+from omni_system.sim_client import GOAL_STATUS_NAMES as NAMES, make_goal, move_base_client, TruthRelay
 
 POSE_TIMEOUT = 0.05  # s, config/follower.yaml
 
@@ -29,39 +25,20 @@ POSE_TIMEOUT = 0.05  # s, config/follower.yaml
 class FollowerActions(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.lock = threading.Lock()
-        cls.truth = None
-        cls.relay = True
-        cls.pose_pub = rospy.Publisher('/test/pose', Odometry, queue_size=50, tcp_nodelay=True)
+        cls.truth = TruthRelay('/test/pose')
         cls.teleop_pub = rospy.Publisher('/teleop/cmd_vel', Twist, queue_size=10)
         cls.cmd_pub = rospy.Publisher('/cmd_vel', Twist, queue_size=10)
         cls.simple_pub = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1)
-        rospy.Subscriber('/sim/ground_truth', Odometry, cls.on_truth, queue_size=50, tcp_nodelay=True)
-        cls.client = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30))
+        cls.client = move_base_client()
         rospy.wait_for_service('/omni_control/stop', 30)
         cls.stop = rospy.ServiceProxy('/omni_control/stop', Trigger)
-        while cls.truth is None:
-            time.sleep(0.05)
-
-    @classmethod
-    def on_truth(cls, msg):
-        with cls.lock:
-            cls.truth = msg
-            relay = cls.relay
-        # Relayed at the follower's 50 Hz (the truth comes at 500 Hz: too much for a python relay).
-        if relay and round(msg.header.stamp.to_sec() * 500) % 10 == 0:
-            cls.pose_pub.publish(msg)
+        cls.truth.wait_first()
 
     def pose(self):
-        with self.lock:
-            p = self.truth.pose.pose
-            return p.position.x, p.position.y, yaw_of(p.orientation)
+        return self.truth.pose()
 
     def speed(self):
-        with self.lock:
-            v = self.truth.twist.twist
-            return math.hypot(v.linear.x, v.linear.y)
+        return self.truth.speed()
 
     def wait_state(self, client, states, timeout):
         end = rospy.Time.now() + rospy.Duration(timeout)
@@ -202,8 +179,7 @@ class FollowerActions(unittest.TestCase):
                          self.client.get_goal_status_text())
         rospy.sleep(0.8)
         self.assertGreater(self.speed(), 0.1)
-        with self.lock:
-            type(self).relay = False
+        self.truth.set_relaying(False)
         # The relay comes back whatever this test finds, so that the next one has a pose.
         self.addCleanup(self.restore_relay)
         lost = rospy.Time.now()
@@ -223,8 +199,7 @@ class FollowerActions(unittest.TestCase):
         self.assertIn('no fresh pose', self.client.get_goal_status_text())
 
     def restore_relay(self):
-        with self.lock:
-            type(self).relay = True
+        self.truth.set_relaying(True)
         rospy.sleep(0.3)
 
     def test_6_stop_service_and_teleop_override(self):

@@ -14,16 +14,13 @@ import threading
 import time
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist
-from move_base_msgs.msg import MoveBaseAction
-from nav_msgs.msg import Odometry
 
-from omni_system.sim_client import GOAL_STATUS_NAMES as NAMES, make_goal
+from omni_system.sim_client import GOAL_STATUS_NAMES as NAMES, make_goal, move_base_client, TruthRelay
 
 STATUS = 'test_hw: hardware'
 
@@ -32,23 +29,12 @@ class FollowerHardwareFault(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.lock = threading.Lock()
-        cls.truth = None
         cls.commands = []
-        cls.pose_pub = rospy.Publisher('/test/pose', Odometry, queue_size=50, tcp_nodelay=True)
+        cls.truth = TruthRelay('/test/pose')
         cls.diag_pub = rospy.Publisher('/diagnostics', DiagnosticArray, queue_size=10)
-        rospy.Subscriber('/sim/ground_truth', Odometry, cls.on_truth, queue_size=50, tcp_nodelay=True)
         rospy.Subscriber('/cmd_vel', Twist, cls.on_cmd, queue_size=100)
-        cls.client = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30))
-        while cls.truth is None:
-            time.sleep(0.05)
-
-    @classmethod
-    def on_truth(cls, msg):
-        with cls.lock:
-            cls.truth = msg
-        if round(msg.header.stamp.to_sec() * 500) % 10 == 0:  # 50 Hz, as the fusion would
-            cls.pose_pub.publish(msg)
+        cls.client = move_base_client()
+        cls.truth.wait_first()
 
     @classmethod
     def on_cmd(cls, msg):
@@ -56,14 +42,10 @@ class FollowerHardwareFault(unittest.TestCase):
             cls.commands.append((rospy.Time.now().to_sec(), msg.linear.x, msg.linear.y, msg.angular.z))
 
     def position(self):
-        with self.lock:
-            p = self.truth.pose.pose.position
-            return p.x, p.y
+        return self.truth.pose()[:2]
 
     def speed(self):
-        with self.lock:
-            v = self.truth.twist.twist
-            return math.hypot(v.linear.x, v.linear.y)
+        return self.truth.speed()
 
     def hardware(self, level, message, repeat=3):
         msg = DiagnosticArray()

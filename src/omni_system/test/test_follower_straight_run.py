@@ -13,15 +13,13 @@ import threading
 import time
 import unittest
 
-import actionlib
 import roslib.packages
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry, Path
 
-from omni_system.sim_client import SimClient, make_goal, pose_of, wait_while_active
+from omni_system.sim_client import SimClient, make_goal, pose_of, wait_while_active, move_base_client
 
 CONTROL_LOOP = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 FOLLOWER = roslib.packages.find_node('omni_control', 'follower_node')[0]
@@ -52,8 +50,7 @@ class StraightRun(unittest.TestCase):
                  subprocess.Popen([FOLLOWER, '__name:=follower'])]
         try:
             t = client.register(until=0.5)
-            action = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
-            self.assertTrue(action.wait_for_server(rospy.Duration(30)))
+            action = move_base_client()
             action.send_goal(make_goal(*GOAL, frame='map'))
             while action.get_state() == GoalStatus.PENDING and not rospy.is_shutdown():
                 time.sleep(0.01)  # simulated time is held: poll by wall time

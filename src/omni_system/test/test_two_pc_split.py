@@ -47,7 +47,6 @@ import time
 import unittest
 from urllib.parse import urlparse
 
-import actionlib
 import rosgraph
 import rospkg
 import rospy
@@ -55,11 +54,10 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from omni_msgs.msg import SimSync
 
-from omni_system.sim_client import SimClient, make_goal, pose_of, wait_while_active
+from omni_system.sim_client import SimClient, make_goal, pose_of, wait_while_active, move_base_client
 
 START, GOAL = (0.0, 1.2), (0.40, 2.00)
 FPS = 30.0
@@ -218,8 +216,7 @@ class TwoPcSplit(unittest.TestCase):
     def test_two_pc_split(self):
         client = SimClient()
         # Before holding simulated time: actionlib's wait times out in ROS time.
-        action = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
-        self.assertTrue(action.wait_for_server(rospy.Duration(30)))
+        action = move_base_client()
         t = client.register(until=0.5)  # simulated time is held at 0.5 s
         vision = self.start_vision()
         try:

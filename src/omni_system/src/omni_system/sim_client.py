@@ -44,6 +44,60 @@ def make_goal(x, y, yaw=0.0, frame='world'):
     return g
 
 
+class TruthRelay:
+    """Holds the newest /sim/ground_truth and relays it to `topic` (nav_msgs/Odometry) at 50 Hz
+    of simulated time, as the fusion would give the follower its pose, while `relaying`.
+    (The truth comes at up to 500 Hz: too much for a python relay.)"""
+
+    def __init__(self, topic='/test/pose'):
+        self.lock = threading.Lock()
+        self.truth = None
+        self.relaying = True
+        self._pub = rospy.Publisher(topic, Odometry, queue_size=50, tcp_nodelay=True)
+        rospy.Subscriber('/sim/ground_truth', Odometry, self._on_truth, queue_size=50, tcp_nodelay=True)
+
+    def _on_truth(self, msg):
+        with self.lock:
+            self.truth = msg
+            relay = self.relaying
+        if relay and round(msg.header.stamp.to_sec() * 500) % 10 == 0:
+            self._pub.publish(msg)
+
+    def set_relaying(self, on):
+        with self.lock:
+            self.relaying = on
+
+    def wait_first(self, wall_timeout=30.0):
+        end = time.monotonic() + wall_timeout
+        while self.latest() is None:
+            assert time.monotonic() < end, 'no /sim/ground_truth'
+            time.sleep(0.05)
+
+    def latest(self):
+        with self.lock:
+            return self.truth
+
+    def pose(self):
+        """(x, y, yaw) of the newest sample."""
+        p = self.latest().pose.pose
+        return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def speed(self):
+        """Planar speed of the newest sample (m/s)."""
+        v = self.latest().twist.twist
+        return math.hypot(v.linear.x, v.linear.y)
+
+
+def move_base_client(timeout=30.0):
+    """A SimpleActionClient of /move_base, connected; AssertionError naming the action if the
+    server did not come within `timeout` seconds."""
+    import actionlib
+    from move_base_msgs.msg import MoveBaseAction
+    action = actionlib.SimpleActionClient('/move_base', MoveBaseAction)
+    assert action.wait_for_server(rospy.Duration(timeout)), 'no /move_base action server'
+    return action
+
+
 def wait_while_active(action, wall_timeout=60.0):
     """Waits, by wall time (simulated time may run at any speed), for an ACTIVE goal of a
     SimpleActionClient to end, or for wall_timeout; returns its (state, status text)."""
