@@ -16,6 +16,120 @@ bool hueIn(double hue, double lo, double hi) {
   return lo <= hi ? (hue >= lo && hue <= hi) : (hue >= lo || hue <= hi);
 }
 
+// 8-connected components of a window's mask; label 0 is the background, so areas[0] and
+// boxes[0] are unused.
+struct Components {
+  cv::Mat labels;  // CV_32S, the window's size
+  std::vector<int> areas{0};
+  std::vector<cv::Rect> boxes{cv::Rect()};
+};
+
+// Labelling of a small window by flood fill. OpenCV's connectedComponents would dispatch to
+// its thread pool, whose wake-up costs more than the whole window.
+Components labelComponents(const cv::Mat& mask) {
+  Components c;
+  c.labels = cv::Mat(mask.size(), CV_32S, cv::Scalar(0));
+  cv::Mat& labels = c.labels;
+  int next = 0;
+  std::vector<cv::Point> stack;
+  for (int y0 = 0; y0 < mask.rows; ++y0)
+    for (int x0 = 0; x0 < mask.cols; ++x0) {
+      if (!mask.at<std::uint8_t>(y0, x0) || labels.at<int>(y0, x0)) continue;
+      const int label = ++next;
+      int area = 0, x_min = x0, x_max = x0, y_min = y0, y_max = y0;
+      stack.assign(1, cv::Point(x0, y0));
+      labels.at<int>(y0, x0) = label;
+      while (!stack.empty()) {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        ++area;
+        x_min = std::min(x_min, p.x);
+        x_max = std::max(x_max, p.x);
+        y_min = std::min(y_min, p.y);
+        y_max = std::max(y_max, p.y);
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = p.x + dx, y = p.y + dy;
+            if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
+            if (!mask.at<std::uint8_t>(y, x) || labels.at<int>(y, x)) continue;
+            labels.at<int>(y, x) = label;
+            stack.emplace_back(x, y);
+          }
+      }
+      c.areas.push_back(area);
+      c.boxes.emplace_back(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
+    }
+  return c;
+}
+
+// The label at `at`, or the nearest one within a few pixels; 0 when none. Not simply the
+// largest component, so that a marker next to a bigger ball of its colour is still measured.
+int componentNear(const cv::Mat& labels, const cv::Point& at) {
+  int best = 0;
+  for (int r = 0; r <= 4 && best == 0; ++r)
+    for (int dy = -r; dy <= r && best == 0; ++dy)
+      for (int dx = -r; dx <= r && best == 0; ++dx) {
+        const cv::Point q(at.x + dx, at.y + dy);
+        if (q.x >= 0 && q.y >= 0 && q.x < labels.cols && q.y < labels.rows) best = labels.at<int>(q);
+      }
+  return best;
+}
+
+// Coverage-weighted centroid over component `label` (bounding box `box`, window coordinates)
+// and a one-pixel ring around it: a pixel that the ball half covers counts half, judged by its
+// saturation against the ball's core. Saturation, unlike brightness or chroma, does not change
+// over a shaded ball, so the lit side does not pull the centroid. This removes the half-pixel
+// quantisation of a plain binary centroid. False when the blob's mean hue is outside `range`.
+bool weightedCentroid(const cv::Mat& bgr, const cv::Rect& window, const cv::Mat& labels, int label,
+                      const cv::Rect& box, const HsvRange& range, Blob& blob) {
+  double ref = 0.0;
+  double hue_x = 0.0, hue_y = 0.0;  // circular mean hue of the blob
+  for (int y = box.y; y < box.y + box.height; ++y)
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (labels.at<int>(y, x) != label) continue;
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
+      double h, s, v;
+      bgrToHsv(p[0], p[1], p[2], h, s, v);
+      ref = std::max(ref, s);
+    }
+  if (ref <= 0.0) return false;
+  const double widen = 20.0;
+  const HsvRange hue_only{range.hue_min - widen < 0 ? range.hue_min - widen + 360 : range.hue_min - widen,
+                          range.hue_max + widen > 360 ? range.hue_max + widen - 360 : range.hue_max + widen,
+                          0, 255, 0, 255};
+  double sw = 0.0, sx = 0.0, sy = 0.0;
+  const cv::Rect ring = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, window.width, window.height);
+  for (int y = ring.y; y < ring.y + ring.height; ++y)
+    for (int x = ring.x; x < ring.x + ring.width; ++x) {
+      const int l = labels.at<int>(y, x);
+      if (l != label && l != 0) continue;
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
+      double h, s, v;
+      bgrToHsv(p[0], p[1], p[2], h, s, v);
+      if (l != label && !hue_only.contains(h, s, v)) continue;
+      // Saturated pixels of nearby hues vote for the blob's hue, in or out of the range: a
+      // ball of a nearby colour has its mean outside the range even if noise lets some of
+      // its pixels in, and a marker merged with such a ball is no longer one colour. (The
+      // floor, of other hues and lower saturation, has no vote.)
+      if (s >= range.sat_min && v >= range.val_min) {
+        hue_x += s * std::cos(h * M_PI / 180.0);
+        hue_y += s * std::sin(h * M_PI / 180.0);
+      }
+      const double w = std::min(1.0, s / ref);
+      sw += w;
+      sx += w * (window.x + x);
+      sy += w * (window.y + y);
+    }
+  double mean_hue = std::atan2(hue_y, hue_x) * 180.0 / M_PI;
+  if (mean_hue < 0.0) mean_hue += 360.0;
+  if (!hueIn(mean_hue, range.hue_min, range.hue_max)) return false;
+  if (sw <= 0.0) return false;
+  blob.centroid = cv::Point2d(sx / sw, sy / sw);
+  blob.area = sw;
+  blob.box = box + window.tl();
+  return true;
+}
+
 }  // namespace
 
 bool HsvRange::contains(double hue, double sat, double val) const {
@@ -171,10 +285,9 @@ double MarkerTracker::expectedRadius(const cv::Point2d& pixel, double plane_z) c
   return camera_.sphereRadiusPx(w, layout_.radius);
 }
 
-bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
-                            const HsvRange& range, int colour, Blob& blob) const {
-  // Exact threshold in the window (the lookup table first rules out most pixels), then the
-  // largest connected component.
+cv::Mat MarkerTracker::threshold(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range,
+                                 int colour) const {
+  // The lookup table first rules out most pixels; the rest get the exact HSV test.
   cv::Mat mask(window.size(), CV_8U, cv::Scalar(0));
   for (int y = 0; y < window.height; ++y) {
     const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(window.y + y) + window.x;
@@ -188,110 +301,25 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv
       m[x] = range.contains(h, s, v) ? 255 : 0;
     }
   }
-  // Labelling of the small window by flood fill (8-connected), keeping the largest
-  // component. OpenCV's connectedComponents would dispatch to its thread pool, whose wake-up
-  // costs more than the whole window.
-  cv::Mat labels(window.size(), CV_32S, cv::Scalar(0));
-  int next = 0;
-  std::vector<int> areas{0};
-  std::vector<cv::Rect> boxes{cv::Rect()};
-  std::vector<cv::Point> stack;
-  for (int y0 = 0; y0 < mask.rows; ++y0)
-    for (int x0 = 0; x0 < mask.cols; ++x0) {
-      if (!mask.at<std::uint8_t>(y0, x0) || labels.at<int>(y0, x0)) continue;
-      const int label = ++next;
-      int area = 0, x_min = x0, x_max = x0, y_min = y0, y_max = y0;
-      stack.assign(1, cv::Point(x0, y0));
-      labels.at<int>(y0, x0) = label;
-      while (!stack.empty()) {
-        const cv::Point p = stack.back();
-        stack.pop_back();
-        ++area;
-        x_min = std::min(x_min, p.x);
-        x_max = std::max(x_max, p.x);
-        y_min = std::min(y_min, p.y);
-        y_max = std::max(y_max, p.y);
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = p.x + dx, y = p.y + dy;
-            if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
-            if (!mask.at<std::uint8_t>(y, x) || labels.at<int>(y, x)) continue;
-            labels.at<int>(y, x) = label;
-            stack.emplace_back(x, y);
-          }
-      }
-      areas.push_back(area);
-      boxes.emplace_back(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
-    }
-  // The component at the seed, or the nearest one within a few pixels: not simply the
-  // largest, so that a marker next to a bigger ball of its colour is still measured.
-  int best = 0;
-  const cv::Point at = seed - window.tl();
-  for (int r = 0; r <= 4 && best == 0; ++r)
-    for (int dy = -r; dy <= r && best == 0; ++dy)
-      for (int dx = -r; dx <= r && best == 0; ++dx) {
-        const cv::Point q(at.x + dx, at.y + dy);
-        if (q.x >= 0 && q.y >= 0 && q.x < labels.cols && q.y < labels.rows) best = labels.at<int>(q);
-      }
-  if (best == 0 || areas[static_cast<std::size_t>(best)] < config_.min_area) return false;
-  const int best_area = areas[static_cast<std::size_t>(best)];
-  const cv::Rect box = boxes[static_cast<std::size_t>(best)];
-  const double fill = static_cast<double>(best_area) / box.area();
+  return mask;
+}
+
+bool MarkerTracker::ballShaped(int area, const cv::Rect& box) const {
+  if (area < config_.min_area) return false;
+  const double fill = static_cast<double>(area) / box.area();
   if (fill < config_.min_fill) return false;
   const double aspect = static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
-  if (aspect > 2.0) return false;  // a ball is round
+  return aspect <= 2.0;  // a ball is round
+}
 
-  // Coverage-weighted centroid over the component and a one-pixel ring around it: a pixel
-  // that the ball half covers counts half, judged by its saturation against the ball's
-  // core. Saturation, unlike brightness or chroma, does not change over a shaded ball, so
-  // the lit side does not pull the centroid. This removes the half-pixel quantisation of
-  // a plain binary centroid.
-  double ref = 0.0;
-  double hue_x = 0.0, hue_y = 0.0;  // circular mean hue of the blob
-  for (int y = box.y; y < box.y + box.height; ++y)
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      if (labels.at<int>(y, x) != best) continue;
-      const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
-      double h, s, v;
-      bgrToHsv(p[0], p[1], p[2], h, s, v);
-      ref = std::max(ref, s);
-    }
-  if (ref <= 0.0) return false;
-  const double widen = 20.0;
-  const HsvRange hue_only{range.hue_min - widen < 0 ? range.hue_min - widen + 360 : range.hue_min - widen,
-                          range.hue_max + widen > 360 ? range.hue_max + widen - 360 : range.hue_max + widen,
-                          0, 255, 0, 255};
-  double sw = 0.0, sx = 0.0, sy = 0.0;
-  const cv::Rect ring = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, window.width, window.height);
-  for (int y = ring.y; y < ring.y + ring.height; ++y)
-    for (int x = ring.x; x < ring.x + ring.width; ++x) {
-      const int label = labels.at<int>(y, x);
-      if (label != best && label != 0) continue;
-      const cv::Vec3b& p = bgr.at<cv::Vec3b>(window.y + y, window.x + x);
-      double h, s, v;
-      bgrToHsv(p[0], p[1], p[2], h, s, v);
-      if (label != best && !hue_only.contains(h, s, v)) continue;
-      // Saturated pixels of nearby hues vote for the blob's hue, in or out of the range: a
-      // ball of a nearby colour has its mean outside the range even if noise lets some of
-      // its pixels in, and a marker merged with such a ball is no longer one colour. (The
-      // floor, of other hues and lower saturation, has no vote.)
-      if (s >= range.sat_min && v >= range.val_min) {
-        hue_x += s * std::cos(h * M_PI / 180.0);
-        hue_y += s * std::sin(h * M_PI / 180.0);
-      }
-      const double w = std::min(1.0, s / ref);
-      sw += w;
-      sx += w * (window.x + x);
-      sy += w * (window.y + y);
-    }
-  double mean_hue = std::atan2(hue_y, hue_x) * 180.0 / M_PI;
-  if (mean_hue < 0.0) mean_hue += 360.0;
-  if (!hueIn(mean_hue, range.hue_min, range.hue_max)) return false;
-  if (sw <= 0.0) return false;
-  blob.centroid = cv::Point2d(sx / sw, sy / sw);
-  blob.area = sw;
-  blob.box = box + window.tl();
-  return true;
+bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
+                            const HsvRange& range, int colour, Blob& blob) const {
+  const Components components = labelComponents(threshold(bgr, window, range, colour));
+  const int label = componentNear(components.labels, seed - window.tl());
+  if (label == 0) return false;
+  const cv::Rect box = components.boxes[static_cast<std::size_t>(label)];
+  if (!ballShaped(components.areas[static_cast<std::size_t>(label)], box)) return false;
+  return weightedCentroid(bgr, window, components.labels, label, box, range, blob);
 }
 
 bool MarkerTracker::candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range,

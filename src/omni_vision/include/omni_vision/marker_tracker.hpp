@@ -102,8 +102,14 @@ class MarkerTracker {
             std::vector<cv::Point>& green) const;
   void collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds, const HsvRange& range,
                int colour, double plane_z, std::vector<Candidate>& out) const;
+  // The ball in `window` at or next to `seed`: exact threshold, labelling, the component
+  // near the seed, its shape, then its weighted centroid. False when there is no ball.
   bool measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
                const HsvRange& range, int colour, Blob& blob) const;
+  // Mask (255 where `range` holds) of `window`, with `colour` the lookup table's bit.
+  cv::Mat threshold(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range, int colour) const;
+  // Area, fill of the bounding box and aspect of a component fit a ball.
+  bool ballShaped(int area, const cv::Rect& box) const;
   // Measures the ball near `pixel` and checks its size; false when it is not a ball.
   bool candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range, int colour,
                    double plane_z, Candidate& out) const;
