@@ -46,6 +46,10 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_${PROJECT_NAME}_urdf PRIVATE
     OMNI_URDF_PATH="${CMAKE_CURRENT_SOURCE_DIR}/urdf/omni.urdf")
 
+  # The box corners (header only).
+  catkin_add_gtest(test_box_corner test/test_box_corner.cpp)
+  target_link_libraries(test_box_corner gtest_main)
+
   # The thread guard: death tests, no master needed.
   catkin_add_gtest(test_guarded_thread test/test_guarded_thread.cpp)
   target_link_libraries(test_guarded_thread ${catkin_LIBRARIES})

@@ -7,6 +7,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "omni_description/box_corner.hpp"
+
 namespace omni_vision {
 
 Eigen::Isometry3d worldFromOptical(double height, double tilt) {
@@ -108,9 +110,15 @@ std::vector<Eigen::Vector2d> floorFootprint(const CameraModel& camera, double pl
     throw std::invalid_argument("footprint plane z = " + std::to_string(plane_z) + " m is not below the camera");
   if (!(max_range > 0.0) || !std::isfinite(max_range) || !(step_px > 0.0) || !std::isfinite(step_px))
     throw std::invalid_argument("footprint range and step must be positive");
-  // The border of the visible pixel area (pixel centres 0 .. w-1), clockwise on the screen.
-  const double u0 = inset_px, v0 = inset_px, u1 = w - 1.0 - inset_px, v1 = h - 1.0 - inset_px;
-  const cv::Point2d corners[4] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
+  // The border of the visible pixel area (pixel centres 0 .. w-1), clockwise on the screen:
+  // (u0, v0), (u1, v0), (u1, v1), (u0, v1), where boxCorner's bit 0 picks u1 and bit 1 v1.
+  const Eigen::Vector2d lo(inset_px, inset_px), hi(w - 1.0 - inset_px, h - 1.0 - inset_px);
+  constexpr int kClockwise[4] = {0b00, 0b01, 0b11, 0b10};
+  cv::Point2d corners[4];
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d c = omni_description::boxCorner(lo, hi, kClockwise[k]);
+    corners[k] = {c.x(), c.y()};
+  }
   std::vector<Eigen::Vector2d> out;
   for (int k = 0; k < 4; ++k) {
     const cv::Point2d a = corners[k], b = corners[(k + 1) % 4];

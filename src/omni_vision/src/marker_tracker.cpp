@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "omni_description/box_corner.hpp"
+
 namespace omni_vision {
 namespace {
 
@@ -244,13 +246,12 @@ void MarkerTracker::buildLookupTable() {
     for (int g = 0; g < 32; ++g)
       for (int r = 0; r < 32; ++r) {
         std::uint8_t bits = 0;
+        const Eigen::Vector3i lo(b * 8, g * 8, r * 8), hi = lo + Eigen::Vector3i::Constant(7);  // <= 255
         for (int corner = 0; corner < 8; ++corner) {
-          const int bb = std::min(255, b * 8 + ((corner & 1) ? 7 : 0));
-          const int gg = std::min(255, g * 8 + ((corner & 2) ? 7 : 0));
-          const int rr = std::min(255, r * 8 + ((corner & 4) ? 7 : 0));
+          const Eigen::Vector3i bgr = omni_description::boxCorner(lo, hi, corner);
           double h, s, v;
-          bgrToHsv(static_cast<std::uint8_t>(bb), static_cast<std::uint8_t>(gg),
-                   static_cast<std::uint8_t>(rr), h, s, v);
+          bgrToHsv(static_cast<std::uint8_t>(bgr[0]), static_cast<std::uint8_t>(bgr[1]),
+                   static_cast<std::uint8_t>(bgr[2]), h, s, v);
           if (config_.blue.contains(h, s, v)) bits |= kBlue;
           if (config_.green.contains(h, s, v)) bits |= kGreen;
         }
