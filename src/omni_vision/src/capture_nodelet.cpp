@@ -312,15 +312,20 @@ class CaptureNodelet : public nodelet::Nodelet {
     int consecutive_failures = 0;
     int frames_since_open = 0;
     SteadyClock::time_point next_due = SteadyClock::now();
+    // The source is lost or will not open: say why (once, until it opens again), show it on
+    // the diagnostics and wait a reconnect period. `what_now` leads the log's "retrying".
+    // False when stopping.
+    auto lost = [&](const std::string& reason, const char* what_now) {
+      if (!was_lost) NODELET_ERROR("%s; %sretrying every %.1f s", reason.c_str(), what_now, reconnect_period_);
+      was_lost = true;
+      setState(State::Lost, reason);
+      return sleepFor(reconnect_period_);
+    };
     while (running_) {
       if (!open_ok) {
         std::string why;
         if (!open(why)) {
-          const std::string reason = "cannot open " + source_.text + ": " + why;
-          if (!was_lost) NODELET_ERROR("%s; retrying every %.1f s", reason.c_str(), reconnect_period_);
-          was_lost = true;
-          setState(State::Lost, reason);
-          if (!sleepFor(reconnect_period_)) break;
+          if (!lost("cannot open " + source_.text + ": " + why, "")) break;
           continue;
         }
         open_ok = true;
@@ -365,11 +370,7 @@ class CaptureNodelet : public nodelet::Nodelet {
               std::lock_guard<std::mutex> lock(stats_mutex_);
               ++failed_grabs_;
             }
-            const std::string reason = source_.text + " has no readable frame";
-            if (!was_lost) NODELET_ERROR("%s; retrying every %.1f s", reason.c_str(), reconnect_period_);
-            was_lost = true;
-            setState(State::Lost, reason);
-            if (!sleepFor(reconnect_period_)) break;
+            if (!lost(source_.text + " has no readable frame", "")) break;
           } else if (loop_) {
             std::lock_guard<std::mutex> lock(stats_mutex_);
             ++loops_;
@@ -396,10 +397,8 @@ class CaptureNodelet : public nodelet::Nodelet {
               source_.text + (vanished ? " vanished" : " gives no frames (" +
                                                           std::to_string(consecutive_failures) +
                                                           " failed grabs in a row)");
-          NODELET_ERROR("%s; publishing nothing, retrying every %.1f s", reason.c_str(), reconnect_period_);
-          was_lost = true;
-          setState(State::Lost, reason);
-          if (!sleepFor(reconnect_period_)) break;
+          // was_lost is false here (the source was open), so this always logs.
+          if (!lost(reason, "publishing nothing, ")) break;
         } else if (!sleepFor(0.01)) {
           break;
         }
