@@ -48,15 +48,20 @@ target_link_libraries(control_loop_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_executable(follower_node src/follower_node.cpp)
 target_link_libraries(follower_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 
-# Pose fusion in its own process: a nodelet loader with the PoseFusion nodelet.
-add_executable(pose_fusion_node src/pose_fusion_node.cpp)
+# Pose fusion and teleop, each in its own process: a nodelet loader with the one nodelet.
+add_executable(pose_fusion_node src/standalone_nodelet.cpp)
+target_compile_definitions(pose_fusion_node PRIVATE NODE_NAME="pose_fusion" NODELET_TYPE="${PROJECT_NAME}/PoseFusion")
 target_link_libraries(pose_fusion_node ${catkin_LIBRARIES})
+add_executable(teleop_node src/standalone_nodelet.cpp)
+target_compile_definitions(teleop_node PRIVATE NODE_NAME="teleop" NODELET_TYPE="${PROJECT_NAME}/Teleop")
+target_link_libraries(teleop_node ${catkin_LIBRARIES})
+# Built with the plugin library they load, so that neither runs without its nodelet.
+add_dependencies(pose_fusion_node ${PROJECT_NAME}_nodelets)
+add_dependencies(teleop_node ${PROJECT_NAME}_nodelets)
 
-# Joystick driver (/joy as the joy package's joy_node) and teleop (also the Teleop nodelet).
+# Joystick driver (/joy as the joy package's joy_node); teleop_node is above.
 add_executable(joy_node src/joy_driver.cpp src/joy_node.cpp)
 target_link_libraries(joy_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_executable(teleop_node src/teleop_node.cpp src/teleop_ros.cpp)
-target_link_libraries(teleop_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 install(TARGETS joy_node teleop_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros

@@ -1,6 +1,6 @@
 // ROS layer of joystick teleop: sensor_msgs/Joy on `joy` -> geometry_msgs/Twist on
-// `teleop/cmd_vel`, the silence check on a ros::Timer, and /diagnostics. Shared by the
-// omni_control/Teleop nodelet and teleop_node.
+// `teleop/cmd_vel`, the silence check on a ros::Timer, and /diagnostics. Run by the
+// omni_control/Teleop nodelet, which teleop_node loads in a process of its own.
 #pragma once
 
 #include <mutex>
