@@ -21,6 +21,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "omni_description/box_corner.hpp"
 #include "omni_sim/floor_texture.hpp"
 #include "omni_sim/seeded_hash.hpp"
 
@@ -71,6 +72,15 @@ Eigen::Vector3d hsvToRgb(double hue_deg, double s, double v) {
 
 inline Eigen::Vector3d bgr255(const Eigen::Vector3d& rgb, double light) {
   return Eigen::Vector3d(rgb[2], rgb[1], rgb[0]) * (255.0 * light);
+}
+
+// The corners of a sphere's bounding box (world), for its image box.
+void addSphereBox(const RayShape& o, std::vector<cv::Point3d>& corners) {
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(o.radius);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d c = omni_description::boxCorner<double, 3>(o.centre - r, o.centre + r, k);
+    corners.emplace_back(c.x(), c.y(), c.z());
+  }
 }
 
 }  // namespace
@@ -355,11 +365,7 @@ void SimCameraRenderer::buildBackground() {
     std::vector<Object> objects;
     addDistractorObjects(objects);
     std::vector<cv::Point3d> corners;
-    for (const Object& o : objects)
-      for (int k = 0; k < 8; ++k)
-        corners.emplace_back(o.centre.x() + ((k & 1) ? o.radius : -o.radius),
-                             o.centre.y() + ((k & 2) ? o.radius : -o.radius),
-                             o.centre.z() + ((k & 4) ? o.radius : -o.radius));
+    for (const Object& o : objects) addSphereBox(o, corners);
     boundObjects(objects, corners);
     renderObjects(objects, Eigen::Isometry3d::Identity(), background_sharp_, cv::Point(0, 0));
   }
@@ -508,8 +514,8 @@ void SimCameraRenderer::render(const Eigen::Isometry3d& world_from_base, std::ui
   corners.clear();
   auto add_base_box = [&](double x0, double x1, double y0, double y1, double z0, double z1) {
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d p = world_from_base * Eigen::Vector3d((k & 1) ? x1 : x0, (k & 2) ? y1 : y0,
-                                                                  (k & 4) ? z1 : z0);
+      const Eigen::Vector3d p =
+          world_from_base * omni_description::boxCorner(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1), k);
       corners.emplace_back(p.x(), p.y(), p.z());
     }
   };
@@ -522,10 +528,7 @@ void SimCameraRenderer::render(const Eigen::Isometry3d& world_from_base, std::ui
     o.radius = m.radius;
     o.bgr = bgr255(m.rgb, settings_.light);
     objects.push_back(o);
-    for (int k = 0; k < 8; ++k)
-      corners.emplace_back(o.centre.x() + ((k & 1) ? o.radius : -o.radius),
-                           o.centre.y() + ((k & 2) ? o.radius : -o.radius),
-                           o.centre.z() + ((k & 4) ? o.radius : -o.radius));
+    addSphereBox(o, corners);
     const double mast_end = m.centre.z() - 0.5 * m.radius;
     if (robot_.masts && mast_end > top) {
       Object mast;
@@ -555,13 +558,7 @@ void SimCameraRenderer::render(const Eigen::Isometry3d& world_from_base, std::ui
   }
   const std::size_t n_robot = objects.size();
   addDistractorObjects(objects);
-  for (std::size_t i = n_robot; i < objects.size(); ++i) {
-    const Object& o = objects[i];
-    for (int k = 0; k < 8; ++k)
-      corners.emplace_back(o.centre.x() + ((k & 1) ? o.radius : -o.radius),
-                           o.centre.y() + ((k & 2) ? o.radius : -o.radius),
-                           o.centre.z() + ((k & 4) ? o.radius : -o.radius));
-  }
+  for (std::size_t i = n_robot; i < objects.size(); ++i) addSphereBox(objects[i], corners);
   boundObjects(objects, corners);
 
   // Distractors are in the background already; they are cast again only where the robot

@@ -89,55 +89,65 @@ def rms(values):
     return math.sqrt(sum(v * v for v in values) / len(values))
 
 
+class FusionRecord:
+    """What the fusion puts out, each appended under `lock`: the ground truth (a Series), the
+    fused pose /omni_control/pose (`fused`: (stamp, pose); `frames`: its (frame, child) pairs),
+    tf world -> odom as broadcast (`world_odom`: (stamp, pose)) and the fusion's status on
+    /diagnostics (`diags`: (stamp, level, message, values)); with a tf `buffer` beside, and
+    `tf_sub` to count the /tf connections."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.truth = Series()
+        self.fused, self.frames, self.world_odom, self.diags = [], set(), [], []
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(60))
+        tf2_ros.TransformListener(self.buffer)
+        rospy.Subscriber('/sim/ground_truth', Odometry, self.on_truth, tcp_nodelay=True)
+        rospy.Subscriber('/omni_control/pose', Odometry, self.on_fused, tcp_nodelay=True)
+        self.tf_sub = rospy.Subscriber('/tf', TFMessage, self.on_tf, tcp_nodelay=True)
+        rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, tcp_nodelay=True)
+
+    def on_truth(self, msg):
+        with self.lock:
+            self.truth.add(msg.header.stamp.to_sec(), pose_of(msg))
+
+    def on_fused(self, msg):
+        with self.lock:
+            self.frames.add((msg.header.frame_id, msg.child_frame_id))
+            self.fused.append((msg.header.stamp.to_sec(), pose_of(msg)))
+
+    def on_tf(self, msg):
+        with self.lock:
+            for tf in msg.transforms:
+                if tf.header.frame_id == 'world' and tf.child_frame_id == 'odom':
+                    self.world_odom.append((tf.header.stamp.to_sec(), tf_pose(tf)))
+
+    def on_diag(self, msg):
+        with self.lock:
+            for s in msg.status:
+                if s.name.endswith('pose_fusion'):
+                    self.diags.append((msg.header.stamp.to_sec(), s.level, s.message,
+                                       {kv.key: kv.value for kv in s.values}))
+
+
 class PoseFusionSim(unittest.TestCase):
     def test_fused_pose_in_the_closed_simulation(self):
-        lock = threading.Lock()
-        truth, odom = Series(), Series()
-        fused = []        # (stamp, pose) of /omni_control/pose
+        rec = FusionRecord()
+        lock, truth, fused, frames = rec.lock, rec.truth, rec.fused, rec.frames
+        world_odom, diags, buffer, tf_sub = rec.world_odom, rec.diags, rec.buffer, rec.tf_sub
+        odom = Series()
         fixes = []        # (stamp, pose, newest odometry stamp at arrival)
-        world_odom = []   # (stamp, pose) of tf world -> odom as broadcast
-        diags = []        # (stamp, level, message, values) of the fusion's status
-
-        def on_truth(msg):
-            with lock:
-                truth.add(msg.header.stamp.to_sec(), pose_of(msg))
 
         def on_odom(msg):
             with lock:
                 odom.add(msg.header.stamp.to_sec(), pose_of(msg))
 
-        frames = set()
-
-        def on_fused(msg):
-            with lock:
-                frames.add((msg.header.frame_id, msg.child_frame_id))
-                fused.append((msg.header.stamp.to_sec(), pose_of(msg)))
-
         def on_fix(msg):
             with lock:
                 fixes.append((msg.header.stamp.to_sec(), pose_of(msg), odom.t[-1] if odom.t else None))
 
-        def on_tf(msg):
-            with lock:
-                for tf in msg.transforms:
-                    if tf.header.frame_id == 'world' and tf.child_frame_id == 'odom':
-                        world_odom.append((tf.header.stamp.to_sec(), tf_pose(tf)))
-
-        def on_diag(msg):
-            with lock:
-                for s in msg.status:
-                    if s.name.endswith('pose_fusion'):
-                        diags.append((msg.header.stamp.to_sec(), s.level, s.message,
-                                      {kv.key: kv.value for kv in s.values}))
-
-        buffer = tf2_ros.Buffer(cache_time=rospy.Duration(60))
-        tf2_ros.TransformListener(buffer)
-        rospy.Subscriber('/sim/ground_truth', Odometry, on_truth, tcp_nodelay=True)
         rospy.Subscriber('/odom', Odometry, on_odom, tcp_nodelay=True)
-        rospy.Subscriber('/omni_control/pose', Odometry, on_fused, tcp_nodelay=True)
         rospy.Subscriber('/omni_vision/pose', PoseWithCovarianceStamped, on_fix, tcp_nodelay=True)
-        tf_sub = rospy.Subscriber('/tf', TFMessage, on_tf, tcp_nodelay=True)
-        rospy.Subscriber('/diagnostics', DiagnosticArray, on_diag)
         client = SimClient()
 
         # Simulated time waits for this test: connect to every /tf publisher first, so that

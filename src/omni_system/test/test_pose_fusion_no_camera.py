@@ -15,7 +15,6 @@
 """
 import math
 import subprocess
-import threading
 import time
 import unittest
 
@@ -23,14 +22,11 @@ import roslib.packages
 import rosgraph
 import rospy
 import rostest
-import tf2_ros
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
-from tf2_msgs.msg import TFMessage
 
-from omni_system.sim_client import SimClient, pose_of
-from test_pose_fusion import Series, errors, rms, tf_pose  # noqa: E402
+from omni_system.sim_client import SimClient
+from test_pose_fusion import FusionRecord, errors, rms, tf_pose  # noqa: E402
 
 CAMERA_TIMEOUT = 0.2  # pose_fusion_no_camera.test
 ODOM_PERIOD = 0.02
@@ -53,37 +49,9 @@ def fix_msg(stamp, pose, frame='world'):
 
 class PoseFusionNoCamera(unittest.TestCase):
     def test_hand_made_fixes(self):
-        lock = threading.Lock()
-        truth = Series()
-        fused, world_odom, diags = [], [], []
-
-        def on_truth(msg):
-            with lock:
-                truth.add(msg.header.stamp.to_sec(), pose_of(msg))
-
-        def on_fused(msg):
-            with lock:
-                fused.append((msg.header.stamp.to_sec(), pose_of(msg)))
-
-        def on_tf(msg):
-            with lock:
-                for tf in msg.transforms:
-                    if tf.header.frame_id == 'world' and tf.child_frame_id == 'odom':
-                        world_odom.append((tf.header.stamp.to_sec(), tf_pose(tf)))
-
-        def on_diag(msg):
-            with lock:
-                for s in msg.status:
-                    if s.name.endswith('pose_fusion'):
-                        diags.append((msg.header.stamp.to_sec(), s.level, s.message,
-                                      {kv.key: kv.value for kv in s.values}))
-
-        buffer = tf2_ros.Buffer(cache_time=rospy.Duration(60))
-        tf2_ros.TransformListener(buffer)
-        rospy.Subscriber('/sim/ground_truth', Odometry, on_truth, tcp_nodelay=True)
-        rospy.Subscriber('/omni_control/pose', Odometry, on_fused, tcp_nodelay=True)
-        tf_sub = rospy.Subscriber('/tf', TFMessage, on_tf, tcp_nodelay=True)
-        rospy.Subscriber('/diagnostics', DiagnosticArray, on_diag, tcp_nodelay=True)
+        rec = FusionRecord()
+        lock, truth, fused = rec.lock, rec.truth, rec.fused
+        world_odom, diags, buffer, tf_sub = rec.world_odom, rec.diags, rec.buffer, rec.tf_sub
         fix_pub = rospy.Publisher('/omni_vision/pose', PoseWithCovarianceStamped, queue_size=10, tcp_nodelay=True)
         client = SimClient()
 
