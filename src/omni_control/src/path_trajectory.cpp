@@ -1,0 +1,619 @@
+#include "omni_control/path_trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "omni_description/validation.hpp"
+
+namespace omni_control {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A segment shorter than this is a turn in place.
+constexpr double kMinLength = 1e-9;
+// σ per radian of a turn in place (m/rad): it only sets how densely the turn is sampled.
+constexpr double kSpinScale = 0.1;
+// Direction changes below this are straight through (rad).
+constexpr double kStraight = 1e-6;
+// Every piece gets at least this many speed samples, so no interval lies between two stops.
+constexpr int kMinIntervals = 4;
+// Body-axis components smaller than this do not move the axis (its speed stays ~0).
+constexpr double kTiny = 1e-12;
+
+Eigen::Vector2d unit(double theta) { return {std::cos(theta), std::sin(theta)}; }
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+bool finitePose(const Pose2D& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+
+// Per-axis constraints on the path acceleration σ̈ at one sample, for a given x = σ̇²:
+// each axis j (body x, body y, yaw) has rate u_j σ̇ and acceleration u_j σ̈ + c_j σ̇²,
+// which must stay inside [lo_j, hi_j]. Solved for σ̈ they are l0 + l1 x <= σ̈ <= u0 + u1 x.
+struct Bounds {
+  double l0[3], l1[3], u0[3], u1[3];
+  double x_max = kInf;  // largest σ̇² allowed here (velocities, lateral, and σ̈ feasibility)
+  double lower(double x) const {
+    double v = -kInf;
+    for (int j = 0; j < 3; ++j) v = std::max(v, l0[j] + l1[j] * x);
+    return v;
+  }
+  double upper(double x) const {
+    double v = kInf;
+    for (int j = 0; j < 3; ++j) v = std::min(v, u0[j] + u1[j] * x);
+    return v;
+  }
+};
+
+struct AxisRates {
+  double u[3];  // rate per unit σ̇
+  double c[3];  // acceleration per unit σ̇²
+};
+
+// Body-frame rates of the motion at a point of the path: v_b = R(−ψ) p' σ̇ and its derivative
+// R(−ψ)(p' σ̈ + (p'' − ψ' J p') σ̇²), the last term because the body frame turns with ψ.
+template <typename G>
+AxisRates axisRates(const G& g) {
+  const double c = std::cos(g.yaw), s = std::sin(g.yaw);
+  const Eigen::Vector2d w(g.ddp.x() + g.dyaw * g.dp.y(), g.ddp.y() - g.dyaw * g.dp.x());
+  AxisRates r;
+  r.u[0] = c * g.dp.x() + s * g.dp.y();
+  r.u[1] = -s * g.dp.x() + c * g.dp.y();
+  r.u[2] = g.dyaw;
+  r.c[0] = c * w.x() + s * w.y();
+  r.c[1] = -s * w.x() + c * w.y();
+  r.c[2] = g.ddyaw;
+  return r;
+}
+
+template <typename G>
+double lateralFactor(const G& g) {
+  const double n = g.dp.norm();
+  return n > kTiny ? std::abs(cross(g.dp, g.ddp)) / n : 0.0;  // lateral acceleration per σ̇²
+}
+
+template <typename G>
+Bounds boundsAt(const G& g, const PathLimits& limits) {
+  const AxisRates r = axisRates(g);
+  const AxisLimits* axis[3] = {&limits.axes.linear, &limits.axes.linear, &limits.axes.angular};
+  Bounds b;
+  for (int j = 0; j < 3; ++j) {
+    const double u = r.u[j], c = r.c[j];
+    const double acc = axis[j]->max_acceleration, dec = axis[j]->max_deceleration;
+    if (std::abs(u) <= kTiny) {
+      // The axis is not moving: any acceleration speeds it up, and only σ̇² drives it.
+      b.l0[j] = -kInf, b.l1[j] = 0.0, b.u0[j] = kInf, b.u1[j] = 0.0;
+      if (std::abs(c) > kTiny) b.x_max = std::min(b.x_max, acc / std::abs(c));
+      continue;
+    }
+    b.x_max = std::min(b.x_max, std::pow(axis[j]->max_velocity / std::abs(u), 2));
+    // Moving along +u, a positive axis acceleration speeds the axis up.
+    const double lo = u > 0.0 ? -dec : -acc, hi = u > 0.0 ? acc : dec;
+    const double a = (u > 0.0 ? lo : hi) / u, bb = (u > 0.0 ? hi : lo) / u;
+    b.l0[j] = a, b.l1[j] = -c / u;
+    b.u0[j] = bb, b.u1[j] = -c / u;
+  }
+  const double lateral = lateralFactor(g);
+  if (lateral > kTiny) b.x_max = std::min(b.x_max, limits.max_lateral_acceleration / lateral);
+  // Where the lower and upper bounds on σ̈ cross, no σ̈ keeps every axis inside its limits.
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k) {
+      if (j == k || !std::isfinite(b.l0[j]) || !std::isfinite(b.u0[k])) continue;
+      const double slope = b.l1[j] - b.u1[k];
+      if (slope > 0.0) b.x_max = std::min(b.x_max, (b.u0[k] - b.l0[j]) / slope);
+    }
+  b.x_max = std::max(0.0, b.x_max);
+  return b;
+}
+
+// Time to cover `ds` from speed v at constant acceleration a (inf when it never gets there).
+double stepTime(double v, double a, double ds) {
+  const double end2 = v * v + 2.0 * a * ds;
+  const double sum = v + std::sqrt(std::max(0.0, end2));
+  return sum > 0.0 && end2 >= 0.0 ? 2.0 * ds / sum : kInf;
+}
+
+// The largest a <= a_hi with a <= a_prev + jerk · (time of the step at a): the acceleration
+// may rise by at most jerk × the step's own duration.
+double jerkLimited(double v, double ds, double a_prev, double jerk, double a_hi) {
+  if (a_hi <= a_prev + jerk * stepTime(v, a_hi, ds)) return a_hi;
+  double lo = a_prev, hi = a_hi;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid <= a_prev + jerk * stepTime(v, mid, ds) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// Monotone cubic Hermite on [0, h] with values y0, y1 and end slopes m0, m1.
+struct Hermite {
+  double value, slope, curvature;
+};
+Hermite hermite(double y0, double y1, double m0, double m1, double h, double s) {
+  if (h <= 0.0) return {y0, 0.0, 0.0};
+  const double t = std::clamp(s / h, 0.0, 1.0), t2 = t * t, t3 = t2 * t;
+  Hermite r;
+  r.value = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * m1;
+  r.slope = (6 * t2 - 6 * t) / h * (y0 - y1) + (3 * t2 - 4 * t + 1) * m0 + (3 * t2 - 2 * t) * m1;
+  r.curvature = (12 * t - 6) / (h * h) * (y0 - y1) + ((6 * t - 4) * m0 + (6 * t - 2) * m1) / h;
+  return r;
+}
+
+// Slope at an interior knot that keeps the cubic monotone (harmonic mean of the secants,
+// zero at an extremum).
+double monotoneSlope(double d0, double d1) {
+  if (d0 * d1 <= 0.0) return 0.0;
+  return 2.0 * d0 * d1 / (d0 + d1);
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+std::string validate(const PathLimits& limits) {
+  using omni_description::checkAtLeast;
+  using omni_description::checkPositive;
+  return omni_description::firstError({validate(limits.axes),
+                                       checkPositive("path/max_lateral_acceleration", limits.max_lateral_acceleration),
+                                       checkAtLeast("path/max_jerk", limits.max_jerk, 0.0)});
+}
+
+std::string validate(const PathOptions& options) {
+  using omni_description::checkAtLeast;
+  using omni_description::checkPositive;
+  return omni_description::firstError(
+      {omni_description::checkRange("path/corner_angle", options.corner_angle, 0.0, M_PI, false),
+       checkAtLeast("path/corner_tolerance", options.corner_tolerance, 0.0),
+       checkPositive("path/gentle_tolerance", options.gentle_tolerance),
+       checkPositive("path/sample_spacing", options.sample_spacing)});
+}
+
+std::string PathTrajectory::check(const Pose2D& start, const std::vector<PathWaypoint>& waypoints,
+                                  const PathLimits& limits, const PathOptions& options) {
+  try {
+    PathTrajectory trajectory(start, waypoints, limits, options);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return {};
+}
+
+PathTrajectory::PathTrajectory(const Pose2D& start, const std::vector<PathWaypoint>& waypoints,
+                               const PathLimits& limits, const PathOptions& options) {
+  const std::string error = omni_description::firstError({validate(limits), validate(options)});
+  if (!error.empty()) throw std::invalid_argument(error);
+  if (waypoints.empty()) throw std::invalid_argument("path: no waypoints");
+  if (!finitePose(start)) throw std::invalid_argument("path: the start pose is not finite");
+  double last_time = 0.0;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (!finitePose(waypoints[i].pose))
+      throw std::invalid_argument("path: waypoint " + std::to_string(i) + " is not finite");
+    if (!options.timed) continue;
+    const double t = waypoints[i].time;
+    if (!std::isfinite(t) || !(t > last_time))
+      throw std::invalid_argument("path: waypoint " + std::to_string(i) + " time is " + number(t) +
+                                  " s; allowed: later than " + number(last_time) +
+                                  " s (times strictly increase from the start at 0)");
+    last_time = t;
+  }
+  build(start, waypoints, options);
+  is_timed_ = options.timed;
+  if (is_timed_)
+    timed(waypoints, limits);
+  else
+    timeOptimal(limits, options);
+}
+
+void PathTrajectory::build(const Pose2D& start, const std::vector<PathWaypoint>& waypoints,
+                           const PathOptions& options) {
+  const std::size_t n = waypoints.size();
+  origin_ = {start.x, start.y};
+  std::vector<Eigen::Vector2d> points(n + 1);
+  std::vector<double> yaw(n + 1);
+  points[0] = origin_;
+  yaw[0] = start.yaw;
+  for (std::size_t k = 0; k < n; ++k) {
+    points[k + 1] = {waypoints[k].pose.x, waypoints[k].pose.y};
+    yaw[k + 1] = yaw[k] + wrapAngle(waypoints[k].pose.yaw - yaw[k]);  // unwrapped: the short way
+  }
+  std::vector<double> seg_length(n), seg_theta(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d d = points[k + 1] - points[k];
+    seg_length[k] = d.norm();
+    if (seg_length[k] > kMinLength) seg_theta[k] = std::atan2(d.y(), d.x());
+  }
+
+  // What each point is: the ends, corners without tolerance and the ends of turns in place
+  // are rests; other turns are rounded by an arc (a blend) unless straight through.
+  enum class Vertex { Rest, Through, Blend };
+  std::vector<Vertex> kind(n + 1, Vertex::Rest);
+  std::vector<double> turn(n + 1, 0.0), cut(n + 1, 0.0);
+  for (std::size_t v = 1; v < n; ++v) {
+    if (seg_length[v - 1] <= kMinLength || seg_length[v] <= kMinLength) continue;
+    turn[v] = wrapAngle(seg_theta[v] - seg_theta[v - 1]);
+    const double phi = std::abs(turn[v]);
+    const bool corner = phi > options.corner_angle;
+    if (phi < kStraight)
+      kind[v] = Vertex::Through;
+    else if (phi > M_PI - 1e-6 || (corner && options.corner_tolerance <= 0.0))
+      kind[v] = Vertex::Rest;  // a reversal cannot be rounded
+    else
+      kind[v] = Vertex::Blend;
+  }
+  for (std::size_t v = 1; v < n; ++v) {
+    if (kind[v] != Vertex::Blend) continue;
+    const double phi = std::abs(turn[v]);
+    // A segment is shared between the blends at its two ends.
+    const double before = (kind[v - 1] == Vertex::Blend ? 0.5 : 1.0) * seg_length[v - 1];
+    const double after = (kind[v + 1] == Vertex::Blend ? 0.5 : 1.0) * seg_length[v];
+    const double tolerance = phi > options.corner_angle ? options.corner_tolerance : options.gentle_tolerance;
+    // An arc of radius r tangent to both segments passes r (1/cos(φ/2) − 1) from the
+    // waypoint and touches the segments r tan(φ/2) from it.
+    const double radius = tolerance / (1.0 / std::cos(0.5 * phi) - 1.0);
+    cut[v] = std::min({before, after, radius * std::tan(0.5 * phi)});
+  }
+
+  pieces_.clear();
+  station_sigma_.assign(n + 1, 0.0);
+  station_yaw_ = yaw;
+  station_stops_.assign(n + 1, false);
+  length_ = 0.0;
+  double sigma = 0.0;
+  const auto add = [&](Piece p) {
+    if (p.length <= 0.0) return;
+    p.sigma0 = sigma;
+    sigma += p.length;
+    if (p.kind != Piece::Kind::Spin) length_ += p.length;
+    pieces_.push_back(p);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    if (seg_length[k] <= kMinLength) {
+      Piece spin;
+      spin.kind = Piece::Kind::Spin;
+      spin.p0 = points[k];
+      spin.length = kSpinScale * std::abs(yaw[k + 1] - yaw[k]);
+      add(spin);
+      station_sigma_[k + 1] = sigma;
+      continue;
+    }
+    const Eigen::Vector2d dir = unit(seg_theta[k]);
+    const double in = kind[k] == Vertex::Blend ? cut[k] : 0.0;
+    const double out = kind[k + 1] == Vertex::Blend ? cut[k + 1] : 0.0;
+    Piece line;
+    line.p0 = points[k] + in * dir;
+    line.theta0 = seg_theta[k];
+    line.length = seg_length[k] - in - out;
+    if (line.length > kMinLength) add(line);
+    if (kind[k + 1] != Vertex::Blend) {
+      station_sigma_[k + 1] = sigma;
+      continue;
+    }
+    // The arc in two halves, so that the waypoint's station is a piece boundary.
+    const double phi = std::abs(turn[k + 1]);
+    const double radius = cut[k + 1] / std::tan(0.5 * phi);
+    Piece arc;
+    arc.kind = Piece::Kind::Arc;
+    arc.curvature = (turn[k + 1] > 0.0 ? 1.0 : -1.0) / radius;
+    arc.length = 0.5 * radius * phi;
+    arc.p0 = points[k + 1] - cut[k + 1] * dir;
+    arc.theta0 = seg_theta[k];
+    add(arc);
+    station_sigma_[k + 1] = sigma;
+    const double theta_mid = arc.theta0 + arc.curvature * arc.length;
+    arc.p0 += (Eigen::Vector2d(std::sin(theta_mid) - std::sin(arc.theta0), std::cos(arc.theta0) - std::cos(theta_mid))) /
+              arc.curvature;
+    arc.theta0 = theta_mid;
+    add(arc);
+  }
+  total_sigma_ = sigma;
+  for (std::size_t v = 0; v <= n; ++v) station_stops_[v] = kind[v] == Vertex::Rest;
+
+  // Heading: cubic Hermite in σ through the stations. At rests the slopes either side are
+  // the secants (linear between two rests, the lowest peak rate); elsewhere one monotone
+  // slope, so the heading rate is continuous where the robot keeps moving.
+  std::vector<double> secant(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double h = station_sigma_[k + 1] - station_sigma_[k];
+    secant[k] = h > 0.0 ? (yaw[k + 1] - yaw[k]) / h : 0.0;
+  }
+  slope_in_.assign(n + 1, 0.0);
+  slope_out_.assign(n + 1, 0.0);
+  for (std::size_t v = 0; v <= n; ++v) {
+    const double left = v > 0 ? secant[v - 1] : 0.0, right = v < n ? secant[v] : 0.0;
+    if (station_stops_[v]) {
+      slope_in_[v] = left;
+      slope_out_[v] = right;
+    } else {
+      slope_in_[v] = slope_out_[v] = monotoneSlope(left, right);
+    }
+  }
+}
+
+PathTrajectory::Geometry PathTrajectory::geometryAt(double sigma, bool from_left) const {
+  Geometry g;
+  sigma = std::clamp(sigma, 0.0, total_sigma_);
+  // Heading interval: the last station at or before σ (or before it, from the left), over a
+  // non-empty interval.
+  const std::size_t stations = station_sigma_.size();
+  if (stations >= 2) {
+    const auto it = from_left ? std::lower_bound(station_sigma_.begin(), station_sigma_.end(), sigma)
+                              : std::upper_bound(station_sigma_.begin(), station_sigma_.end(), sigma);
+    std::size_t k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - station_sigma_.begin() - 1));
+    k = std::min(k, stations - 2);
+    while (k > 0 && station_sigma_[k + 1] <= station_sigma_[k]) --k;
+    while (k + 2 < stations && station_sigma_[k + 1] <= station_sigma_[k] && sigma >= station_sigma_[k + 1]) ++k;
+    const double h = station_sigma_[k + 1] - station_sigma_[k];
+    const Hermite y = hermite(station_yaw_[k], station_yaw_[k + 1], slope_out_[k], slope_in_[k + 1], h,
+                              sigma - station_sigma_[k]);
+    g.yaw = y.value, g.dyaw = y.slope, g.ddyaw = y.curvature;
+  } else {
+    g.yaw = station_yaw_.empty() ? 0.0 : station_yaw_.front();
+  }
+
+  g.p = origin_;
+  g.dp.setZero();
+  g.ddp.setZero();
+  if (pieces_.empty()) return g;
+  const auto it = from_left ? std::lower_bound(pieces_.begin(), pieces_.end(), sigma,
+                                               [](const Piece& p, double s) { return p.sigma0 < s; })
+                            : std::upper_bound(pieces_.begin(), pieces_.end(), sigma,
+                                               [](double s, const Piece& p) { return s < p.sigma0; });
+  const std::size_t i = static_cast<std::size_t>(
+      std::clamp<std::ptrdiff_t>(it - pieces_.begin() - 1, 0, static_cast<std::ptrdiff_t>(pieces_.size()) - 1));
+  const Piece& p = pieces_[i];
+  const double s = std::clamp(sigma - p.sigma0, 0.0, p.length);
+  switch (p.kind) {
+    case Piece::Kind::Spin:
+      g.p = p.p0;
+      break;
+    case Piece::Kind::Line:
+      g.dp = unit(p.theta0);
+      g.p = p.p0 + s * g.dp;
+      break;
+    case Piece::Kind::Arc: {
+      const double theta = p.theta0 + p.curvature * s;
+      g.dp = unit(theta);
+      g.p = p.p0 + Eigen::Vector2d(std::sin(theta) - std::sin(p.theta0), std::cos(p.theta0) - std::cos(theta)) /
+                       p.curvature;
+      g.ddp = p.curvature * Eigen::Vector2d(-g.dp.y(), g.dp.x());
+      break;
+    }
+  }
+  return g;
+}
+
+void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& options) {
+  // Samples of σ: each piece evenly, its ends included, so that every station is a sample.
+  sigma_.clear();
+  std::vector<bool> boundary;
+  for (const Piece& p : pieces_) {
+    const int n = std::max(kMinIntervals, static_cast<int>(std::ceil(p.length / options.sample_spacing)));
+    for (int j = 0; j < n; ++j) {
+      sigma_.push_back(p.sigma0 + p.length * j / n);
+      boundary.push_back(j == 0);
+    }
+  }
+  sigma_.push_back(total_sigma_);
+  boundary.push_back(true);
+  speedProfile(limits, boundary);
+
+  // With a jerk limit the acceleration changes between samples, so slow samples (near
+  // rests above all) are split at equal times until each takes at most kJerkStep.
+  constexpr double kJerkStep = 0.01;
+  for (int round = 0; limits.max_jerk > 0.0 && round < 4; ++round) {
+    std::vector<double> sigma;
+    std::vector<bool> fine_boundary;
+    bool split = false;
+    for (std::size_t i = 0; i + 1 < sigma_.size(); ++i) {
+      sigma.push_back(sigma_[i]);
+      fine_boundary.push_back(boundary[i]);
+      const double dt = time_[i + 1] - time_[i];
+      const int parts = std::min(64, static_cast<int>(std::ceil(dt / kJerkStep)));
+      for (int k = 1; k < parts; ++k) {
+        const double tau = dt * k / parts;
+        const double s = sigma_[i] + speed_[i] * tau + 0.5 * accel_[i] * tau * tau;
+        if (s > sigma.back() && s < sigma_[i + 1]) {
+          sigma.push_back(s);
+          fine_boundary.push_back(false);
+          split = true;
+        }
+      }
+    }
+    if (!split) break;
+    sigma.push_back(sigma_.back());
+    fine_boundary.push_back(true);
+    sigma_ = std::move(sigma);
+    boundary = std::move(fine_boundary);
+    speedProfile(limits, boundary);
+  }
+
+  duration_ = time_.back();
+  station_times_.resize(station_sigma_.size());
+  for (std::size_t k = 0; k < station_sigma_.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(
+        std::lower_bound(sigma_.begin(), sigma_.end(), station_sigma_[k]) - sigma_.begin());
+    station_times_[k] = time_[std::min(i, time_.size() - 1)];
+  }
+}
+
+void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bool>& boundary) {
+  const std::size_t count = sigma_.size();
+  std::vector<bool> rest(count, false);
+  for (std::size_t k = 0; k < station_sigma_.size(); ++k) {
+    if (!station_stops_[k]) continue;
+    const auto it = std::lower_bound(sigma_.begin(), sigma_.end(), station_sigma_[k]);
+    rest[std::min(static_cast<std::size_t>(it - sigma_.begin()), count - 1)] = true;
+  }
+  rest.front() = rest.back() = true;
+
+  // Bounds on either side of each sample: an interval is checked with the right-hand
+  // bounds at its start and the left-hand ones at its end, so that curvature or heading
+  // changes at piece boundaries count for the pieces they belong to.
+  std::vector<Bounds> right(count), left(count);
+  std::vector<double> limit(count), x(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    right[i] = boundsAt(geometryAt(sigma_[i]), limits);
+    left[i] = boundary[i] ? boundsAt(geometryAt(sigma_[i], true), limits) : right[i];
+    limit[i] = std::min(right[i].x_max, left[i].x_max);
+    x[i] = rest[i] ? 0.0 : limit[i];
+  }
+  const double jerk = limits.max_jerk;
+  // The largest acceleration from speed v over ds that still closes a speed gap (to a curve
+  // whose own slope is `slope`) by the interval's end with the jerk limit: a² = 2 J gap.
+  const auto ease = [jerk](double v, double ds, double a, double gap, double slope) {
+    const double dt = std::min(stepTime(v, a, ds), 1.0);
+    const double jt = jerk * dt;
+    return slope - jt + std::sqrt(jt * jt + 2.0 * jerk * std::max(0.0, gap));
+  };
+
+  // Backward pass: every sample slow enough to brake into what follows.
+  double back_prev = 0.0;  // previous interval's braking (−σ̈), for the jerk limit
+  for (std::size_t i = count - 1; i-- > 0;) {
+    const double ds = sigma_[i + 1] - sigma_[i];
+    const double end_lower = left[i + 1].lower(x[i + 1]);
+    double xi = std::min(x[i], x[i + 1] - 2.0 * ds * std::max(end_lower, right[i].lower(x[i + 1])));
+    xi = std::min(x[i], x[i + 1] - 2.0 * ds * std::max(end_lower, right[i].lower(std::max(0.0, xi))));
+    xi = std::max(0.0, xi);
+    double braking = (xi - x[i + 1]) / (2.0 * ds);
+    if (jerk > 0.0 && braking > 0.0) {
+      // Ease into the braking (seen backwards: ease out of it into the limit curve).
+      const double v_next = std::sqrt(x[i + 1]);
+      const double slope = (limit[i] - limit[i + 1]) / (2.0 * ds);
+      braking = std::min(braking, ease(v_next, ds, braking, std::sqrt(limit[i]) - v_next, slope));
+      braking = jerkLimited(v_next, ds, back_prev, jerk, braking);
+      xi = std::clamp(x[i + 1] + 2.0 * ds * braking, 0.0, xi);
+      braking = (xi - x[i + 1]) / (2.0 * ds);
+    }
+    x[i] = xi;
+    back_prev = rest[i] ? 0.0 : braking;
+  }
+
+  // Forward pass: accelerate as hard as allowed, never above the backward pass.
+  const std::vector<double> backward = x;
+  double accel_prev = 0.0;
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    const double ds = sigma_[i + 1] - sigma_[i];
+    const double start_upper = right[i].upper(x[i]);
+    const double predicted = std::max(0.0, x[i] + 2.0 * ds * start_upper);
+    const double up = std::min(start_upper, left[i + 1].upper(predicted));
+    double next = std::clamp(x[i] + 2.0 * ds * up, 0.0, x[i + 1]);
+    double accel = (next - x[i]) / (2.0 * ds);
+    if (jerk > 0.0 && accel > 0.0) {
+      const double v = std::sqrt(x[i]);
+      const double slope = (backward[i + 1] - backward[i]) / (2.0 * ds);
+      accel = std::min(accel, ease(v, ds, accel, std::sqrt(backward[i + 1]) - v, slope));
+      accel = jerkLimited(v, ds, accel_prev, jerk, accel);
+      next = std::clamp(x[i] + 2.0 * ds * accel, 0.0, next);
+      accel = (next - x[i]) / (2.0 * ds);
+    }
+    x[i + 1] = next;
+    accel_prev = rest[i + 1] ? 0.0 : accel;
+  }
+
+  // Time at each sample, constant σ̈ in between.
+  speed_.resize(count);
+  time_.assign(count, 0.0);
+  accel_.assign(count, 0.0);
+  for (std::size_t i = 0; i < count; ++i) speed_[i] = std::sqrt(x[i]);
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    const double ds = sigma_[i + 1] - sigma_[i];
+    accel_[i] = (x[i + 1] - x[i]) / (2.0 * ds);
+    time_[i + 1] = time_[i] + 2.0 * ds / std::max(speed_[i] + speed_[i + 1], 1e-12);
+  }
+}
+
+void PathTrajectory::timed(const std::vector<PathWaypoint>& waypoints, const PathLimits& limits) {
+  const std::size_t n = waypoints.size();
+  station_times_.assign(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) station_times_[k + 1] = waypoints[k].time;
+  duration_ = station_times_.back();
+  // σ(t): monotone cubic Hermite through the stations, at rest at both ends and at rests.
+  std::vector<double> secant(n);
+  for (std::size_t k = 0; k < n; ++k)
+    secant[k] = (station_sigma_[k + 1] - station_sigma_[k]) / (station_times_[k + 1] - station_times_[k]);
+  sigma_rate_.assign(n + 1, 0.0);
+  for (std::size_t v = 1; v < n; ++v)
+    if (!station_stops_[v]) sigma_rate_[v] = monotoneSlope(secant[v - 1], secant[v]);
+
+  // Check the limits densely over each segment; the first one over is named.
+  const double tol = 1e-6;
+  const AxisLimits* axis[3] = {&limits.axes.linear, &limits.axes.linear, &limits.axes.angular};
+  const char* axis_name[3] = {"linear (body x)", "linear (body y)", "angular"};
+  const char* unit_v[3] = {"m/s", "m/s", "rad/s"};
+  const char* unit_a[3] = {"m/s²", "m/s²", "rad/s²"};
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t0 = station_times_[k], h = station_times_[k + 1] - t0;
+    const int samples = std::max(16, static_cast<int>(std::ceil(h / 0.005)));
+    for (int j = 0; j <= samples; ++j) {
+      const double tau = h * j / samples;
+      const Hermite s = hermite(station_sigma_[k], station_sigma_[k + 1], sigma_rate_[k], sigma_rate_[k + 1], h, tau);
+      // Stay inside this segment's pieces at its ends.
+      const double sigma = std::clamp(s.value, station_sigma_[k], station_sigma_[k + 1]);
+      const Geometry g = geometryAt(sigma, j == samples);
+      const AxisRates r = axisRates(g);
+      std::string broken;
+      for (int a = 0; a < 3 && broken.empty(); ++a) {
+        const double v = r.u[a] * s.slope;
+        const double acc = r.u[a] * s.curvature + r.c[a] * s.slope * s.slope;
+        const bool speeding_up = v == 0.0 || acc * v > 0.0;
+        const double acc_limit = speeding_up ? axis[a]->max_acceleration : axis[a]->max_deceleration;
+        if (std::abs(v) > axis[a]->max_velocity * (1.0 + tol))
+          broken = std::string(axis_name[a]) + " velocity " + number(std::abs(v)) + " > " +
+                   number(axis[a]->max_velocity) + " " + unit_v[a];
+        else if (std::abs(acc) > acc_limit * (1.0 + tol))
+          broken = std::string(axis_name[a]) + (speeding_up ? " acceleration " : " deceleration ") +
+                   number(std::abs(acc)) + " > " + number(acc_limit) + " " + unit_a[a];
+      }
+      const double lateral = lateralFactor(g) * s.slope * s.slope;
+      if (broken.empty() && lateral > limits.max_lateral_acceleration * (1.0 + tol))
+        broken = "lateral acceleration " + number(lateral) + " > " + number(limits.max_lateral_acceleration) + " m/s²";
+      if (!broken.empty())
+        throw std::invalid_argument("path: timed segment " + std::to_string(k) + " (to waypoint " +
+                                    std::to_string(k) + " at " + number(station_times_[k + 1]) +
+                                    " s) is too fast: " + broken + " at t = " + number(t0 + tau) + " s");
+    }
+  }
+}
+
+PathTrajectory::Sample PathTrajectory::at(double t) const {
+  t = std::clamp(t, 0.0, duration_);
+  double sigma = total_sigma_, rate = 0.0, accel = 0.0;
+  if (t < duration_) {
+    if (is_timed_) {
+      const auto it = std::upper_bound(station_times_.begin(), station_times_.end(), t);
+      const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(0, it - station_times_.begin() - 1),
+                                                  station_times_.size() - 2);
+      const double t0 = station_times_[k];
+      const Hermite s = hermite(station_sigma_[k], station_sigma_[k + 1], sigma_rate_[k], sigma_rate_[k + 1],
+                                station_times_[k + 1] - t0, t - t0);
+      sigma = std::clamp(s.value, station_sigma_[k], station_sigma_[k + 1]);
+      rate = std::max(0.0, s.slope);
+      accel = s.curvature;
+    } else {
+      const auto it = std::upper_bound(time_.begin(), time_.end(), t);
+      const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(0, it - time_.begin() - 1), time_.size() - 2);
+      const double tau = t - time_[i];
+      accel = accel_[i];
+      sigma = std::clamp(sigma_[i] + speed_[i] * tau + 0.5 * accel * tau * tau, sigma_[i], sigma_[i + 1]);
+      rate = std::max(0.0, speed_[i] + accel * tau);
+    }
+  }
+  const Geometry g = geometryAt(sigma);
+  Sample out;
+  out.pose.x = g.p.x();
+  out.pose.y = g.p.y();
+  out.pose.yaw = wrapAngle(g.yaw);
+  out.velocity.vx = g.dp.x() * rate;
+  out.velocity.vy = g.dp.y() * rate;
+  out.velocity.wz = g.dyaw * rate;
+  out.acceleration.vx = g.dp.x() * accel + g.ddp.x() * rate * rate;
+  out.acceleration.vy = g.dp.y() * accel + g.ddp.y() * rate * rate;
+  out.acceleration.wz = g.dyaw * accel + g.ddyaw * rate * rate;
+  return out;
+}
+
+}  // namespace omni_control
