@@ -30,19 +30,17 @@ bool finitePose(const Pose2D& p) { return std::isfinite(p.x) && std::isfinite(p.
 
 // Per-axis constraints on the path acceleration σ̈ at one sample, for a given x = σ̇²:
 // each axis j (body x, body y, yaw) has rate u_j σ̇ and acceleration u_j σ̈ + c_j σ̇²,
-// which must stay inside [lo_j, hi_j]. Solved for σ̈ they are l0 + l1 x <= σ̈ <= u0 + u1 x.
+// which must stay inside [lo_j, hi_j]. Solved for σ̈ they are l0 + k x <= σ̈ <= u0 + k x.
+// Stored per sample for both passes; single precision keeps the table small enough (tens of
+// kB) for planning to stay off fresh pages, and is far finer than the limits' tolerance.
 struct Bounds {
-  double l0[3], l1[3], u0[3], u1[3];
-  double x_max = kInf;  // largest σ̇² allowed here (velocities, lateral, and σ̈ feasibility)
+  float l0[3], u0[3], k[3];  // both bounds share the slope k_j = −c_j / u_j
+  double x_max = kInf;       // largest σ̇² allowed here (velocities, lateral, and σ̈ feasibility)
   double lower(double x) const {
-    double v = -kInf;
-    for (int j = 0; j < 3; ++j) v = std::max(v, l0[j] + l1[j] * x);
-    return v;
+    return std::max({l0[0] + k[0] * x, l0[1] + k[1] * x, l0[2] + k[2] * x});
   }
   double upper(double x) const {
-    double v = kInf;
-    for (int j = 0; j < 3; ++j) v = std::min(v, u0[j] + u1[j] * x);
-    return v;
+    return std::min({u0[0] + k[0] * x, u0[1] + k[1] * x, u0[2] + k[2] * x});
   }
 };
 
@@ -83,16 +81,17 @@ Bounds boundsAt(const G& g, const PathLimits& limits) {
     const double acc = axis[j]->max_acceleration, dec = axis[j]->max_deceleration;
     if (std::abs(u) <= kTiny) {
       // The axis is not moving: any acceleration speeds it up, and only σ̇² drives it.
-      b.l0[j] = -kInf, b.l1[j] = 0.0, b.u0[j] = kInf, b.u1[j] = 0.0;
+      b.l0[j] = -HUGE_VALF, b.u0[j] = HUGE_VALF, b.k[j] = 0.0f;
       if (std::abs(c) > kTiny) b.x_max = std::min(b.x_max, acc / std::abs(c));
       continue;
     }
-    b.x_max = std::min(b.x_max, std::pow(axis[j]->max_velocity / std::abs(u), 2));
+    const double v = axis[j]->max_velocity / u;
+    b.x_max = std::min(b.x_max, v * v);
     // Moving along +u, a positive axis acceleration speeds the axis up.
     const double lo = u > 0.0 ? -dec : -acc, hi = u > 0.0 ? acc : dec;
-    const double a = (u > 0.0 ? lo : hi) / u, bb = (u > 0.0 ? hi : lo) / u;
-    b.l0[j] = a, b.l1[j] = -c / u;
-    b.u0[j] = bb, b.u1[j] = -c / u;
+    b.l0[j] = static_cast<float>((u > 0.0 ? lo : hi) / u);
+    b.u0[j] = static_cast<float>((u > 0.0 ? hi : lo) / u);
+    b.k[j] = static_cast<float>(-c / u);
   }
   const double lateral = lateralFactor(g);
   if (lateral > kTiny) b.x_max = std::min(b.x_max, limits.max_lateral_acceleration / lateral);
@@ -100,7 +99,7 @@ Bounds boundsAt(const G& g, const PathLimits& limits) {
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) {
       if (j == k || !std::isfinite(b.l0[j]) || !std::isfinite(b.u0[k])) continue;
-      const double slope = b.l1[j] - b.u1[k];
+      const double slope = double(b.k[j]) - b.k[k];
       if (slope > 0.0) b.x_max = std::min(b.x_max, (b.u0[k] - b.l0[j]) / slope);
     }
   b.x_max = std::max(0.0, b.x_max);
@@ -118,12 +117,21 @@ double stepTime(double v, double a, double ds) {
 // may rise by at most jerk × the step's own duration.
 double jerkLimited(double v, double ds, double a_prev, double jerk, double a_hi) {
   if (a_hi <= a_prev + jerk * stepTime(v, a_hi, ds)) return a_hi;
-  double lo = a_prev, hi = a_hi;
-  for (int it = 0; it < 40; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (mid <= a_prev + jerk * stepTime(v, mid, ds) ? lo : hi) = mid;
+  // h(a) = a − a_prev − jerk · t(a) is increasing and concave, so Newton's steps from a_hi
+  // land on the allowed side (h <= 0) and then climb to the root.
+  double a = a_hi;
+  for (int it = 0; it < 8; ++it) {
+    const double w = std::sqrt(std::max(0.0, v * v + 2.0 * a * ds));
+    if (w <= 1e-12) break;
+    const double sum = v + w;
+    const double h = a - a_prev - jerk * 2.0 * ds / sum;
+    const double dh = 1.0 + jerk * 2.0 * ds * ds / (w * sum * sum);
+    const double step = h / dh;
+    a -= step;
+    if (std::abs(step) <= 1e-9 * (1.0 + std::abs(a))) break;
   }
-  return lo;
+  // Never above the root, never below the previous acceleration.
+  return std::clamp(a, a_prev, a_hi);
 }
 
 // Monotone cubic Hermite on [0, h] with values y0, y1 and end slopes m0, m1.
@@ -169,7 +177,8 @@ std::string validate(const PathOptions& options) {
       {omni_description::checkRange("path/corner_angle", options.corner_angle, 0.0, M_PI, false),
        checkAtLeast("path/corner_tolerance", options.corner_tolerance, 0.0),
        checkPositive("path/gentle_tolerance", options.gentle_tolerance),
-       checkPositive("path/sample_spacing", options.sample_spacing)});
+       checkPositive("path/sample_spacing", options.sample_spacing),
+       checkAtLeast("path/max_samples", options.max_samples, 10.0)});
 }
 
 std::string PathTrajectory::check(const Pose2D& start, const std::vector<PathWaypoint>& waypoints,
@@ -390,8 +399,9 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
   // Samples of σ: each piece evenly, its ends included, so that every station is a sample.
   sigma_.clear();
   std::vector<bool> boundary;
+  const double spacing = std::max(options.sample_spacing, total_sigma_ / options.max_samples);
   for (const Piece& p : pieces_) {
-    const int n = std::max(kMinIntervals, static_cast<int>(std::ceil(p.length / options.sample_spacing)));
+    const int n = std::max(kMinIntervals, static_cast<int>(std::ceil(p.length / spacing)));
     for (int j = 0; j < n; ++j) {
       sigma_.push_back(p.sigma0 + p.length * j / n);
       boundary.push_back(j == 0);
@@ -401,10 +411,11 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
   boundary.push_back(true);
   speedProfile(limits, boundary);
 
-  // With a jerk limit the acceleration changes between samples, so slow samples (near
-  // rests above all) are split at equal times until each takes at most kJerkStep.
+  // With a jerk limit the acceleration steps between samples, so slow samples where it
+  // changes (near rests above all) are split at equal times until each takes at most
+  // kJerkStep: the steps stay small over any window of a few of them.
   constexpr double kJerkStep = 0.01;
-  for (int round = 0; limits.max_jerk > 0.0 && round < 4; ++round) {
+  for (int round = 0; limits.max_jerk > 0.0 && round < 2; ++round) {
     std::vector<double> sigma;
     std::vector<bool> fine_boundary;
     bool split = false;
@@ -412,7 +423,10 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
       sigma.push_back(sigma_[i]);
       fine_boundary.push_back(boundary[i]);
       const double dt = time_[i + 1] - time_[i];
-      const int parts = std::min(64, static_cast<int>(std::ceil(dt / kJerkStep)));
+      const double before = i > 0 && speed_[i] > 0.0 ? accel_[i - 1] : 0.0;
+      const double after = i + 2 < sigma_.size() && speed_[i + 1] > 0.0 ? accel_[i + 1] : 0.0;
+      const bool changing = std::max(std::abs(accel_[i] - before), std::abs(accel_[i] - after)) > 1e-6;
+      const int parts = changing ? std::min(64, static_cast<int>(std::ceil(dt / kJerkStep))) : 1;
       for (int k = 1; k < parts; ++k) {
         const double tau = dt * k / parts;
         const double s = sigma_[i] + speed_[i] * tau + 0.5 * accel_[i] * tau * tau;
@@ -453,14 +467,22 @@ void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bo
   // Bounds on either side of each sample: an interval is checked with the right-hand
   // bounds at its start and the left-hand ones at its end, so that curvature or heading
   // changes at piece boundaries count for the pieces they belong to.
-  std::vector<Bounds> right(count), left(count);
-  std::vector<double> limit(count), x(count);
+  std::vector<Bounds> right(count), left_extra;
+  std::vector<int> left_of(count, -1);  // index into left_extra at piece boundaries
+  // x = σ̇², kept in speed_ until the end.
+  std::vector<double>& x = speed_;
+  x.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     right[i] = boundsAt(geometryAt(sigma_[i]), limits);
-    left[i] = boundary[i] ? boundsAt(geometryAt(sigma_[i], true), limits) : right[i];
-    limit[i] = std::min(right[i].x_max, left[i].x_max);
-    x[i] = rest[i] ? 0.0 : limit[i];
+    if (boundary[i]) {
+      left_of[i] = static_cast<int>(left_extra.size());
+      left_extra.push_back(boundsAt(geometryAt(sigma_[i], true), limits));
+      right[i].x_max = std::min(right[i].x_max, left_extra.back().x_max);
+    }
+    x[i] = rest[i] ? 0.0 : right[i].x_max;
   }
+  const auto limit = [&](std::size_t i) { return right[i].x_max; };
+  const auto left = [&](std::size_t i) -> const Bounds& { return left_of[i] < 0 ? right[i] : left_extra[left_of[i]]; };
   const double jerk = limits.max_jerk;
   // The largest acceleration from speed v over ds that still closes a speed gap (to a curve
   // whose own slope is `slope`) by the interval's end with the jerk limit: a² = 2 J gap.
@@ -474,7 +496,7 @@ void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bo
   double back_prev = 0.0;  // previous interval's braking (−σ̈), for the jerk limit
   for (std::size_t i = count - 1; i-- > 0;) {
     const double ds = sigma_[i + 1] - sigma_[i];
-    const double end_lower = left[i + 1].lower(x[i + 1]);
+    const double end_lower = left(i + 1).lower(x[i + 1]);
     double xi = std::min(x[i], x[i + 1] - 2.0 * ds * std::max(end_lower, right[i].lower(x[i + 1])));
     xi = std::min(x[i], x[i + 1] - 2.0 * ds * std::max(end_lower, right[i].lower(std::max(0.0, xi))));
     xi = std::max(0.0, xi);
@@ -482,8 +504,8 @@ void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bo
     if (jerk > 0.0 && braking > 0.0) {
       // Ease into the braking (seen backwards: ease out of it into the limit curve).
       const double v_next = std::sqrt(x[i + 1]);
-      const double slope = (limit[i] - limit[i + 1]) / (2.0 * ds);
-      braking = std::min(braking, ease(v_next, ds, braking, std::sqrt(limit[i]) - v_next, slope));
+      const double slope = (limit(i) - limit(i + 1)) / (2.0 * ds);
+      braking = std::min(braking, ease(v_next, ds, braking, std::sqrt(limit(i)) - v_next, slope));
       braking = jerkLimited(v_next, ds, back_prev, jerk, braking);
       xi = std::clamp(x[i + 1] + 2.0 * ds * braking, 0.0, xi);
       braking = (xi - x[i + 1]) / (2.0 * ds);
@@ -493,13 +515,14 @@ void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bo
   }
 
   // Forward pass: accelerate as hard as allowed, never above the backward pass.
-  const std::vector<double> backward = x;
+  std::vector<double> backward;
+  if (jerk > 0.0) backward = x;
   double accel_prev = 0.0;
   for (std::size_t i = 0; i + 1 < count; ++i) {
     const double ds = sigma_[i + 1] - sigma_[i];
     const double start_upper = right[i].upper(x[i]);
     const double predicted = std::max(0.0, x[i] + 2.0 * ds * start_upper);
-    const double up = std::min(start_upper, left[i + 1].upper(predicted));
+    const double up = std::min(start_upper, left(i + 1).upper(predicted));
     double next = std::clamp(x[i] + 2.0 * ds * up, 0.0, x[i + 1]);
     double accel = (next - x[i]) / (2.0 * ds);
     if (jerk > 0.0 && accel > 0.0) {
@@ -515,15 +538,12 @@ void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bo
   }
 
   // Time at each sample, constant σ̈ in between.
-  speed_.resize(count);
   time_.assign(count, 0.0);
   accel_.assign(count, 0.0);
+  for (std::size_t i = 0; i + 1 < count; ++i) accel_[i] = (x[i + 1] - x[i]) / (2.0 * (sigma_[i + 1] - sigma_[i]));
   for (std::size_t i = 0; i < count; ++i) speed_[i] = std::sqrt(x[i]);
-  for (std::size_t i = 0; i + 1 < count; ++i) {
-    const double ds = sigma_[i + 1] - sigma_[i];
-    accel_[i] = (x[i + 1] - x[i]) / (2.0 * ds);
-    time_[i + 1] = time_[i] + 2.0 * ds / std::max(speed_[i] + speed_[i + 1], 1e-12);
-  }
+  for (std::size_t i = 0; i + 1 < count; ++i)
+    time_[i + 1] = time_[i] + 2.0 * (sigma_[i + 1] - sigma_[i]) / std::max(speed_[i] + speed_[i + 1], 1e-12);
 }
 
 void PathTrajectory::timed(const std::vector<PathWaypoint>& waypoints, const PathLimits& limits) {

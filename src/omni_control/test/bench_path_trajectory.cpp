@@ -34,9 +34,9 @@ void planPath(benchmark::State& state, const omni_control::PathLimits& limits, c
   double duration = 0.0, length = 0.0;
   for (auto _ : state) {
     omni_control::PathTrajectory trajectory({0.0, 0.0, 0.0}, path, limits, options);
+    benchmark::DoNotOptimize(trajectory.duration());
     duration = trajectory.duration();
     length = trajectory.length();
-    benchmark::DoNotOptimize(duration);
   }
   state.counters["path_m"] = length;
   state.counters["duration_s"] = duration;

@@ -50,6 +50,9 @@ struct PathOptions {
   // Each waypoint's time is kept (relative to the start, strictly increasing).
   bool timed = false;
   double sample_spacing = 0.005;  // m of path (or of turn in place) between speed samples
+  // On long paths the spacing grows so that about this many samples are taken (planning
+  // time grows with the samples).
+  double max_samples = 2000.0;
 };
 // Empty when valid; otherwise names the field.
 std::string validate(const PathOptions& options);
