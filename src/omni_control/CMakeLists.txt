@@ -30,8 +30,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
-  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/pid.cpp src/pose_fusion.cpp
-  src/path_trajectory.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
+  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/path_trajectory.cpp src/pid.cpp
+  src/pose_fusion.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -87,7 +87,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
-  # Benchmarks are built with the tests and run by hand, never as tests.
+  # Benchmarks are built with the tests and run by `make bench`, never as tests.
   find_package(benchmark REQUIRED)
   catkin_add_executable_with_gtest(bench_path_trajectory test/bench_path_trajectory.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_path_trajectory ${PROJECT_NAME}_core benchmark::benchmark)

@@ -445,3 +445,28 @@ TEST(PathTrajectory, RefusesBadInput) {
   refused({{{1.0, 0.0, 0.0}, 5.0}, {{2.0, 0.0, 0.0}, 4.0}}, limits, timed, "strictly increase");
   EXPECT_EQ(PathTrajectory::check(start, one, limits), "");
 }
+
+TEST(PathTrajectory, WindingPathOfFiftyWaypointsWithinLimits) {
+  // The benchmark's path: sharp and gentle turns and a heading that keeps changing.
+  std::vector<PathWaypoint> points;
+  for (int i = 1; i <= 50; ++i) {
+    const double u = 0.2 * i;
+    points.push_back({{u, 0.6 * std::sin(1.3 * u) + ((i % 7) == 0 ? 0.15 : 0.0), 0.4 * std::sin(0.5 * u)}, 0.0});
+  }
+  PathLimits limits;
+  PathOptions cut;
+  cut.corner_tolerance = 0.05;
+  const PathTrajectory stopped({0.0, 0.0, 0.0}, points, limits);
+  const PathTrajectory blended({0.0, 0.0, 0.0}, points, limits, cut);
+  EXPECT_LT(blended.duration(), stopped.duration());
+  expectWithinLimits(stopped, limits);
+  expectWithinLimits(blended, limits);
+  limits.max_jerk = 3.0;
+  const PathTrajectory smooth({0.0, 0.0, 0.0}, points, limits, cut);
+  EXPECT_GT(smooth.duration(), blended.duration());
+  expectWithinLimits(smooth, limits);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto s = smooth.at(smooth.waypointTime(i));
+    EXPECT_LE(std::hypot(s.pose.x - points[i].pose.x, s.pose.y - points[i].pose.y), cut.corner_tolerance + 1e-9);
+  }
+}

@@ -35,7 +35,8 @@ struct PathLimits {
   double max_lateral_acceleration = 0.5;  // m/s², centripetal, on curves
   // Along-path jerk (m/s³); 0 turns it off. It ramps the along-path acceleration in and
   // out at the ends, at stops and where acceleration meets cruise or braking; where the
-  // speed rides a curvature or heading limit the jerk is not bounded.
+  // speed rides a curvature or heading limit the jerk is not bounded. Timed paths keep
+  // their own timing and are not checked against it.
   double max_jerk = 0.0;
 };
 // Empty when valid; otherwise names the field.
