@@ -37,6 +37,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 
+from omni_system.sim_client import yaw_of
+
 SCREEN = (1280, 800)
 
 
@@ -99,10 +101,6 @@ def x_descendants(display_name, top):
     finally:
         x.XCloseDisplay(dpy)
     return found
-
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class TopDownView:
