@@ -1,6 +1,6 @@
 # Base controller and control loop (private parameters of the control-loop node).
-# Defaults follow shared/INTERFACES.md.
-hardware: loopback        # loopback (ideal wheels); later: bullet, cunet
+# Defaults are the stack's published defaults (README).
+hardware: loopback        # a hardware plugin: loopback (ideal wheels), cunet (the robot), bullet (omni_sim)
 loop_rate: 500.0          # Hz
 joint_states_rate: 50.0   # Hz, /joint_states
 odom_rate: 50.0           # Hz, /odom and tf odom -> base_link

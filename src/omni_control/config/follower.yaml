@@ -38,7 +38,7 @@ settle_timeout: 10.0        # s after the trajectory's end before the goal is ab
 hardware_status: "control_loop: hardware"
 
 # Goals are accepted inside this polygon of world (x, y) vertices, less the margin.
-# The default is the workspace of shared/INTERFACES.md, which the seed camera sees whole.
+# The default is the stack's published workspace, which the seed camera sees whole.
 workspace: [-0.7, 1.0,  0.7, 1.0,  0.7, 3.0,  -0.7, 3.0]
 workspace_margin: 0.0       # m
 

@@ -1,4 +1,4 @@
-// The default robot of shared/INTERFACES.md, built by hand for core tests (test_kinematics
+// The default robot (omni.urdf's), built by hand for core tests (test_kinematics
 // checks that the URDF gives the same).
 #pragma once
 

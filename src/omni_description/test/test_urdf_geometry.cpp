@@ -20,7 +20,7 @@ std::string readFile(const std::string& path) {
 constexpr double kL = 0.15;       // centre-to-wheel distance (m)
 constexpr double kRadius = 0.05;  // wheel radius (m)
 
-// The default robot of shared/INTERFACES.md: wheel i at p_i, driving counter-clockwise
+// The default robot (omni.urdf's): wheel i at p_i, driving counter-clockwise
 // (d = ẑ × p̂), in the order and signs of the paper's eq. 1.
 std::vector<WheelGeometry> paperWheels() {
   return {{"wheel_0_joint", {0.0, -kL}, {1.0, 0.0}, kRadius},

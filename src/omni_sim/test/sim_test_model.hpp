@@ -1,4 +1,4 @@
-// The default robot (shared/INTERFACES.md) as the physics sees it, built by hand for core
+// The default robot (omni.urdf's) as the physics sees it, built by hand for core
 // tests; omni_description's URDF test checks that the URDF gives the same model.
 #pragma once
 

@@ -284,7 +284,7 @@ std::string extrinsicsYaml(const ExtrinsicEstimate& e, const std::string& commen
     std::string line;
     while (std::getline(lines, line)) s << "# " << line << "\n";
   }
-  s << "# Read by the stack (shared/INTERFACES.md): the camera is modelled at (0, 0, camera_height),\n"
+  s << "# Read by the stack: the camera is modelled at (0, 0, camera_height),\n"
        "# rotated about world x only, camera_tilt_deg from the downward vertical.\n";
   s << "camera_height: " << fmt(e.camera_height, 9) << "\n";
   s << "camera_tilt_deg: " << fmt(e.tilt_deg, 9) << "\n";

@@ -21,7 +21,7 @@ struct CameraIntrinsics {
   std::vector<double> D;  // OpenCV order (plumb_bob: k1 k2 p1 p2 k3), may be empty
 };
 
-// The camera pose convention of shared/INTERFACES.md: the focal point at (0, 0, height)
+// The stack's camera pose convention: the focal point at (0, 0, height)
 // above the world origin, rotated about world x only, the optical axis `tilt` (rad) from
 // the downward vertical. Returns the pose of camera_optical_frame in world.
 Eigen::Isometry3d worldFromOptical(double height, double tilt);

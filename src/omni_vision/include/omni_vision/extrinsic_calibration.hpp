@@ -1,7 +1,7 @@
 // Extrinsic calibration of the fixed camera (ROS-free): the camera pose in world from floor
 // points whose world coordinates were measured (z = 0) and whose pixels were picked in a frame.
 //
-// The stack models the camera as shared/INTERFACES.md says: the focal point at (0, 0, h), rotated
+// The stack models the camera so: the focal point at (0, 0, h), rotated
 // about world x only, the optical axis `tilt` from the downward vertical. A real camera is never
 // mounted exactly so; the estimate therefore reports the full pose and how far it is from that
 // ideal (yaw of the optical axis about world z, roll about the optical axis, x/y offset of the
@@ -20,7 +20,7 @@ namespace omni_vision {
 //
 // The rotation of camera_optical_frame in world is written exactly as
 //   R = Rz(yaw) * R_ideal(tilt) * Rz(roll)
-// where R_ideal(tilt) is the ideal camera of shared/INTERFACES.md (columns x_opt = (1, 0, 0),
+// where R_ideal(tilt) is the stack's ideal camera (columns x_opt = (1, 0, 0),
 // y_opt = (0, -cos tilt, -sin tilt), z_opt = (0, sin tilt, -cos tilt)), Rz(yaw) turns about world
 // z (positive: counter-clockwise seen from above, so the optical axis swings from +y towards -x)
 // and Rz(roll) turns about the optical axis (positive: the camera's x axis turns towards its y
@@ -52,7 +52,7 @@ struct ExtrinsicEstimate {
 // Throws std::invalid_argument, with a message saying what is wrong, for: fewer than 4 points,
 // different counts, non-finite values, a bad K or D, coincident or collinear world points (or
 // pixels), world points that fit only when mirrored (x or y measured the wrong way, axes not
-// right-handed as in shared/INTERFACES.md), and a best fit that puts the camera below the floor
+// right-handed, as the stack's world frame), and a best fit that puts the camera below the floor
 // or the points behind it (points mismatched to pixels).
 ExtrinsicEstimate estimateExtrinsics(const std::vector<cv::Point2d>& world_xy,
                                      const std::vector<cv::Point2d>& pixels, const cv::Matx33d& K,
