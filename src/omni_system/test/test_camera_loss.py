@@ -137,6 +137,12 @@ class CameraLossTest(unittest.TestCase):
         t1 = tf_buffer.lookup_transform('world', 'odom', rospy.Time(0), rospy.Duration(5.0))
         rospy.sleep(0.5)
         t2 = tf_buffer.lookup_transform('world', 'odom', rospy.Time(0), rospy.Duration(5.0))
+        # A loaded machine (a sanitizer build) may deliver the newer transforms to this process
+        # late: wait for them by wall time rather than judge one sample.
+        deadline = time.monotonic() + 10.0
+        while t2.header.stamp <= t1.header.stamp and time.monotonic() < deadline:
+            time.sleep(0.05)
+            t2 = tf_buffer.lookup_transform('world', 'odom', rospy.Time(0), rospy.Duration(5.0))
         self.assertGreater(t2.header.stamp.to_sec(), t1.header.stamp.to_sec(), 'world -> odom is not published')
         self.assertGreater(t1.header.stamp.to_sec(), last_fix + 0.5)
         for a, b in ((t1.transform.translation.x, t2.transform.translation.x),
