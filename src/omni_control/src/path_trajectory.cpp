@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "omni_description/validation.hpp"
 
 namespace omni_control {
+
+using omni_description::formatNumber;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -155,11 +156,6 @@ double monotoneSlope(double d0, double d1) {
   return 2.0 * d0 * d1 / (d0 + d1);
 }
 
-std::string number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 }  // namespace
 
 std::string validate(const PathLimits& limits) {
@@ -204,8 +200,8 @@ PathTrajectory::PathTrajectory(const Pose2D& start, const std::vector<PathWaypoi
     if (!options.timed) continue;
     const double t = waypoints[i].time;
     if (!std::isfinite(t) || !(t > last_time))
-      throw std::invalid_argument("path: waypoint " + std::to_string(i) + " time is " + number(t) +
-                                  " s; allowed: later than " + number(last_time) +
+      throw std::invalid_argument("path: waypoint " + std::to_string(i) + " time is " + formatNumber(t) +
+                                  " s; allowed: later than " + formatNumber(last_time) +
                                   " s (times strictly increase from the start at 0)");
     last_time = t;
   }
@@ -582,19 +578,20 @@ void PathTrajectory::timed(const std::vector<PathWaypoint>& waypoints, const Pat
         const bool speeding_up = v == 0.0 || acc * v > 0.0;
         const double acc_limit = speeding_up ? axis[a]->max_acceleration : axis[a]->max_deceleration;
         if (std::abs(v) > axis[a]->max_velocity * (1.0 + tol))
-          broken = std::string(axis_name[a]) + " velocity " + number(std::abs(v)) + " > " +
-                   number(axis[a]->max_velocity) + " " + unit_v[a];
+          broken = std::string(axis_name[a]) + " velocity " + formatNumber(std::abs(v)) + " > " +
+                   formatNumber(axis[a]->max_velocity) + " " + unit_v[a];
         else if (std::abs(acc) > acc_limit * (1.0 + tol))
           broken = std::string(axis_name[a]) + (speeding_up ? " acceleration " : " deceleration ") +
-                   number(std::abs(acc)) + " > " + number(acc_limit) + " " + unit_a[a];
+                   formatNumber(std::abs(acc)) + " > " + formatNumber(acc_limit) + " " + unit_a[a];
       }
       const double lateral = lateralFactor(g) * s.slope * s.slope;
       if (broken.empty() && lateral > limits.max_lateral_acceleration * (1.0 + tol))
-        broken = "lateral acceleration " + number(lateral) + " > " + number(limits.max_lateral_acceleration) + " m/s²";
+        broken = "lateral acceleration " + formatNumber(lateral) + " > " +
+                 formatNumber(limits.max_lateral_acceleration) + " m/s²";
       if (!broken.empty())
         throw std::invalid_argument("path: timed segment " + std::to_string(k) + " (to waypoint " +
-                                    std::to_string(k) + " at " + number(station_times_[k + 1]) +
-                                    " s) is too fast: " + broken + " at t = " + number(t0 + tau) + " s");
+                                    std::to_string(k) + " at " + formatNumber(station_times_[k + 1]) +
+                                    " s) is too fast: " + broken + " at t = " + formatNumber(t0 + tau) + " s");
     }
   }
 }

@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <sstream>
 #include <thread>
 
 #include <rosgraph_msgs/Clock.h>
 
 #include "omni_description/ros_params.hpp"
+#include "omni_description/validation.hpp"
 
+using omni_description::formatNumber;
 using omni_description::readParam;
 using omni_description::readRange;
 using omni_hw::monotonicNow;
@@ -20,13 +21,6 @@ namespace {
 // Node names as the master gives them (caller ids), whether or not a client wrote the slash.
 std::string globalName(const std::string& name) {
   return !name.empty() && name[0] == '/' ? name : "/" + name;
-}
-
-// As diagnostic_updater writes a value.
-std::string text(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
 }
 
 }  // namespace
@@ -180,11 +174,11 @@ void LockstepClock::waitForClients(double t, const std::atomic<bool>& running) {
 omni_hw::DiagnosticValues LockstepClock::diagnosticValues() const {
   std::lock_guard<std::mutex> lock(mutex_);
   omni_hw::DiagnosticValues values = {
-      {"sim_speed (0 = as fast as possible)", text(sim_speed_)},
-      {"real-time factor", text(real_time_factor_)},
-      {"share of wall time waiting for lockstep clients", text(lockstep_wait_share_)}};
+      {"sim_speed (0 = as fast as possible)", formatNumber(sim_speed_)},
+      {"real-time factor", formatNumber(real_time_factor_)},
+      {"share of wall time waiting for lockstep clients", formatNumber(lockstep_wait_share_)}};
   for (const auto& [name, client] : barrier_.clients())
-    values.emplace_back("wall time waited for " + name + " (s)", text(client.waited));
+    values.emplace_back("wall time waited for " + name + " (s)", formatNumber(client.waited));
   return values;
 }
 

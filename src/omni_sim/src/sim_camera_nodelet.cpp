@@ -128,7 +128,8 @@ class SimCameraNodelet : public nodelet::Nodelet {
     updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
     NODELET_INFO("sim camera: %dx%d at %.1f fps (latency %.3f s, clock offset %+.3f s), true camera h = %.3f m, "
                  "tilt %.2f deg, %zu markers%s; lockstep client '%s'",
-                 intrinsics_.width, intrinsics_.height, fps_, latency_, clock_offset_, pose_.height,
+                 intrinsics_.width, intrinsics_.height, schedule_->config().fps, schedule_->config().latency,
+                 schedule_->config().clock_offset, pose_.height,
                  pose_.tilt * 180.0 / M_PI, scene_.markers.size(),
                  settings_.distractors ? ", distractors" : "", getName().c_str());
     // An exception here ends the process: with no frames the fusion's pose stops and with it
@@ -176,11 +177,12 @@ class SimCameraNodelet : public nodelet::Nodelet {
     }
     pose_.tilt = tilt_deg * M_PI / 180.0;
 
-    fps_ = readRange(pnh, "fps", 30.0, 0.0, 1000.0);
-    latency_ = readRange(pnh, "latency", 0.0, 0.0, 10.0, false);
+    FrameScheduler::Config timing;
+    timing.fps = readRange(pnh, "fps", 30.0, 0.0, 1000.0);
+    timing.latency = readRange(pnh, "latency", 0.0, 0.0, 10.0, false);
     // Beyond +-10 s a clock is not "off", it is unset; the fusion refuses fixes far sooner.
-    clock_offset_ = readRange(pnh, "camera_clock_offset", 0.0, -10.0, 10.0, false);
-    schedule_ = std::make_unique<FrameScheduler>(FrameScheduler::Config{fps_, latency_, clock_offset_});
+    timing.clock_offset = readRange(pnh, "camera_clock_offset", 0.0, -10.0, 10.0, false);
+    schedule_ = std::make_unique<FrameScheduler>(timing);
     settings_.noise = readRange(pnh, "noise", 1.0, 0.0, 25.0, false);
     settings_.blur = readRange(pnh, "blur", 0.0, 0.0, 20.0, false);
     settings_.light = readRange(pnh, "light", 1.0, 0.0, 10.0, false);
@@ -460,9 +462,10 @@ class SimCameraNodelet : public nodelet::Nodelet {
     stat.add("render time mean (ms)", frames_rendered_ ? render_sum_ / frames_rendered_ * 1e3 : 0.0);
     stat.add("render time max (ms)", render_max_ * 1e3);
     stat.add("last frame stamp (s)", last_stamp_);
-    stat.add("fps", fps_);
-    stat.add("latency (s)", latency_);
-    stat.add("camera clock offset (s, stamps = capture time + this)", clock_offset_);
+    const FrameScheduler::Config& timing = schedule_->config();
+    stat.add("fps", timing.fps);
+    stat.add("latency (s)", timing.latency);
+    stat.add("camera clock offset (s, stamps = capture time + this)", timing.clock_offset);
     stat.add("image size", std::to_string(intrinsics_.width) + "x" + std::to_string(intrinsics_.height));
     stat.add("simulator cycle (s)", simStep());
   }
@@ -473,9 +476,6 @@ class SimCameraNodelet : public nodelet::Nodelet {
   SimRobotScene scene_;
   SimRenderSettings settings_;
   sensor_msgs::CameraInfo info_;
-  double fps_ = 30.0;
-  double latency_ = 0.0;
-  double clock_offset_ = 0.0;
   std::string frame_id_;
 
   // ROS.

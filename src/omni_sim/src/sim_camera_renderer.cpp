@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -22,10 +21,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "omni_description/box_corner.hpp"
+#include "omni_description/validation.hpp"
 #include "omni_sim/floor_texture.hpp"
 #include "omni_sim/seeded_hash.hpp"
 
 namespace omni_sim {
+
+using omni_description::formatNumber;
 
 namespace {
 
@@ -44,16 +46,10 @@ const Eigen::Vector3d& lightDirection() {
   throw std::invalid_argument("SimCameraRenderer: " + what);
 }
 
-std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void checkRgb(const Eigen::Vector3d& rgb, const std::string& what) {
   for (int i = 0; i < 3; ++i)
     if (!(rgb[i] >= 0.0 && rgb[i] <= 1.0))
-      fail(what + " colour (" + str(rgb[0]) + ", " + str(rgb[1]) + ", " + str(rgb[2]) +
+      fail(what + " colour (" + formatNumber(rgb[0]) + ", " + formatNumber(rgb[1]) + ", " + formatNumber(rgb[2]) +
            ") is not RGB in [0, 1]");
 }
 
@@ -103,47 +99,47 @@ void SimCameraRenderer::validate(const SimCameraIntrinsics& in, const SimCameraP
     fail("image height " + std::to_string(in.height) + " is not in [1, 20000]");
   const cv::Matx33d& K = in.K;
   if (!(std::isfinite(K(0, 0)) && K(0, 0) > 0.0))
-    fail("focal length fx = " + str(K(0, 0)) + " is not positive");
+    fail("focal length fx = " + formatNumber(K(0, 0)) + " is not positive");
   if (!(std::isfinite(K(1, 1)) && K(1, 1) > 0.0))
-    fail("focal length fy = " + str(K(1, 1)) + " is not positive");
+    fail("focal length fy = " + formatNumber(K(1, 1)) + " is not positive");
   if (!std::isfinite(K(0, 2)) || !std::isfinite(K(1, 2)))
-    fail("principal point (" + str(K(0, 2)) + ", " + str(K(1, 2)) + ") is not finite");
+    fail("principal point (" + formatNumber(K(0, 2)) + ", " + formatNumber(K(1, 2)) + ") is not finite");
   if (K(0, 1) != 0.0 || K(1, 0) != 0.0 || K(2, 0) != 0.0 || K(2, 1) != 0.0 || K(2, 2) != 1.0)
-    fail("camera matrix is not [fx 0 cx; 0 fy cy; 0 0 1] (skew " + str(K(0, 1)) + ", last row " +
-         str(K(2, 0)) + " " + str(K(2, 1)) + " " + str(K(2, 2)) + ")");
+    fail("camera matrix is not [fx 0 cx; 0 fy cy; 0 0 1] (skew " + formatNumber(K(0, 1)) + ", last row " +
+         formatNumber(K(2, 0)) + " " + formatNumber(K(2, 1)) + " " + formatNumber(K(2, 2)) + ")");
   const std::size_t n = in.D.size();
   if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
     fail("distortion has " + std::to_string(n) + " coefficients; allowed: 0, 4, 5, 8, 12 or 14");
   for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(in.D[i])) fail("distortion coefficient " + std::to_string(i) + " is " + str(in.D[i]));
+    if (!std::isfinite(in.D[i])) fail("distortion coefficient " + std::to_string(i) + " is " + formatNumber(in.D[i]));
   if (!(std::isfinite(pose.height) && pose.height > 0.0))
-    fail("camera height h = " + str(pose.height) + " m is not positive");
+    fail("camera height h = " + formatNumber(pose.height) + " m is not positive");
   if (!(std::isfinite(pose.tilt) && pose.tilt > 0.0 && pose.tilt < 0.5 * kPi))
-    fail("camera tilt θ = " + str(pose.tilt * 180.0 / kPi) + " deg is outside (0, 90) deg");
+    fail("camera tilt θ = " + formatNumber(pose.tilt * 180.0 / kPi) + " deg is outside (0, 90) deg");
   for (std::size_t i = 0; i < robot.markers.size(); ++i) {
     const SimBall& m = robot.markers[i];
     const std::string name = "marker " + std::to_string(i);
     if (!m.centre.allFinite()) fail(name + " centre is not finite");
-    if (!(std::isfinite(m.radius) && m.radius > 0.0)) fail(name + " radius " + str(m.radius) + " m is not positive");
+    if (!(std::isfinite(m.radius) && m.radius > 0.0)) fail(name + " radius " + formatNumber(m.radius) + " m is not positive");
     checkRgb(m.rgb, name);
   }
   if (!(std::isfinite(robot.chassis_radius) && robot.chassis_radius > 0.0))
-    fail("chassis radius " + str(robot.chassis_radius) + " m is not positive");
+    fail("chassis radius " + formatNumber(robot.chassis_radius) + " m is not positive");
   if (!(std::isfinite(robot.chassis_height) && robot.chassis_height > 0.0))
-    fail("chassis height " + str(robot.chassis_height) + " m is not positive");
+    fail("chassis height " + formatNumber(robot.chassis_height) + " m is not positive");
   if (!std::isfinite(robot.chassis_centre_z)) fail("chassis centre z is not finite");
   checkRgb(robot.chassis_rgb, "chassis");
   if (robot.masts) {
     if (!(std::isfinite(robot.mast_radius) && robot.mast_radius > 0.0))
-      fail("mast radius " + str(robot.mast_radius) + " m is not positive");
+      fail("mast radius " + formatNumber(robot.mast_radius) + " m is not positive");
     checkRgb(robot.mast_rgb, "mast");
   }
   if (!(std::isfinite(s.noise) && s.noise >= 0.0 && s.noise <= 25.0))
-    fail("noise σ " + str(s.noise) + " is not in [0, 25] grey levels");
+    fail("noise σ " + formatNumber(s.noise) + " is not in [0, 25] grey levels");
   if (!(std::isfinite(s.blur) && s.blur >= 0.0 && s.blur <= 20.0))
-    fail("blur σ " + str(s.blur) + " is not in [0, 20] px");
+    fail("blur σ " + formatNumber(s.blur) + " is not in [0, 20] px");
   if (!(std::isfinite(s.light) && s.light >= 0.0 && s.light <= 10.0))
-    fail("light level " + str(s.light) + " is not in [0, 10]");
+    fail("light level " + formatNumber(s.light) + " is not in [0, 10]");
   if (!s.robot_start.allFinite()) fail("robot start is not finite");
 }
 

@@ -10,6 +10,13 @@
 
 namespace omni_description {
 
+// A value as the messages below write it (shortest round form, as std::ostream does).
+inline std::string formatNumber(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
 // A finite number in [lo, hi], or (lo, hi] when lo_open.
 inline std::string checkRange(const std::string& what, double value, double lo, double hi, bool lo_open = true) {
   if (std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi) return {};

@@ -57,6 +57,7 @@ class FrameScheduler {
   double publishTime(std::uint64_t k) const { return k / config_.fps + config_.latency; }
   // The camera computer's stamp of frame k: its capture time on a clock ahead by the offset.
   double stampOf(std::uint64_t k) const { return k / config_.fps + config_.clock_offset; }
+  const Config& config() const { return config_; }
   bool started() const { return started_; }
   std::size_t pending() const { return pending_.size(); }
 
