@@ -5,13 +5,16 @@
   <description>
     Every message, service and action of the omni stack: the simulator's lockstep (SimSync)
     and the fault injection of the simulated wheels and motor drivers (SetWheelFault,
-    SetDriverFault). It depends on no other package of the stack.
+    SetDriverFault), and the path action (FollowPath). It depends on no other package of the stack.
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
+  <depend>actionlib_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>std_msgs</depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
