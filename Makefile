@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo demo-manual test bench lint install install-test asan soak clean fuzz graph
+.PHONY: all deps build demo demo-manual demo-paths test test-paths bench lint install install-test asan soak clean fuzz graph
 
 all: build
 
@@ -37,8 +37,16 @@ demo: build
 demo-manual: build
 	tools/manual_demo.sh $(BUILD_DIR)
 
+# The manual patterns and more as camera-guided paths (follow_path); plots in output/demo_paths/.
+demo-paths: build
+	tools/demo_paths.sh $(BUILD_DIR)
+
 test: build
 	tools/run_tests.sh $(BUILD_DIR)
+
+# Every row of issue 17's path table through the simulated camera (make test runs two).
+test-paths: build
+	tools/test_paths.sh $(BUILD_DIR)
 
 # The package graph first (tools/check_package_graph.py: no dependency upward), then catkin_lint.
 lint: deps

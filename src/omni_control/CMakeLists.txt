@@ -11,6 +11,9 @@ find_package(catkin REQUIRED COMPONENTS
   sensor_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 
+# The Python module (the patterns, the pattern tool's client); before the dynamic_reconfigure
+# module, which shares its name.
+catkin_python_setup()
 generate_dynamic_reconfigure_options(cfg/FollowerParams.cfg)
 
 catkin_package(
@@ -72,7 +75,7 @@ install(TARGETS control_loop_node follower_node pose_fusion_node RUNTIME DESTINA
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/manual_patterns.py
+catkin_install_python(PROGRAMS scripts/manual_patterns.py scripts/pattern
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -96,6 +99,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/control_loop.test)
   add_rostest(test/bad_parameters.test)
   add_rostest(test/joystick_fifo.test)
+  # The patterns' geometry and the tool's arguments: a plain unittest, no master.
+  catkin_run_tests_target(pyunit test_patterns pyunit-test_patterns.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_patterns.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_patterns.xml")
   # The tests that run on the simulator (omni_sim), drive it in lockstep (omni_system.sim_client)
   # or start whole launch files are omni_system's.
 endif()

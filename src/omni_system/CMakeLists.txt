@@ -9,6 +9,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/latency_probe.py scripts/check_goal.py
+  scripts/demo_paths.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The system's launch files (the repository's launch/ links to them).
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -65,8 +66,15 @@ if(CATKIN_ENABLE_TESTING)
   # rviz end to end: the whole simulated system, rviz on a virtual display the test starts,
   # a "2D Nav Goal" click at a computed pixel; the robot must drive to the clicked point.
   add_rostest(test/rviz_click_goal.test)
+  # Issue 17's table of paths through the camera (path_table.test, one row a run): two rows
+  # here, a curve and stopped corners; `make test-paths` (tools/test_paths.sh) runs them all.
+  add_rostest(test/path_table.test ARGS pattern:=circle)
+  add_rostest(test/path_table.test ARGS pattern:=square)
   # tools/check_package_graph.py (make lint) on the real package.xml files and on copies that
   # break the layering. A plain unittest, no master: JUnit through rosunit.
   catkin_run_tests_target(pyunit test_package_graph pyunit-test_package_graph.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_package_graph.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_package_graph.xml")
+  # The path analysis (omni_system.path_record) on made-up runs of known error; no master.
+  catkin_run_tests_target(pyunit test_path_analysis pyunit-test_path_analysis.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_path_analysis.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_path_analysis.xml")
 endif()
