@@ -170,7 +170,7 @@ def describe(name, size, speed, centre, heading):
             'circle': 'circle r %.2f m', 'circle_spin': 'circle r %.2f m turning 360 deg',
             'square': 'square %.2f m sides, corners stopped', 'figure8': 'figure 8 %.2f m wide'}[name]
     speed_text = 'the configured limit' if speed == 0.0 else '%.2f m/s' % speed
-    return '%s: %s at %s round (%.2f, %.2f), heading %.0f deg' % (
+    return '%s: %s at %s, centred on (%.2f, %.2f), heading %.0f deg' % (
         name, what % size, speed_text, centre[0], centre[1], math.degrees(heading))
 
 
