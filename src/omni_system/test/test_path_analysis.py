@@ -4,7 +4,9 @@ distance from the path, the exemption of its first 0.1 m, the branch held where 
 crosses itself, the yaw error, the final error, the corners, the table's verdicts. No ROS
 graph needed: run by `make test` (JUnit through rosunit) and by hand."""
 import math
+import os
 import sys
+import tempfile
 import unittest
 
 from omni_system import path_record
@@ -69,6 +71,20 @@ class AnalysisTest(unittest.TestCase):
         stats = path_record.analyse('circle', points_of(plan), SPEED, plan, truth, plan[-1][0], 9.0, 11.1)
         self.assertAlmostEqual(stats.max, 0.007, delta=POLY)
         self.assertFalse(dict((v[0], v[3]) for v in path_record.check(stats))['distance max past 0.1 m (m)'])
+
+    def test_plot_and_csv_are_written(self):
+        plan = circle_plan()
+        truth = radial(plan, lambda s: 0.002 + 0.001 * math.sin(20 * s))
+        stats = path_record.analyse('circle', points_of(plan), SPEED, plan, truth, plan[-1][0], 9.0, 11.1)
+        with tempfile.TemporaryDirectory() as folder:
+            png, csv = os.path.join(folder, 'circle.png'), os.path.join(folder, 'circle.csv')
+            path_record.plot(stats, png, 'circle')
+            path_record.write_csv(stats, csv)
+            with open(png, 'rb') as f:
+                self.assertEqual(f.read(8), b'\x89PNG\r\n\x1a\n')
+            with open(csv) as f:
+                rows = f.read().splitlines()
+        self.assertEqual(len(rows), 1 + len(plan) + len(truth))
 
     def test_heading_at_the_nearest_point_of_a_turning_path(self):
         plan = circle_plan(yaw=lambda a: math.remainder(a + 0.5 * math.pi, 2 * math.pi))

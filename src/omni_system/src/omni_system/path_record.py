@@ -38,6 +38,7 @@ TABLE = {
 # that where a path crosses itself (the figure 8) the robot is held to the branch it is on.
 # The follower aborts 0.1 m behind, 0.25 s at 0.4 m/s.
 SEARCH_WINDOW = 2.0
+MAGNIFY = 50  # the plot's exaggeration of the distance from the path
 
 
 class PathRecord:
@@ -135,7 +136,7 @@ class PathStats:
 
 def _nearest(plan_xy, plan_s, plan_yaw, lo, hi, p):
     """Nearest point to p on the plan's polyline between samples lo and hi: (distance, arc
-    length there, yaw there or None where the plan turns in place)."""
+    length there, yaw there or None where the plan turns in place, the point)."""
     a = plan_xy[lo:hi - 1]
     d = plan_xy[lo + 1:hi] - a
     len2 = np.einsum('ij,ij->i', d, d)
@@ -147,7 +148,7 @@ def _nearest(plan_xy, plan_s, plan_yaw, lo, hi, p):
     i = lo + k
     s = plan_s[i] + u[k] * (plan_s[i + 1] - plan_s[i])
     yaw = plan_yaw[i] + u[k] * (plan_yaw[i + 1] - plan_yaw[i]) if len2[k] > 1e-12 else None
-    return float(dist[k]), float(s), yaw
+    return float(dist[k]), float(s), yaw, foot[k]
 
 
 def reference_at(plan, t):
@@ -181,7 +182,7 @@ def analyse(name, points, speed, plan, truth, t_end, result_duration=None, bound
     timed = bool(np.all(np.diff(plan_t) >= 0.0)) and plan_t[-1] > plan_t[0]
 
     samples = [s for s in truth if t0 <= s[0] <= t_end]
-    ts, dists, yaw_errs, tracking, along = [], [], [], [], []
+    ts, dists, yaw_errs, tracking, along, feet = [], [], [], [], [], []
     for t, x, y, yaw in samples:
         if timed:
             lo = max(0, int(np.searchsorted(plan_t, t - SEARCH_WINDOW)) - 1)
@@ -189,7 +190,8 @@ def analyse(name, points, speed, plan, truth, t_end, result_duration=None, bound
         else:
             lo, hi = 0, len(plan)
         hi = max(hi, lo + 2)
-        d, s, ref_yaw = _nearest(plan_xy, plan_s, plan_yaw, lo, hi, np.array((x, y)))
+        d, s, ref_yaw, foot = _nearest(plan_xy, plan_s, plan_yaw, lo, hi, np.array((x, y)))
+        feet.append(foot)
         ref = reference_at(plan, t)
         if ref_yaw is None:
             ref_yaw = ref[2]
@@ -227,7 +229,8 @@ def analyse(name, points, speed, plan, truth, t_end, result_duration=None, bound
         final_position=final_pos, final_yaw=final_yaw,
         duration=result_duration if result_duration is not None else measured, measured_duration=measured,
         bound=bound, corners=corner_misses,
-        series={'t': np.array(ts) - t0, 'distance': dists, 'tracking': np.array(tracking), 'yaw': yaw_errs})
+        series={'t': np.array(ts) - t0, 'distance': dists, 'tracking': np.array(tracking), 'yaw': yaw_errs,
+                'nearest': np.array(feet).reshape(-1, 2)})
 
 
 def check(stats):
@@ -281,6 +284,13 @@ def plot(stats, png_path, title):
     plan, truth = stats.plan, stats.truth
     ax_xy.plot([p[1] for p in plan], [p[2] for p in plan], 'b--', lw=1.5, label='planned (/omni_control/planned_path)')
     ax_xy.plot([s[1] for s in truth], [s[2] for s in truth], 'r-', lw=1.0, label='actual (/sim/ground_truth)')
+    if truth:
+        # Millimetres do not show on a metre-wide figure: the same, its distance from the path x50.
+        near = stats.series['nearest']
+        actual = np.array([(s[1], s[2]) for s in truth])
+        magnified = near + MAGNIFY * (actual - near)
+        ax_xy.plot(magnified[:, 0], magnified[:, 1], '-', color='orange', lw=0.8,
+                   label='actual, its distance from the path x%d' % MAGNIFY)
     ax_xy.plot([p[0] for p in stats.points], [p[1] for p in stats.points], 'k.', ms=3, label='waypoints')
     ax_xy.plot(stats.points[0][0], stats.points[0][1], 'ko', ms=7)
     if stats.worst is not None:
