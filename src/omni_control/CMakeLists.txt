@@ -30,7 +30,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
-  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/path_trajectory.cpp src/pid.cpp
+  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
   src/pose_fusion.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
@@ -83,7 +83,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
-    test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp)
+    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 

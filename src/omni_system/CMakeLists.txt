@@ -35,6 +35,7 @@ if(CATKIN_ENABLE_TESTING)
   # The follower's goal outcomes (move_base action) and its stop on a hardware fault, on the
   # simulated base with the ground truth as its pose.
   add_rostest(test/follower_actions.test)
+  add_rostest(test/follow_path.test)
   add_rostest(test/follower_hardware_fault.test)
   add_rostest(test/pose_fusion.test)
   add_rostest(test/pose_fusion_no_camera.test)

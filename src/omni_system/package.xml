@@ -42,6 +42,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>visualization_msgs</test_depend>
   <test_depend>python3-opencv</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>tf2_msgs</test_depend>

@@ -13,6 +13,14 @@ trajectory:
   linear: {max_velocity: 0.36, max_acceleration: 0.7, max_deceleration: 1.0}
   angular: {max_velocity: 1.35, max_acceleration: 2.7, max_deceleration: 4.0}
 
+# Paths (the follow_path action, the path topic, rviz waypoints; a goal is a path of one
+# waypoint). Live-tunable too.
+path:
+  max_lateral_acceleration: 0.5   # m/s^2 on curves: 0.3 m/s round r 0.4 m takes 0.23
+  max_jerk: 0.0                   # m/s^3 along the path; 0 = no jerk limit
+  corner_angle: 0.17453292519943295  # rad (10 deg): a sharper turn between segments is a corner
+  corner_tolerance: 0.0           # m: 0 stops at every corner; more cuts corners by at most that
+
 # Paper eq. 2 per world axis (x and y share the linear gains). Kp = 3/s puts the loop's
 # corner well below the 50 Hz pose rate and the base's ramps; Ki removes the creep offset.
 linear:  {kp: 3.0, ki: 2.0, kd: 0.0, integral_limit: 0.05, output_limit: 0.15, derivative_filter: 0.04}

@@ -19,7 +19,25 @@ std::string validate(const FollowerConfig& c) {
        omni_description::checkRange("max_future", c.max_future, 0.0, 1.0, false),
        checkPositive("lost_timeout", c.lost_timeout), checkPositive("max_tracking_error", c.max_tracking_error),
        checkPositive("settle_timeout", c.settle_timeout),
-       omni_description::checkRange("feedforward_lead", c.feedforward_lead, 0.0, 1.0, false)});
+       omni_description::checkRange("feedforward_lead", c.feedforward_lead, 0.0, 1.0, false),
+       validate(pathLimits(c, PathGoal())), validate(pathOptions(c, false))});
+}
+
+PathLimits pathLimits(const FollowerConfig& config, const PathGoal& path) {
+  PathLimits l;
+  l.axes = config.limits;
+  l.max_lateral_acceleration = config.max_lateral_acceleration;
+  l.max_jerk = config.max_jerk;
+  l.max_speed = path.max_speed;
+  return l;
+}
+
+PathOptions pathOptions(const FollowerConfig& config, bool timed) {
+  PathOptions o;
+  o.corner_angle = config.corner_angle;
+  o.corner_tolerance = config.corner_tolerance;
+  o.timed = timed;
+  return o;
 }
 
 const char* toString(FollowerState state) {
@@ -79,9 +97,14 @@ std::string PoseFollower::setConfig(const FollowerConfig& config) {
   return "";
 }
 
-void PoseFollower::plan(const Pose2D& from, double now) {
-  trajectory_ = LineTrajectory(from, goal_, config_.limits);
+void PoseFollower::plan(const Pose2D& from, double now, std::size_t first) {
+  const std::vector<PathWaypoint> waypoints(path_.waypoints.begin() + static_cast<std::ptrdiff_t>(first),
+                                            path_.waypoints.end());
+  const bool timed = path_.timed && first == 0;
+  trajectory_ = PathTrajectory(from, waypoints, pathLimits(config_, path_), pathOptions(config_, timed));
+  first_waypoint_ = first;
   t0_ = now;
+  last_reference_time_ = 0.0;
   last_update_ = -1.0;
   in_tolerance_since_ = -1.0;
   pid_x_.reset();
@@ -91,11 +114,31 @@ void PoseFollower::plan(const Pose2D& from, double now) {
   ++plans_;
 }
 
-void PoseFollower::start(const Pose2D& from, const Pose2D& goal, double now) {
-  goal_ = goal;
-  max_line_deviation_ = 0.0;
+std::string PoseFollower::check(const Pose2D& from, const PathGoal& path) const {
+  if (path.waypoints.empty()) return "the path is empty";
+  if (!std::isfinite(path.max_speed) || path.max_speed < 0.0)
+    return "max_speed " + omni_description::formatNumber(path.max_speed) + " m/s (allowed: 0, the configured limit, or more)";
+  return PathTrajectory::check(from, path.waypoints, pathLimits(config_, path), pathOptions(config_, path.timed));
+}
+
+void PoseFollower::start(const Pose2D& from, const PathGoal& path, double now) {
+  const std::string error = check(from, path);
+  if (!error.empty()) throw std::invalid_argument(error);
+  path_ = path;
+  stats_ = {};
+  error_sq_sum_ = 0.0;
   abort_reason_.clear();
-  plan(from, now);
+  started_ = now;
+  progress_base_ = 0.0;
+  progress_span_ = 1.0;
+  plan(from, now, 0);
+}
+
+void PoseFollower::addSample(double error) {
+  error_sq_sum_ += error * error;
+  ++stats_.samples;
+  stats_.rms = std::sqrt(error_sq_sum_ / static_cast<double>(stats_.samples));
+  stats_.max = std::max(stats_.max, error);
 }
 
 void PoseFollower::cancel() {
@@ -118,6 +161,15 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
     if (state_ != FollowerState::Holding) {
       state_ = FollowerState::Holding;
       hold_since_ = now;
+      // The robot stops near where the last fresh pose put it: the path resumes from there
+      // through the waypoints it had not passed (the last one always remains).
+      std::size_t next = 0;
+      while (next + 1 < trajectory_.waypointCount() && trajectory_.waypointTime(next) <= last_reference_time_ + 1e-9)
+        ++next;
+      const double done = trajectory_.progress(last_reference_time_);
+      progress_base_ += progress_span_ * done;
+      progress_span_ *= 1.0 - done;
+      resume_from_ = first_waypoint_ + next;
     }
     if (now - hold_since_ > config_.lost_timeout) {
       char reason[96];
@@ -129,7 +181,14 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
     out.active = true;  // an explicit zero: stop, and keep the goal
     return out;
   }
-  if (state_ == FollowerState::Holding) plan(*pose, now);  // the old timing is void
+  if (state_ == FollowerState::Holding) {
+    try {
+      plan(*pose, now, resume_from_);  // the old timing is void
+    } catch (const std::invalid_argument& e) {
+      abort(std::string("the path cannot resume from here: ") + e.what());
+      return out;
+    }
+  }
 
   const double dt = last_update_ >= 0.0 ? now - last_update_ : 0.0;
   last_update_ = now;
@@ -137,16 +196,20 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
   // The error is taken where the robot should have been when the pose was measured: a pose
   // a step or two old (a late fix, a camera going quiet before pose_timeout) must not read
   // as the robot falling behind and wind the command up.
-  const LineTrajectory::Sample ref = trajectory_.at(std::min(t, pose_stamp - t0_));
+  last_reference_time_ = std::clamp(std::min(t, pose_stamp - t0_), 0.0, trajectory_.duration());
+  const PathTrajectory::Sample ref = trajectory_.at(last_reference_time_);
   const Pose2D& p = *pose;
   const double ex = ref.pose.x - p.x, ey = ref.pose.y - p.y;
   const double eyaw = wrapAngle(ref.pose.yaw - p.yaw);
   out.reference = ref.pose;
+  out.reference_velocity = ref.velocity;
   out.position_error = std::hypot(ex, ey);
   out.yaw_error = eyaw;
-  out.goal_distance = std::hypot(goal_.x - p.x, goal_.y - p.y);
-  const double goal_yaw_error = wrapAngle(goal_.yaw - p.yaw);
-  max_line_deviation_ = std::max(max_line_deviation_, trajectory_.distanceFromLine(p.x, p.y));
+  const Pose2D& goal = path_.last();
+  out.goal_distance = std::hypot(goal.x - p.x, goal.y - p.y);
+  out.progress = progress_base_ + progress_span_ * trajectory_.progress(last_reference_time_);
+  const double goal_yaw_error = wrapAngle(goal.yaw - p.yaw);
+  addSample(out.position_error);
 
   if (out.position_error > config_.max_tracking_error) {
     char reason[128];
@@ -176,7 +239,7 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
     }
   }
 
-  const LineTrajectory::Sample ahead = trajectory_.at(t + config_.feedforward_lead);
+  const PathTrajectory::Sample ahead = trajectory_.at(t + config_.feedforward_lead);
   double ux = ahead.velocity.vx, uy = ahead.velocity.vy, uw = ahead.velocity.wz;
   if (dt > 0.0) {
     ux += pid_x_.update(ex, dt);

@@ -78,6 +78,22 @@ void forEachTunable(FollowerConfig& c, omni_control::FollowerParamsConfig& d, F 
   f(c.yaw_tolerance, d.yaw_tolerance);
   f(c.settle_time, d.settle_time);
   f(c.feedforward_lead, d.feedforward_lead);
+  f(c.max_lateral_acceleration, d.max_lateral_acceleration);
+  f(c.max_jerk, d.max_jerk);
+  f(c.corner_angle, d.corner_angle);
+  f(c.corner_tolerance, d.corner_tolerance);
+}
+
+// Ends an action goal with its outcome: `result` filled for the path action, empty for move_base.
+template <typename GoalHandle, typename Result>
+void endGoal(GoalHandle gh, const GoalOutcome& o, const Result& result) {
+  const auto status = gh.getGoalStatus().status;
+  const bool live = status == actionlib_msgs::GoalStatus::ACTIVE || status == actionlib_msgs::GoalStatus::PENDING ||
+                    status == actionlib_msgs::GoalStatus::PREEMPTING || status == actionlib_msgs::GoalStatus::RECALLING;
+  if (!live) return;
+  if (o.status == GoalStatus::Succeeded) gh.setSucceeded(result, o.text);
+  else if (o.status == GoalStatus::Preempted) gh.setCanceled(result, o.text);
+  else gh.setAborted(result, o.text);
 }
 
 geometry_msgs::PoseStamped toPoseStamped(const Pose2D& p, const std::string& frame, const ros::Time& stamp) {
@@ -88,6 +104,18 @@ geometry_msgs::PoseStamped toPoseStamped(const Pose2D& p, const std::string& fra
   out.pose.position.y = p.y;
   out.pose.orientation = quaternionOf(p.yaw);
   return out;
+}
+
+visualization_msgs::Marker pathMarker(const std::string& frame, const std::string& ns, int id, int type) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame;
+  m.ns = ns;
+  m.id = id;
+  m.type = type;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.color.a = 1.0f;
+  return m;
 }
 }  // namespace
 
@@ -112,6 +140,10 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   c.lost_timeout = readRange(pnh_, "lost_timeout", c.lost_timeout, 0.0, 600.0);
   c.max_tracking_error = readRange(pnh_, "max_tracking_error", c.max_tracking_error, 0.0, 10.0);
   c.settle_timeout = readRange(pnh_, "settle_timeout", c.settle_timeout, 0.0, 600.0);
+  c.max_lateral_acceleration = readRange(pnh_, "path/max_lateral_acceleration", c.max_lateral_acceleration, 0.0, 10.0);
+  c.max_jerk = readRange(pnh_, "path/max_jerk", c.max_jerk, 0.0, 1000.0, false);
+  c.corner_angle = readRange(pnh_, "path/corner_angle", c.corner_angle, 0.0, M_PI, false);
+  c.corner_tolerance = readRange(pnh_, "path/corner_tolerance", c.corner_tolerance, 0.0, 1.0, false);
   const std::string error = goals_.setConfig(c);
   if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
   goals_.area() = GoalArea(readWorkspace(pnh_));
@@ -146,12 +178,15 @@ void FollowerRos::start() {
   actual_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/actual_path", 1, true);
   workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
   goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("omni_control/goal", 1, true);
+  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("omni_control/path_markers", 1, true);
   if (lockstep_) sync_.advertise(nh_, name_);
   // The pose is handled on roscpp's network thread: it only stores the pose and wakes the
   // step, which in lockstep the simulator waits for.
   pose_sub_ = omni_description::subscribeInline(nh_, readParam<std::string>(pnh_, "pose_topic", "/omni_control/pose"), 20,
                                                 &FollowerRos::onPose, this, inline_queue_);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 5, &FollowerRos::onSimpleGoal, this);
+  path_sub_ = nh_.subscribe("omni_control/path", 5, &FollowerRos::onPathTopic, this);
+  clicked_sub_ = nh_.subscribe("clicked_point", 20, &FollowerRos::onClickedPoint, this);
   teleop_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "teleop_topic", "/teleop/cmd_vel"), 10,
                               &FollowerRos::onTeleop, this, ros::TransportHints().tcpNoDelay());
   // The tracker's floor footprint (latched); "" runs on the workspace alone.
@@ -159,15 +194,24 @@ void FollowerRos::start() {
   if (!footprint_topic.empty()) footprint_sub_ = nh_.subscribe(footprint_topic, 1, &FollowerRos::onFootprint, this);
   else footprint_status_ = "not used (footprint_topic is empty): the workspace alone applies";
   stop_srv_ = nh_.advertiseService("omni_control/stop", &FollowerRos::onStop, this);
+  clear_srv_ = nh_.advertiseService("omni_control/clear_waypoints", &FollowerRos::onClearWaypoints, this);
   // The control loop's hardware health: a fault ends the goal (our own statuses come too,
   // and are dropped by name).
   if (!hardware_status_.empty())
     diagnostics_sub_ = nh_.subscribe("/diagnostics", 20, &FollowerRos::onDiagnostics, this);
 
-  action_server_ = std::make_unique<ActionServer>(nh_, "move_base", false);
-  action_server_->registerGoalCallback([this](GoalHandle gh) { onActionGoal(gh); });
-  action_server_->registerCancelCallback([this](GoalHandle gh) { onActionCancel(gh); });
-  action_server_->start();
+  move_base_server_ = std::make_unique<MoveBaseServer>(nh_, "move_base", false);
+  move_base_server_->registerGoalCallback([this](MoveBaseHandle gh) { onMoveBaseGoal(gh); });
+  move_base_server_->registerCancelCallback([this](MoveBaseHandle gh) {
+    if (cancel(gh)) gh.setCanceled(move_base_msgs::MoveBaseResult(), "canceled by the client");
+  });
+  move_base_server_->start();
+  path_server_ = std::make_unique<PathServer>(nh_, "omni_control/follow_path", false);
+  path_server_->registerGoalCallback([this](PathHandle gh) { onPathGoal(gh); });
+  path_server_->registerCancelCallback([this](PathHandle gh) {
+    if (cancel(gh)) gh.setCanceled(omni_msgs::FollowPathResult(), "canceled by the client");
+  });
+  path_server_->start();
 
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<omni_control::FollowerParamsConfig>>(
       reconfigure_mutex_, pnh_);
@@ -184,6 +228,7 @@ void FollowerRos::start() {
   updater_->setHardwareID("trajectory_follower");
   updater_->add("follower", this, &FollowerRos::diagnose);
   publishWorkspace();
+  publishWaypoints();
 
   if (lockstep_) {
     // The clock wakes the lockstep thread when it alone can make a step ready (a dead pose
@@ -324,61 +369,117 @@ void FollowerRos::onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg
   publishWorkspace();
 }
 
-bool FollowerRos::submitGoal(const geometry_msgs::PoseStamped& goal, const std::optional<GoalHandle>& handle,
-                             const std::string& source, std::string& reason, std::vector<Finished>& replaced) {
-  const std::string& frame = goal.header.frame_id;
-  std::optional<Pose2D> pose;
+std::optional<Pose2D> FollowerRos::toWorld(const std::string& frame, const geometry_msgs::Pose& pose,
+                                           std::string& reason) {
   if (frame.empty()) {
-    reason = "the goal has no frame_id";
-  } else {
-    // A goal is a place, not a moment: use the newest transform (world -> map is static).
-    geometry_msgs::PoseStamped in_world;
-    try {
-      const geometry_msgs::TransformStamped t =
-          tf_buffer_.lookupTransform(world_frame_, frame, ros::Time(0), ros::Duration(0.2));
-      tf2::doTransform(goal, in_world, t);
-      const auto& p = in_world.pose.position;
-      const auto& q = in_world.pose.orientation;
-      // Non-finite values survive the transform, so this check also catches a NaN goal.
-      pose = poseFromQuaternion(p.x, p.y, p.z, q.x, q.y, q.z, q.w, reason);
-    } catch (const tf2::TransformException& e) {
-      reason = "the goal's frame '" + frame + "' is not known in '" + world_frame_ + "': " + e.what();
-    }
+    reason = "no frame_id";
+    return std::nullopt;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!pose) {
-    goals_.refuse(reason);
-    force_diagnostics_ = true;
+  geometry_msgs::Pose in_world;
+  try {
+    // A goal is a place, not a moment: the newest transform (world -> map is static).
+    tf2::doTransform(pose, in_world, tf_buffer_.lookupTransform(world_frame_, frame, ros::Time(0), ros::Duration(0.2)));
+  } catch (const tf2::TransformException& e) {
+    reason = "the frame '" + frame + "' is not known in '" + world_frame_ + "': " + e.what();
+    return std::nullopt;
+  }
+  const auto& p = in_world.position;
+  const auto& q = in_world.orientation;
+  // Non-finite values survive the transform, so this check also catches a NaN goal.
+  return poseFromQuaternion(p.x, p.y, p.z, q.x, q.y, q.z, q.w, reason);
+}
+
+bool FollowerRos::readPath(const nav_msgs::Path& msg, double max_speed, bool plan, PathGoal& path,
+                           std::string& reason) {
+  if (plan) {
+    reason = "plan is true: planning round obstacles is not available (send plan false to follow the path as it is)";
     return false;
   }
+  if (msg.poses.empty()) {
+    reason = "the path is empty";
+    return false;
+  }
+  if (!std::isfinite(max_speed) || max_speed < 0.0) {
+    reason = "max_speed " + std::to_string(max_speed) + " m/s (allowed: 0, the configured limit, or more)";
+    return false;
+  }
+  path = PathGoal();
+  path.max_speed = max_speed;
+  std::vector<double> stamps;
+  for (std::size_t i = 0; i < msg.poses.size(); ++i) {
+    const geometry_msgs::PoseStamped& p = msg.poses[i];
+    // A pose without a frame is in the path's.
+    const std::string& frame = p.header.frame_id.empty() ? msg.header.frame_id : p.header.frame_id;
+    std::string why;
+    const std::optional<Pose2D> pose = toWorld(frame, p.pose, why);
+    if (!pose) {
+      reason = "waypoint " + std::to_string(i) + ": " + why;
+      return false;
+    }
+    path.waypoints.push_back({*pose, 0.0});
+    stamps.push_back(p.header.stamp.toSec());
+  }
+  reason = readTiming(msg.header.stamp.toSec(), stamps, path);
+  return reason.empty();
+}
+
+bool FollowerRos::submitPath(const PathGoal& path, const std::optional<Handle>& handle, const std::string& source,
+                             std::string& reason, std::vector<Finished>& replaced) {
+  std::lock_guard<std::mutex> lock(mutex_);
   const GoalId id = handle ? next_id_++ : kNoClient;
-  const GoalLifecycle::Submission s = goals_.submit(id, *pose, source, ros::Time::now().toSec(), pose_);
+  const GoalLifecycle::Submission s = goals_.submit(id, path, source, ros::Time::now().toSec(), pose_);
+  force_diagnostics_ = true;
   if (!s.accepted) {
     reason = s.reason;
-    force_diagnostics_ = true;
     return false;
   }
   if (handle) handles_.emplace(id, *handle);
   if (s.replaced) replaced = claim({*s.replaced});
-  ROS_INFO("follower: goal (%.3f, %.3f, %.1f deg) from %s", pose->x, pose->y, pose->yaw * 180.0 / M_PI,
-           handle ? "the move_base action" : source.c_str());
+  const Pose2D& goal = path.last();
+  ROS_INFO("follower: %s (%.3f, %.3f, %.1f deg)%s from %s",
+           path.waypoints.size() == 1 ? "goal" : (std::to_string(path.waypoints.size()) + " waypoints to").c_str(),
+           goal.x, goal.y, goal.yaw * 180.0 / M_PI, path.timed ? ", timed," : "", source.c_str());
   return true;
 }
 
 void FollowerRos::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   std::string reason;
   std::vector<Finished> replaced;
-  if (!submitGoal(*msg, std::nullopt, "move_base_simple/goal", reason, replaced)) {
-    ROS_WARN("follower: goal from %s refused: %s", simple_goal_sub_.getTopic().c_str(), reason.c_str());
-    return;
+  const std::optional<Pose2D> goal = toWorld(msg->header.frame_id, msg->pose, reason);
+  bool accepted = false;
+  std::size_t clicked = 0;
+  if (goal) {
+    PathGoal path;
+    {
+      // The clicked waypoints end here; their headings turn from the robot's to the goal's.
+      std::lock_guard<std::mutex> lock(mutex_);
+      clicked = clicked_.points().size();
+      path = clicked_.finish(pose_.pose ? *pose_.pose : *goal, *goal);
+    }
+    accepted = submitPath(path, std::nullopt, clicked ? "rviz waypoints" : "move_base_simple/goal", reason, replaced);
+  } else {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goals_.refuse(reason);
+    force_diagnostics_ = true;
   }
+  if (!accepted)
+    ROS_WARN("follower: goal from %s refused%s: %s", simple_goal_sub_.getTopic().c_str(),
+             clicked ? (" with its " + std::to_string(clicked) + " waypoints").c_str() : "", reason.c_str());
+  publishWaypoints();
   finish(replaced);
 }
 
-void FollowerRos::onActionGoal(GoalHandle handle) {
+void FollowerRos::onMoveBaseGoal(MoveBaseHandle handle) {
   std::string reason;
   std::vector<Finished> replaced;
-  if (!submitGoal(handle.getGoal()->target_pose, handle, "move_base action", reason, replaced)) {
+  const geometry_msgs::PoseStamped& target = handle.getGoal()->target_pose;
+  const std::optional<Pose2D> goal = toWorld(target.header.frame_id, target.pose, reason);
+  if (!goal) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goals_.refuse(reason);
+    force_diagnostics_ = true;
+  }
+  if (!goal || !submitPath(singleGoal(*goal), Handle(handle), "the move_base action", reason, replaced)) {
     ROS_WARN("follower: move_base goal refused: %s", reason.c_str());
     handle.setRejected(move_base_msgs::MoveBaseResult(), reason);
     return;
@@ -387,19 +488,94 @@ void FollowerRos::onActionGoal(GoalHandle handle) {
   finish(replaced);
 }
 
-void FollowerRos::onActionCancel(GoalHandle handle) {
-  GoalLifecycle::Cancel result = GoalLifecycle::Cancel::NotOurs;
+void FollowerRos::onPathGoal(PathHandle handle) {
+  std::string reason;
+  std::vector<Finished> replaced;
+  const auto goal = handle.getGoal();
+  PathGoal path;
+  bool accepted = readPath(goal->path, goal->max_speed, goal->plan, path, reason);
+  if (!accepted) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goals_.refuse(reason);
+    force_diagnostics_ = true;
+  } else {
+    accepted = submitPath(path, Handle(handle), "the follow_path action", reason, replaced);
+  }
+  if (!accepted) {
+    ROS_WARN("follower: follow_path goal refused: %s", reason.c_str());
+    omni_msgs::FollowPathResult result;
+    result.message = reason;
+    handle.setRejected(result, reason);
+    return;
+  }
+  handle.setAccepted("path accepted");
+  publishWaypoints();
+  finish(replaced);
+}
+
+void FollowerRos::onPathTopic(const nav_msgs::Path::ConstPtr& msg) {
+  std::string reason;
+  std::vector<Finished> replaced;
+  PathGoal path;
+  bool accepted = readPath(*msg, 0.0, false, path, reason);
+  if (!accepted) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goals_.refuse(reason);
+    force_diagnostics_ = true;
+  } else {
+    accepted = submitPath(path, std::nullopt, path_sub_.getTopic(), reason, replaced);
+  }
+  if (!accepted) ROS_WARN("follower: path from %s refused: %s", path_sub_.getTopic().c_str(), reason.c_str());
+  publishWaypoints();
+  finish(replaced);
+}
+
+void FollowerRos::onClickedPoint(const geometry_msgs::PointStamped::ConstPtr& msg) {
+  geometry_msgs::Pose p;
+  p.position = msg->point;
+  p.orientation.w = 1.0;
+  std::string reason;
+  std::optional<Pose2D> point = toWorld(msg->header.frame_id, p, reason);
+  std::size_t count = 0;
+  if (point) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    reason = goals_.area().check(*point);
+    if (reason.empty() && !clicked_.add({point->x, point->y}))
+      reason = "at most " + std::to_string(WaypointCollector::kMaxPoints) + " waypoints";
+    count = clicked_.points().size();
+  }
+  if (!reason.empty()) {
+    ROS_WARN("follower: clicked waypoint refused: %s", reason.c_str());
+    return;
+  }
+  ROS_INFO("follower: waypoint %zu at (%.3f, %.3f); a 2D Nav Goal ends the path", count, point->x, point->y);
+  publishWaypoints();
+}
+
+bool FollowerRos::onClearWaypoints(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::size_t count = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (auto it = handles_.begin(); it != handles_.end(); ++it) {
-      if (it->second != handle) continue;
-      result = goals_.cancel(it->first);
-      if (result != GoalLifecycle::Cancel::NotOurs) handles_.erase(it);
-      break;
-    }
-    if (result == GoalLifecycle::Cancel::Active) mux_.release(follower_input_);
+    count = clicked_.points().size();
+    clicked_.clear();
   }
-  if (result != GoalLifecycle::Cancel::NotOurs) handle.setCanceled(move_base_msgs::MoveBaseResult(), "canceled by the client");
+  publishWaypoints();
+  res.success = true;
+  res.message = "cleared " + std::to_string(count) + " waypoints";
+  return true;
+}
+
+bool FollowerRos::cancel(const Handle& handle) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto it = handles_.begin(); it != handles_.end(); ++it) {
+    if (it->second != handle) continue;
+    const GoalLifecycle::Cancel result = goals_.cancel(it->first);
+    if (result == GoalLifecycle::Cancel::NotOurs) return false;
+    handles_.erase(it);
+    if (result == GoalLifecycle::Cancel::Active) mux_.release(follower_input_);
+    return true;
+  }
+  return false;
 }
 
 bool FollowerRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -448,14 +624,20 @@ void FollowerRos::log(const std::vector<GoalNotice>& notices) {
 // Ends action goals outside our lock (actionlib takes its own).
 void FollowerRos::finish(const std::vector<Finished>& ended) {
   for (const Finished& f : ended) {
-    GoalHandle gh = f.handle;
-    const auto status = gh.getGoalStatus().status;
-    const bool live = status == actionlib_msgs::GoalStatus::ACTIVE || status == actionlib_msgs::GoalStatus::PENDING ||
-                      status == actionlib_msgs::GoalStatus::PREEMPTING || status == actionlib_msgs::GoalStatus::RECALLING;
-    if (!live) continue;
-    if (f.outcome.status == GoalStatus::Succeeded) gh.setSucceeded(move_base_msgs::MoveBaseResult(), f.outcome.text);
-    else if (f.outcome.status == GoalStatus::Preempted) gh.setCanceled(move_base_msgs::MoveBaseResult(), f.outcome.text);
-    else gh.setAborted(move_base_msgs::MoveBaseResult(), f.outcome.text);
+    if (const auto* gh = std::get_if<MoveBaseHandle>(&f.handle)) {
+      endGoal(*gh, f.outcome, move_base_msgs::MoveBaseResult());
+      continue;
+    }
+    const PathResult& r = f.outcome.result;
+    omni_msgs::FollowPathResult result;
+    result.rms_error = r.rms_error;
+    result.max_error = r.max_error;
+    result.final_position_error = r.final_position_error;
+    result.final_yaw_error = r.final_yaw_error;
+    result.duration = r.duration;
+    if (r.final_pose) result.final_pose = toPoseStamped(*r.final_pose, world_frame_, ros::Time::now());
+    result.message = f.outcome.text;
+    endGoal(std::get<PathHandle>(f.handle), f.outcome, result);
   }
 }
 
@@ -466,9 +648,11 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   std::vector<Finished> ended;
   std::vector<GoalNotice> notices;
   std::optional<Twist2D> command;
-  std::optional<move_base_msgs::MoveBaseFeedback> feedback;
-  std::optional<GoalHandle> feedback_handle;
-  bool new_plan = false, publish_actual = false;
+  std::optional<Handle> feedback_handle;
+  move_base_msgs::MoveBaseFeedback move_base_feedback;
+  omni_msgs::FollowPathFeedback path_feedback;
+  std::optional<visualization_msgs::MarkerArray> markers;
+  bool new_plan = false, publish_actual = false, waypoints_changed = false;
   std::optional<geometry_msgs::PoseStamped> goal_msg;  // a goal that started now
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -480,6 +664,7 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
     notices = std::move(step.notices);
     ended = claim(step.ended);
     if (step.notable) force_diagnostics_ = true;
+    waypoints_changed = step.started.has_value() || !step.ended.empty();  // the waypoints shown change
     if (step.started) {
       goal_msg = toPoseStamped(*step.started, world_frame_, stamp);
       actual_path_.poses.clear();
@@ -498,14 +683,24 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
       }
       const auto active = handles_.find(goals_.activeId());
       if (active != handles_.end() && ticks_ % 5 == 0) {
-        move_base_msgs::MoveBaseFeedback fb;
-        fb.base_position = toPoseStamped(*pose_.pose, world_frame_, ros::Time(pose_.stamp));
-        feedback = fb;
+        const geometry_msgs::PoseStamped pose = toPoseStamped(*pose_.pose, world_frame_, ros::Time(pose_.stamp));
+        move_base_feedback.base_position = pose;
+        path_feedback.current_pose = pose;
+        path_feedback.progress = last_output_.progress;
+        path_feedback.tracking_error = last_output_.position_error;
+        path_feedback.reference = toPoseStamped(last_output_.reference, world_frame_, ros::Time(pose_.stamp));
+        path_feedback.dist_to_goal = last_output_.goal_distance;
+        path_feedback.angle_to_goal = wrapAngle(goals_.follower().goal().yaw - pose_.pose->yaw);
         feedback_handle = active->second;
       }
     } else if (step.state_changed && pose_.pose) {
       actual_path_.poses.push_back(toPoseStamped(*pose_.pose, world_frame_, ros::Time(pose_.stamp)));
       publish_actual = true;
+    }
+    // The reference and the path ahead at 10 Hz while a path runs; cleared once when it ends.
+    if ((busy && ticks_ % 5 == 0) || (!busy && progress_shown_)) {
+      markers = progressMarkers(stamp);
+      progress_shown_ = busy;
     }
     if (command) ++published_;
   }
@@ -527,7 +722,12 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
     actual_pub_.publish(actual_path_);
   }
   finish(ended);
-  if (feedback && feedback_handle) feedback_handle->publishFeedback(*feedback);
+  if (waypoints_changed) publishWaypoints();
+  if (markers) markers_pub_.publish(*markers);
+  if (feedback_handle) {
+    if (auto* gh = std::get_if<MoveBaseHandle>(&*feedback_handle)) gh->publishFeedback(move_base_feedback);
+    else std::get<PathHandle>(*feedback_handle).publishFeedback(path_feedback);
+  }
   bool force = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -615,11 +815,12 @@ void FollowerRos::publishPlannedPath() {
   nav_msgs::Path path;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const LineTrajectory& traj = goals_.follower().trajectory();
+    const PathTrajectory& traj = goals_.follower().trajectory();
     const double t0 = goals_.follower().trajectoryStart();
     path.header.frame_id = world_frame_;
     path.header.stamp = ros::Time(t0);
-    const int n = std::max(2, static_cast<int>(std::ceil(traj.duration() / 0.05)) + 1);
+    // Every 20 ms of the trajectory: at 0.4 m/s, 8 mm apart (for rviz, and the tests' distance from the path).
+    const int n = std::max(2, static_cast<int>(std::ceil(traj.duration() / 0.02)) + 1);
     for (int i = 0; i < n; ++i) {
       const double t = traj.duration() * i / (n - 1);
       path.poses.push_back(toPoseStamped(traj.at(t).pose, world_frame_, ros::Time(t0 + t)));
@@ -656,6 +857,70 @@ void FollowerRos::publishWorkspace() {
   workspace_pub_.publish(m);
 }
 
+void FollowerRos::publishWaypoints() {
+  std::vector<Eigen::Vector2d> points;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    points = clicked_.points();
+    if (points.empty() && goals_.follower().busy())
+      for (const PathWaypoint& w : goals_.follower().path().waypoints) points.emplace_back(w.pose.x, w.pose.y);
+  }
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  clear.ns = "waypoints";
+  array.markers.push_back(clear);
+  visualization_msgs::Marker dots = pathMarker(world_frame_, "waypoints", 0, visualization_msgs::Marker::SPHERE_LIST);
+  dots.scale.x = dots.scale.y = dots.scale.z = 0.03;
+  dots.color.r = 0.2f, dots.color.g = 0.6f, dots.color.b = 1.0f;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    geometry_msgs::Point p;
+    p.x = points[i].x();
+    p.y = points[i].y();
+    dots.points.push_back(p);
+    visualization_msgs::Marker label =
+        pathMarker(world_frame_, "waypoints", static_cast<int>(i) + 1, visualization_msgs::Marker::TEXT_VIEW_FACING);
+    label.pose.position = p;
+    label.pose.position.z = 0.06;
+    label.scale.z = 0.06;
+    label.color.r = label.color.g = label.color.b = 1.0f;
+    label.text = std::to_string(i + 1);
+    array.markers.push_back(label);
+  }
+  if (!points.empty()) array.markers.push_back(dots);
+  markers_pub_.publish(array);
+}
+
+visualization_msgs::MarkerArray FollowerRos::progressMarkers(const ros::Time& stamp) const {
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker reference = pathMarker(world_frame_, "reference", 0, visualization_msgs::Marker::SPHERE);
+  visualization_msgs::Marker ahead = pathMarker(world_frame_, "remaining path", 0, visualization_msgs::Marker::LINE_STRIP);
+  const PoseFollower& follower = goals_.follower();
+  if (!follower.busy()) {
+    reference.action = ahead.action = visualization_msgs::Marker::DELETE;
+  } else {
+    reference.pose.position.x = last_output_.reference.x;
+    reference.pose.position.y = last_output_.reference.y;
+    reference.scale.x = reference.scale.y = reference.scale.z = 0.04;
+    reference.color.r = 1.0f, reference.color.g = 0.2f, reference.color.b = 0.2f;
+    ahead.scale.x = 0.01;
+    ahead.color.g = 1.0f, ahead.color.b = 0.4f;
+    const PathTrajectory& traj = follower.trajectory();
+    const double from = std::clamp(stamp.toSec() - follower.trajectoryStart(), 0.0, traj.duration());
+    const int n = std::max(2, static_cast<int>(std::ceil((traj.duration() - from) / 0.05)) + 1);
+    for (int i = 0; i < n; ++i) {
+      const Pose2D p = traj.at(from + (traj.duration() - from) * i / (n - 1)).pose;
+      geometry_msgs::Point q;
+      q.x = p.x;
+      q.y = p.y;
+      ahead.points.push_back(q);
+    }
+  }
+  array.markers.push_back(reference);
+  array.markers.push_back(ahead);
+  return array;
+}
+
 void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   std::lock_guard<std::mutex> lock(mutex_);
   const double now = ros::Time::now().toSec();
@@ -687,10 +952,13 @@ void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("in control", in_control ? mux_.inputs()[*in_control].name : std::string("none"));
   if (follower.busy()) {
     stat.add("goal", std::to_string(follower.goal().x) + ", " + std::to_string(follower.goal().y));
+    stat.add("waypoints", follower.path().waypoints.size());
+    stat.add("progress", last_output_.progress);
     stat.add("tracking error (m)", last_output_.position_error);
     stat.add("distance to goal (m)", last_output_.goal_distance);
   }
-  stat.add("max off the line (m)", follower.maxLineDeviation());
+  stat.add("tracking error RMS / max (m)", std::to_string(follower.stats().rms) + " / " + std::to_string(follower.stats().max));
+  stat.add("clicked waypoints", clicked_.points().size());
   stat.add("lockstep", lockstep_);
 }
 

@@ -94,6 +94,8 @@ Bounds boundsAt(const G& g, const PathLimits& limits) {
     b.u0[j] = static_cast<float>((u > 0.0 ? hi : lo) / u);
     b.k[j] = static_cast<float>(-c / u);
   }
+  const double along = g.dp.norm();
+  if (limits.max_speed > 0.0 && along > kTiny) b.x_max = std::min(b.x_max, std::pow(limits.max_speed / along, 2));
   const double lateral = lateralFactor(g);
   if (lateral > kTiny) b.x_max = std::min(b.x_max, limits.max_lateral_acceleration / lateral);
   // Where the lower and upper bounds on σ̈ cross, no σ̈ keeps every axis inside its limits.
@@ -163,7 +165,8 @@ std::string validate(const PathLimits& limits) {
   using omni_description::checkPositive;
   return omni_description::firstError({validate(limits.axes),
                                        checkPositive("path/max_lateral_acceleration", limits.max_lateral_acceleration),
-                                       checkAtLeast("path/max_jerk", limits.max_jerk, 0.0)});
+                                       checkAtLeast("path/max_jerk", limits.max_jerk, 0.0),
+                                       checkAtLeast("path/max_speed", limits.max_speed, 0.0)});
 }
 
 std::string validate(const PathOptions& options) {
@@ -596,29 +599,37 @@ void PathTrajectory::timed(const std::vector<PathWaypoint>& waypoints, const Pat
   }
 }
 
-PathTrajectory::Sample PathTrajectory::at(double t) const {
+double PathTrajectory::sigmaAt(double t, double& rate, double& accel) const {
   t = std::clamp(t, 0.0, duration_);
-  double sigma = total_sigma_, rate = 0.0, accel = 0.0;
-  if (t < duration_) {
-    if (is_timed_) {
-      const auto it = std::upper_bound(station_times_.begin(), station_times_.end(), t);
-      const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(0, it - station_times_.begin() - 1),
-                                                  station_times_.size() - 2);
-      const double t0 = station_times_[k];
-      const Hermite s = hermite(station_sigma_[k], station_sigma_[k + 1], sigma_rate_[k], sigma_rate_[k + 1],
-                                station_times_[k + 1] - t0, t - t0);
-      sigma = std::clamp(s.value, station_sigma_[k], station_sigma_[k + 1]);
-      rate = std::max(0.0, s.slope);
-      accel = s.curvature;
-    } else {
-      const auto it = std::upper_bound(time_.begin(), time_.end(), t);
-      const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(0, it - time_.begin() - 1), time_.size() - 2);
-      const double tau = t - time_[i];
-      accel = accel_[i];
-      sigma = std::clamp(sigma_[i] + speed_[i] * tau + 0.5 * accel * tau * tau, sigma_[i], sigma_[i + 1]);
-      rate = std::max(0.0, speed_[i] + accel * tau);
-    }
+  rate = accel = 0.0;
+  if (t >= duration_) return total_sigma_;
+  if (is_timed_) {
+    const auto it = std::upper_bound(station_times_.begin(), station_times_.end(), t);
+    const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(0, it - station_times_.begin() - 1),
+                                                station_times_.size() - 2);
+    const double t0 = station_times_[k];
+    const Hermite s = hermite(station_sigma_[k], station_sigma_[k + 1], sigma_rate_[k], sigma_rate_[k + 1],
+                              station_times_[k + 1] - t0, t - t0);
+    rate = std::max(0.0, s.slope);
+    accel = s.curvature;
+    return std::clamp(s.value, station_sigma_[k], station_sigma_[k + 1]);
   }
+  const auto it = std::upper_bound(time_.begin(), time_.end(), t);
+  const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(0, it - time_.begin() - 1), time_.size() - 2);
+  const double tau = t - time_[i];
+  accel = accel_[i];
+  rate = std::max(0.0, speed_[i] + accel * tau);
+  return std::clamp(sigma_[i] + speed_[i] * tau + 0.5 * accel * tau * tau, sigma_[i], sigma_[i + 1]);
+}
+
+double PathTrajectory::progress(double t) const {
+  double rate = 0.0, accel = 0.0;
+  return total_sigma_ > 0.0 ? sigmaAt(t, rate, accel) / total_sigma_ : (t >= duration_ ? 1.0 : 0.0);
+}
+
+PathTrajectory::Sample PathTrajectory::at(double t) const {
+  double rate = 0.0, accel = 0.0;
+  const double sigma = sigmaAt(t, rate, accel);
   const Geometry g = geometryAt(sigma);
   Sample out;
   out.pose.x = g.p.x();

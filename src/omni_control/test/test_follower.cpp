@@ -93,6 +93,8 @@ struct RunResult {
   Pose2D pose;
   double max_line_deviation = 0.0;
   double max_turn_from_start = 0.0;
+  // Off the line when the first replan came, and the most after it (-1: no replan).
+  double deviation_at_replan = -1.0, max_deviation_after_replan = -1.0;
 };
 
 // Follower at 50 Hz, plant at 500 Hz, until the goal ends or `limit` seconds pass.
@@ -101,6 +103,7 @@ RunResult drive(PoseFollower& f, Plant& plant, const Pose2D& goal, double limit 
   f.start(plant.pose, goal, 0.0);
   RunResult r;
   const double start_yaw = plant.pose.yaw;
+  const LineTrajectory line(plant.pose, goal, f.config().limits);  // for the distance off the line
   double stamp = 0.0;
   for (int k = 0; k <= static_cast<int>(limit * 500); ++k) {
     const double t = k * 0.002;
@@ -116,9 +119,12 @@ RunResult drive(PoseFollower& f, Plant& plant, const Pose2D& goal, double limit 
     }
     plant.step(0.002);
     r.max_turn_from_start = std::max(r.max_turn_from_start, std::abs(wrapAngle(plant.pose.yaw - start_yaw)));
+    const double deviation = line.distanceFromLine(plant.pose.x, plant.pose.y);
+    r.max_line_deviation = std::max(r.max_line_deviation, deviation);
+    if (f.planCount() > 1 && r.deviation_at_replan < 0.0) r.deviation_at_replan = deviation;
+    if (r.deviation_at_replan >= 0.0) r.max_deviation_after_replan = std::max(r.max_deviation_after_replan, deviation);
   }
   r.pose = plant.pose;
-  r.max_line_deviation = f.maxLineDeviation();
   return r;
 }
 }  // namespace
@@ -180,8 +186,12 @@ TEST(PoseFollower, StalePoseHoldsThenResumes) {
   EXPECT_EQ(r.end, FollowerState::Succeeded);
   EXPECT_EQ(f.planCount(), 2u);
   EXPECT_LT(std::hypot(r.pose.x - 0.4, r.pose.y - 2.0), f.config().xy_tolerance);
-  // Replanned from where it stopped: still on the original line.
-  EXPECT_LT(r.max_line_deviation, 2e-3);
+  // The stop itself leaves the line: the stale pose first reads as the robot running ahead,
+  // which slows both world axes by the same feedback, then each body axis brakes alone.
+  ASSERT_GE(r.deviation_at_replan, 0.0);
+  EXPECT_LT(r.deviation_at_replan, 8e-3);
+  // Replanned from where it stopped, straight to the goal: never further off than there.
+  EXPECT_LT(r.max_deviation_after_replan, r.deviation_at_replan + 0.2e-3);
 }
 
 TEST(PoseFollower, APoseAFewStepsOldIsComparedWithTheReferenceAtItsStamp) {
@@ -348,4 +358,176 @@ TEST(HardwareGate, StaleIsAFaultAndABadLevelIsRefused) {
   EXPECT_EQ(g.update(HardwareGate::kWarn, "recovering"), HardwareGate::Change::FaultEnded);
   EXPECT_EQ(g.update(200, "?"), HardwareGate::Change::Refused);
   EXPECT_FALSE(g.faulted());
+}
+
+// ---- paths on the same plant ----
+
+namespace {
+struct PathRun {
+  FollowerState end = FollowerState::Idle;
+  double time = 0.0;
+  Pose2D pose;
+  double max_error = 0.0;       // from the reference at the pose's time (m)
+  double sum_sq = 0.0;
+  int samples = 0;
+  bool progress_monotone = true;
+  double last_progress = 0.0;
+  std::vector<double> closest;  // per waypoint: the plant's closest pass (m)
+};
+
+PathRun followPath(PoseFollower& f, Plant& plant, const PathGoal& path, double limit = 40.0, double stale_from = 1e9,
+                   double stale_until = 1e9) {
+  f.start(plant.pose, path, 0.0);
+  PathRun r;
+  r.closest.assign(path.waypoints.size(), 1e9);
+  double stamp = 0.0;
+  for (int k = 0; k <= static_cast<int>(limit * 500); ++k) {
+    const double t = k * 0.002;
+    if (k % 10 == 0) {
+      if (t < stale_from || t >= stale_until) stamp = t;
+      const FollowerOutput out = f.update(t, plant.pose, stamp);
+      plant.target = out.active ? out.body : Twist2D{};
+      if (!f.busy()) {
+        r.end = f.state();
+        r.time = t;
+        break;
+      }
+      if (stamp == t) {
+        r.max_error = std::max(r.max_error, out.position_error);
+        r.sum_sq += out.position_error * out.position_error;
+        ++r.samples;
+        if (out.progress < r.last_progress - 1e-9) r.progress_monotone = false;
+        r.last_progress = out.progress;
+      }
+    }
+    plant.step(0.002);
+    for (std::size_t i = 0; i < path.waypoints.size(); ++i)
+      r.closest[i] = std::min(r.closest[i], std::hypot(plant.pose.x - path.waypoints[i].pose.x,
+                                                       plant.pose.y - path.waypoints[i].pose.y));
+  }
+  r.pose = plant.pose;
+  return r;
+}
+
+PathGoal circle(double cx, double cy, double radius, int points, double max_speed) {
+  PathGoal g;
+  g.max_speed = max_speed;
+  for (int i = 0; i <= points; ++i) {
+    const double a = -M_PI / 2 + 2 * M_PI * i / points;
+    g.waypoints.push_back({{cx + radius * std::cos(a), cy + radius * std::sin(a), 0.0}, 0.0});
+  }
+  return g;
+}
+}  // namespace
+
+TEST(PoseFollowerPath, FollowsACircleWithoutStoppingCloseToItsReference) {
+  // r 0.4 m at 0.3 m/s as a 100-gon (25 mm chords, 3.6° turns: gentle, no corner), starting
+  // on it. On this plant (exact pose, the base's ramps) what is left is each command held
+  // for a 20 ms step while the velocity turns (0.225 m/s² centripetal): under a millimetre.
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {0.0, 1.6, 0.0};
+  const PathGoal path = circle(0.0, 2.0, 0.4, 100, 0.3);
+  const PathRun r = followPath(f, plant, path);
+  ASSERT_EQ(r.end, FollowerState::Succeeded);
+  EXPECT_LT(r.max_error, 1.5e-3);
+  EXPECT_LT(std::sqrt(r.sum_sq / r.samples), 1e-3);
+  EXPECT_TRUE(r.progress_monotone);
+  EXPECT_NEAR(r.last_progress, 1.0, 1e-9);
+  // Never stopping on the way: the circle's length at 0.3 m/s plus the two ramps and settling.
+  const double length = 2 * M_PI * 0.4;
+  EXPECT_LT(r.time, length / 0.3 + 1.5);
+  EXPECT_GT(f.trajectory().duration(), length / 0.3);
+  for (std::size_t i = 1; i + 1 < path.waypoints.size(); ++i) EXPECT_FALSE(f.trajectory().stopsAt(i)) << i;
+  // The follower's own statistics agree with the ones taken here.
+  EXPECT_NEAR(f.stats().max, r.max_error, 1e-9);
+}
+
+TEST(PoseFollowerPath, StopsAtTheCornersOfASquare) {
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {-0.25, 1.75, 0.0};
+  PathGoal square;
+  for (auto [x, y] : {std::pair{0.25, 1.75}, {0.25, 2.25}, {-0.25, 2.25}, {-0.25, 1.75}})
+    square.waypoints.push_back({{x, y, 0.0}, 0.0});
+  const PathRun r = followPath(f, plant, square);
+  ASSERT_EQ(r.end, FollowerState::Succeeded);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(f.trajectory().stopsAt(i));
+    EXPECT_LT(r.closest[i], 1e-3) << "corner " << i;  // stopped at, not cut
+  }
+  EXPECT_LT(r.max_error, 1.5e-3);
+}
+
+TEST(PoseFollowerPath, CutsCornersWithinTheirToleranceWhenAsked) {
+  FollowerConfig c;
+  c.corner_tolerance = 0.03;
+  PoseFollower f(c);
+  Plant plant;
+  plant.pose = {-0.25, 1.75, 0.0};
+  PathGoal path;
+  path.waypoints = {{{0.25, 1.75, 0.0}, 0.0}, {{0.25, 2.25, 0.0}, 0.0}};
+  const PathRun r = followPath(f, plant, path);
+  ASSERT_EQ(r.end, FollowerState::Succeeded);
+  EXPECT_FALSE(f.trajectory().stopsAt(0));
+  EXPECT_GT(r.closest[0], 0.005);         // cut
+  EXPECT_LT(r.closest[0], 0.03 + 1e-3);   // within the tolerance
+}
+
+TEST(PoseFollowerPath, AHoldResumesThroughTheWaypointsNotYetPassed) {
+  // Four waypoints along a line with a dog-leg; the pose stops for 1 s after the robot has
+  // passed the first two. The resumed trajectory runs from where it stopped through the
+  // rest: it never goes back to the first ones.
+  PoseFollower f;
+  Plant plant;
+  plant.pose = {-0.5, 2.0, 0.0};
+  PathGoal path;
+  path.waypoints = {{{-0.3, 2.0, 0.0}, 0.0}, {{-0.1, 2.0, 0.0}, 0.0}, {{0.1, 2.2, 0.0}, 0.0}, {{0.3, 2.2, 0.0}, 0.0}};
+  const double passed = PoseFollower().check(plant.pose, path).empty()
+                            ? PathTrajectory(plant.pose, path.waypoints, pathLimits(f.config(), path)).waypointTime(1) + 0.1
+                            : 0.0;
+  ASSERT_GT(passed, 0.1);
+  const PathRun r = followPath(f, plant, path, 40.0, passed, passed + 1.0);
+  ASSERT_EQ(r.end, FollowerState::Succeeded);
+  EXPECT_EQ(f.planCount(), 2u);
+  EXPECT_EQ(f.firstWaypoint(), 2u);
+  EXPECT_LT(std::hypot(r.pose.x - 0.3, r.pose.y - 2.2), f.config().xy_tolerance);
+  EXPECT_TRUE(r.progress_monotone);
+}
+
+TEST(PoseFollowerPath, RefusesWhatTheGeneratorRefuses) {
+  PoseFollower f;
+  const Pose2D from{0.0, 2.0, 0.0};
+  EXPECT_EQ(f.check(from, PathGoal()), "the path is empty");
+  PathGoal slow = singleGoal({0.3, 2.0, 0.0});
+  slow.max_speed = -0.1;
+  EXPECT_NE(f.check(from, slow).find("max_speed"), std::string::npos);
+  // Timed: 0.3 m in 0.5 s is beyond 0.36 m/s.
+  PathGoal fast = singleGoal({0.3, 2.0, 0.0});
+  fast.timed = true;
+  fast.waypoints[0].time = 0.5;
+  const std::string why = f.check(from, fast);
+  EXPECT_NE(why.find("segment 0"), std::string::npos) << why;
+  EXPECT_THROW(f.start(from, fast, 0.0), std::invalid_argument);
+  EXPECT_FALSE(f.busy());
+  // The same at an easy pace is taken, and its timing kept.
+  fast.waypoints[0].time = 3.0;
+  EXPECT_EQ(f.check(from, fast), "");
+  f.start(from, fast, 0.0);
+  EXPECT_NEAR(f.trajectory().duration(), 3.0, 1e-9);
+}
+
+TEST(PoseFollowerPath, MaxSpeedCapsTheSpeedAlongThePath) {
+  // A diagonal in the body frame: the axes alone would allow 0.36·√2 along it.
+  PoseFollower f;
+  PathGoal path = singleGoal({0.5, 2.5, 0.0});
+  path.max_speed = 0.2;
+  f.start({0.0, 2.0, 0.0}, path, 0.0);
+  double top = 0.0;
+  for (double t = 0.0; t <= f.trajectory().duration(); t += 0.005) {
+    const auto v = f.trajectory().at(t).velocity;
+    top = std::max(top, std::hypot(v.vx, v.vy));
+  }
+  EXPECT_LE(top, 0.2 + 1e-6);
+  EXPECT_GT(top, 0.2 - 1e-3);
 }

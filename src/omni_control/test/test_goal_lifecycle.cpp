@@ -259,3 +259,97 @@ TEST(GoalLifecycle, StopEndsThePendingAndTheRunningGoal) {
   EXPECT_FALSE(g.follower().busy());
   EXPECT_FALSE(g.step(kDt, at(kStart, kDt), false).started);
 }
+
+// ---- paths ----
+
+TEST(GoalLifecycle, APathWithAWaypointOutsideTheAreaIsRefusedNamingIt) {
+  GoalLifecycle g = makeLifecycle();
+  PathGoal path;
+  path.waypoints = {{{0.0, 1.5, 0.0}, 0.0}, {{0.9, 1.5, 0.0}, 0.0}, {{0.0, 2.0, 0.0}, 0.0}};
+  const auto s = g.submit(4, path, "follow_path", 0.0, at(kStart, 0.0));
+  EXPECT_FALSE(s.accepted);
+  EXPECT_TRUE(contains(s.reason, "waypoint 1")) << s.reason;
+  EXPECT_EQ(g.counters().refused, 1u);
+  EXPECT_FALSE(g.pending());
+}
+
+TEST(GoalLifecycle, ATimedPathOverTheLimitsIsRefusedAtSubmission) {
+  GoalLifecycle g = makeLifecycle();
+  PathGoal path = singleGoal(kGoal);  // 0.89 m
+  path.timed = true;
+  path.waypoints[0].time = 1.0;
+  const auto s = g.submit(5, path, "follow_path", 0.0, at(kStart, 0.0));
+  EXPECT_FALSE(s.accepted);
+  EXPECT_TRUE(contains(s.reason, "segment 0")) << s.reason;
+}
+
+TEST(GoalLifecycle, ATimedPathStartsAtItsStartTimeAndKeepsItsTiming) {
+  GoalLifecycle g = makeLifecycle();
+  PathGoal path = singleGoal(kGoal);
+  path.timed = true;
+  path.waypoints[0].time = 4.0;
+  path.start_time = 2.01;  // between two steps
+  ASSERT_TRUE(g.submit(6, path, "follow_path", 1.0, at(kStart, 1.0)).accepted);
+  double t = 1.0;
+  for (; t < 2.0; t += kDt) {
+    const auto step = g.step(t, at(kStart, t), false);
+    ASSERT_FALSE(step.started) << "started early at " << t;
+    EXPECT_FALSE(step.output.active);
+  }
+  GoalLifecycle::Step step;
+  for (; !step.started && t < 2.1; t += kDt) step = g.step(t, at(kStart, t), false);
+  ASSERT_TRUE(step.started);
+  EXPECT_GE(t - kDt, 2.01);
+  EXPECT_DOUBLE_EQ(g.follower().trajectoryStart(), 2.01);  // the timing, not the step's
+  EXPECT_NEAR(g.follower().trajectory().duration(), 4.0, 1e-9);
+}
+
+TEST(GoalLifecycle, TheOutcomeCarriesThePathsResult) {
+  GoalLifecycle g = makeLifecycle();
+  const Pose2D goal{0.0, 1.2005, 0.001};
+  ASSERT_TRUE(g.submit(8, goal, "follow_path", 0.0, at(kStart, 0.0)).accepted);
+  GoalLifecycle::Step step;
+  double t = 0.0;
+  for (; t < 2.0 && step.ended.empty(); t += kDt) step = g.step(t, at(kStart, t), false);
+  ASSERT_EQ(step.ended.size(), 1u);
+  const GoalOutcome& o = step.ended[0];
+  EXPECT_EQ(o.status, GoalStatus::Succeeded);
+  ASSERT_TRUE(o.result.final_pose);
+  EXPECT_NEAR(o.result.final_position_error, 0.0005, 1e-12);
+  EXPECT_NEAR(o.result.final_yaw_error, 0.001, 1e-12);
+  EXPECT_NEAR(o.result.duration, t - kDt, 1e-9);
+  EXPECT_GT(o.result.max_error, 0.0);  // the reference moves the half millimetre; the pose does not
+  EXPECT_LE(o.result.rms_error, o.result.max_error);
+}
+
+TEST(GoalLifecycle, ANewerPathPreemptingAMovingOneStartsOnceTheBaseHasBraked) {
+  GoalLifecycle g = makeLifecycle();
+  ASSERT_TRUE(g.submit(1, kGoal, "follow_path", 0.0, at(kStart, 0.0)).accepted);
+  double t = 0.0;
+  // Cruising after 1.2 s, the robot on its reference.
+  for (; t < 1.2; t += kDt) g.step(t, at(g.follower().busy() ? g.follower().trajectory().at(t).pose : kStart, t), false);
+  const Pose2D here = g.follower().trajectory().at(t).pose;
+  const auto v = g.follower().trajectory().at(t).velocity;
+  ASSERT_GT(std::hypot(v.vx, v.vy), 0.3);
+  ASSERT_TRUE(g.submit(2, {0.0, 2.0, 0.0}, "follow_path", t, at(here, t)).accepted);
+  auto step = g.step(t, at(here, t), false);
+  ASSERT_EQ(step.ended.size(), 1u);
+  EXPECT_EQ(step.ended[0].id, 1u);
+  EXPECT_EQ(step.ended[0].status, GoalStatus::Preempted);
+  EXPECT_FALSE(step.started);
+  // Zero commands for the trajectory's braking time from its 0.36 m/s (1.0 m/s²), then the start.
+  const double brake = std::max(std::abs(v.vx), std::abs(v.vy)) / g.config().limits.linear.max_deceleration;
+  const double t_preempt = t;
+  EXPECT_TRUE(step.output.active);
+  for (t += kDt; !step.started && t < t_preempt + 2.0; t += kDt) {
+    step = g.step(t, at(here, t), false);
+    if (!step.started) {
+      EXPECT_TRUE(step.output.active);
+      EXPECT_EQ(step.output.body.vx, 0.0);
+      EXPECT_EQ(step.output.body.vy, 0.0);
+    }
+  }
+  ASSERT_TRUE(step.started);
+  EXPECT_NEAR(t - kDt - t_preempt, brake, kDt + 1e-9);
+  EXPECT_EQ(g.activeId(), 2u);
+}

@@ -1,9 +1,11 @@
-// The follower's ROS layer: goals from rviz (/move_base_simple/goal) and the /move_base
-// action, checked against the workspace cut to the camera's floor footprint
-// (/omni_vision/footprint), the pose in, the command mux (teleop over follower) out to
-// /cmd_vel, paths, the running goal, the allowed-area marker, the stop service,
-// dynamic_reconfigure and diagnostics. The control itself is
-// PoseFollower's; this class only converts and schedules.
+// The follower's ROS layer: paths from the /omni_control/follow_path action and the
+// /omni_control/path topic, goals from rviz (/move_base_simple/goal, ending the waypoints
+// clicked with "Publish Point" on /clicked_point) and the /move_base action, as paths of one
+// waypoint; all checked against the workspace cut to the camera's floor footprint
+// (/omni_vision/footprint). The pose in, the command mux (teleop over follower) out to
+// /cmd_vel; the planned and driven paths, the running goal, the waypoint, reference and
+// allowed-area markers, the stop and clear_waypoints services, dynamic_reconfigure and
+// diagnostics. The control itself is PoseFollower's; this class only converts and schedules.
 #pragma once
 
 #include <atomic>
@@ -14,6 +16,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include <actionlib/server/action_server.h>
@@ -21,6 +24,7 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -32,10 +36,13 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "omni_control/FollowerParamsConfig.h"
 #include "omni_control/command_mux.hpp"
 #include "omni_control/goal_lifecycle.hpp"
+#include "omni_control/path_goal.hpp"
+#include <omni_msgs/FollowPathAction.h>
 #include <omni_msgs/SimSync.h>
 
 #include "omni_description/inline_callback_queue.hpp"
@@ -53,18 +60,26 @@ class FollowerRos {
   void stop();
 
  private:
-  using ActionServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
-  using GoalHandle = ActionServer::GoalHandle;
+  using MoveBaseServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
+  using PathServer = actionlib::ActionServer<omni_msgs::FollowPathAction>;
+  using MoveBaseHandle = MoveBaseServer::GoalHandle;
+  using PathHandle = PathServer::GoalHandle;
+  using Handle = std::variant<MoveBaseHandle, PathHandle>;
 
   struct Finished {  // a goal outcome with its action handle, sent to actionlib outside our lock
-    GoalHandle handle;
+    Handle handle;
     GoalOutcome outcome;
   };
 
   void onPose(const nav_msgs::Odometry::ConstPtr& msg);
   void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
-  void onActionGoal(GoalHandle handle);
-  void onActionCancel(GoalHandle handle);
+  void onMoveBaseGoal(MoveBaseHandle handle);
+  void onPathGoal(PathHandle handle);
+  void onPathTopic(const nav_msgs::Path::ConstPtr& msg);
+  void onClickedPoint(const geometry_msgs::PointStamped::ConstPtr& msg);
+  bool onClearWaypoints(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  // The client canceled `handle`: dropped if pending, stopped if running. True when ours.
+  bool cancel(const Handle& handle);
   void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
   void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
@@ -72,9 +87,14 @@ class FollowerRos {
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
 
-  // Transforms a goal into world and submits it; `reason` says why it was refused (lock not held).
-  bool submitGoal(const geometry_msgs::PoseStamped& goal, const std::optional<GoalHandle>& handle,
-                  const std::string& source, std::string& reason, std::vector<Finished>& replaced);
+  // A pose into world with the newest transform (a goal is a place, not a moment); nullopt
+  // with `reason` for an unknown frame, non-finite values or a tilt (lock not held).
+  std::optional<Pose2D> toWorld(const std::string& frame, const geometry_msgs::Pose& pose, std::string& reason);
+  // A path message into world, its timing read; false with `reason` when refused.
+  bool readPath(const nav_msgs::Path& msg, double max_speed, bool plan, PathGoal& path, std::string& reason);
+  // Submits a path in world; `reason` says why it was refused (lock not held).
+  bool submitPath(const PathGoal& path, const std::optional<Handle>& handle, const std::string& source,
+                  std::string& reason, std::vector<Finished>& replaced);
   // The action handles of `ended` (lock held): goals nobody waits on have none.
   std::vector<Finished> claim(const std::vector<GoalOutcome>& ended);
   void log(const std::vector<GoalNotice>& notices);
@@ -90,6 +110,10 @@ class FollowerRos {
   void sendSync(double until);  // the lockstep thread only
   void publishPlannedPath();
   void publishWorkspace();
+  // The numbered waypoints: those clicked so far, else the running path's.
+  void publishWaypoints();
+  // The reference point and the path still ahead of it, while a path runs (lock held).
+  visualization_msgs::MarkerArray progressMarkers(const ros::Time& stamp) const;
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
@@ -104,7 +128,9 @@ class FollowerRos {
   double sim_clock_ = 0.0;    // the newest /clock (lockstep only)
   std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
   GoalLifecycle goals_;  // the follower, the hardware gate and the area goals are allowed in
-  std::map<GoalId, GoalHandle> handles_;  // the action goals pending or running
+  std::map<GoalId, Handle> handles_;  // the action goals pending or running
+  WaypointCollector clicked_;         // rviz waypoints waiting for their 2D Nav Goal
+  bool progress_shown_ = false;       // the progress markers are up
   GoalId next_id_ = 1;
   std::string hardware_status_;  // the DiagnosticStatus name watched; "" = none
   std::string footprint_status_ = "none received: the workspace alone applies";
@@ -120,12 +146,14 @@ class FollowerRos {
   bool force_diagnostics_ = false;
 
   omni_description::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
-  ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_, diagnostics_sub_;
-  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_;
+  ros::Subscriber pose_sub_, simple_goal_sub_, path_sub_, clicked_sub_, teleop_sub_, footprint_sub_, clock_sub_,
+      diagnostics_sub_;
+  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, markers_pub_;
   omni_description::LockstepClient<omni_msgs::SimSync> sync_;  // its steps are the simulator's cycles
-  ros::ServiceServer stop_srv_;
+  ros::ServiceServer stop_srv_, clear_srv_;
   ros::Timer timer_;
-  std::unique_ptr<ActionServer> action_server_;
+  std::unique_ptr<MoveBaseServer> move_base_server_;
+  std::unique_ptr<PathServer> path_server_;
   std::unique_ptr<dynamic_reconfigure::Server<omni_control::FollowerParamsConfig>> reconfigure_;
   boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure wants boost's
   tf2_ros::Buffer tf_buffer_;

@@ -1,5 +1,6 @@
-// The life of the follower's goals (ROS-free): a goal is checked (rejected, or accepted and
-// pending), starts at the next control step (active), and ends succeeded, aborted (no fresh
+// The life of the follower's goals (ROS-free): a goal (a path; a goal pose is a path of one
+// waypoint) is checked (rejected, or accepted and pending), starts at the next control step
+// (a timed path: at its start time; after a moving path it preempts: once braked) (active), and ends succeeded, aborted (no fresh
 // pose at its start, lost pose, blocked, not settled in time, a hardware fault, teleop taking
 // over, the stop service) or preempted (by a newer goal), or is canceled by its client. The
 // PID control itself is PoseFollower's; the ROS layer maps goal ids to action handles, logs
@@ -22,10 +23,21 @@ constexpr GoalId kNoClient = 0;
 
 enum class GoalStatus { Succeeded, Aborted, Preempted, Rejected };
 
+// How a path went, for its client: the errors from the trajectory's reference while it ran,
+// and where the robot ended.
+struct PathResult {
+  double rms_error = 0.0, max_error = 0.0;  // m
+  double final_position_error = 0.0;        // m from the last waypoint
+  double final_yaw_error = 0.0;             // rad, last waypoint − pose
+  double duration = 0.0;                    // s from the start to the end
+  std::optional<Pose2D> final_pose;         // none when the path never started
+};
+
 struct GoalOutcome {
   GoalId id = kNoClient;
   GoalStatus status = GoalStatus::Aborted;
   std::string text;
+  PathResult result;
 };
 
 // A line for the log, worded for it.
@@ -49,7 +61,7 @@ class GoalLifecycle {
   struct Step {
     FollowerOutput output;
     std::vector<GoalOutcome> ended;
-    std::optional<Pose2D> started;  // the goal that started at this step
+    std::optional<Pose2D> started;  // the last waypoint of the path that started at this step
     bool new_plan = false;          // a trajectory was planned (a start, or resuming after a hold)
     bool state_changed = false;     // the follower's state changed
     bool notable = false;           // worth a diagnostics update now
@@ -72,10 +84,14 @@ class GoalLifecycle {
 
   // The goal given at start (parameters): runs once the pose is fresh, checked again then.
   void setStartGoal(const Pose2D& goal) { start_goal_ = goal; }
-  // A goal in world from `source`: refused (hardware fault, outside the area, no fresh pose)
-  // or pending, replacing a goal still pending (preempted at once); a running goal is
-  // preempted when this one starts.
-  Submission submit(GoalId id, const Pose2D& goal, const std::string& source, double now, const MeasuredPose& pose);
+  // A path in world from `source`: refused (hardware fault, a waypoint outside the area, no
+  // fresh pose, a path the trajectory generator refuses from the robot's pose) or pending,
+  // replacing a path still pending (preempted at once); a running path is preempted when
+  // this one starts.
+  Submission submit(GoalId id, const PathGoal& path, const std::string& source, double now, const MeasuredPose& pose);
+  Submission submit(GoalId id, const Pose2D& goal, const std::string& source, double now, const MeasuredPose& pose) {
+    return submit(id, singleGoal(goal), source, now, pose);
+  }
   // Counts a goal refused before it could be submitted (its frame, its values).
   void refuse(const std::string& reason);
   // One control step at `now`; `teleop_in_control`: the driver's commands outrank ours now.
@@ -107,14 +123,25 @@ class GoalLifecycle {
   void startDue(double now, const MeasuredPose& pose, Step& s);
   void endByFollower(double now, const MeasuredPose& pose, Step& s);
   void abortAll(std::vector<GoalOutcome>& ended, std::vector<GoalNotice>& notices);
+  // The outcome of the running path, with its result at `now` from `pose`.
+  GoalOutcome outcome(GoalStatus status, const std::string& text, double now, const MeasuredPose& pose) const;
 
   PoseFollower follower_;
   HardwareGate hardware_;
   GoalArea area_;
+  // A timed path starts at the first step not before its start time (to a stamp's rounding)
+  // and keeps its timing when that step is less than kLateStart late.
+  static constexpr double kStartSlack = 1e-6, kLateStart = 0.1;
+  // A preempted path slower than this (its braking time, s) needs no braking.
+  static constexpr double kMinBrake = 0.02;
+  double braking_until_ = -1.0;       // a preempted path brakes until then
+  Twist2D last_reference_velocity_;   // of the running path, world
   std::optional<Pose2D> start_goal_;
+  double last_now_ = 0.0;    // of the last step, for the results of ends between steps
+  MeasuredPose last_pose_;
   struct Pending {
     GoalId id;
-    Pose2D goal;
+    PathGoal path;
   };
   std::optional<Pending> pending_;
   GoalId active_ = kNoClient;

@@ -38,6 +38,8 @@ struct PathLimits {
   // speed rides a curvature or heading limit the jerk is not bounded. Timed paths keep
   // their own timing and are not checked against it.
   double max_jerk = 0.0;
+  // Speed along the path (m/s), on top of the axes' limits; 0 turns it off.
+  double max_speed = 0.0;
 };
 // Empty when valid; otherwise names the field.
 std::string validate(const PathLimits& limits);
@@ -85,7 +87,10 @@ class PathTrajectory {
   double length() const { return length_; }
   // t in seconds since the start; clamped to [0, duration].
   Sample at(double t) const;
+  // Share of the path covered at t, 0–1: of its length, turns in place counted as length.
+  double progress(double t) const;
 
+  std::size_t waypointCount() const { return station_times_.empty() ? 0 : station_times_.size() - 1; }
   // When the trajectory passes waypoint i (for a cut corner: the arc's point nearest it).
   double waypointTime(std::size_t i) const { return station_times_.at(i + 1); }
   // Whether the trajectory comes to rest at waypoint i (corners without tolerance, turns in
@@ -114,6 +119,8 @@ class PathTrajectory {
   // The speed profile over the samples sigma_ (boundary: at a piece boundary).
   void speedProfile(const PathLimits& limits, const std::vector<bool>& boundary);
   void timed(const std::vector<PathWaypoint>& waypoints, const PathLimits& limits);
+  // σ at t (clamped to [0, duration]), with its first two time derivatives.
+  double sigmaAt(double t, double& rate, double& accel) const;
 
   Eigen::Vector2d origin_{0.0, 0.0};
   std::vector<Piece> pieces_;
