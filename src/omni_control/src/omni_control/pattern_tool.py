@@ -12,6 +12,7 @@ import sys
 from omni_control import patterns
 
 ACTION = '/omni_control/follow_path'
+POSE_TOPIC = '/omni_control/pose'  # the fused pose the follower steers by
 
 
 def parse_args(argv):
@@ -69,6 +70,13 @@ def drive(client, points, speed, frame='world', say=print, before_pattern=None, 
     pattern is None when the approach failed. before_pattern() is called just before the
     pattern is sent."""
     import rospy
+    from nav_msgs.msg import Odometry
+    # The follower refuses paths until it has a fresh pose: just after a start the camera's
+    # first fix may not be in yet. The fusion publishes only while the camera is fresh.
+    try:
+        rospy.wait_for_message(POSE_TOPIC, Odometry, timeout=30.0)
+    except rospy.ROSException:
+        say('no %s within 30 s: the follower will refuse the path' % POSE_TOPIC)
     approach = _send(client, points[:1], 0.0, frame, 60.0)
     if not approach.succeeded:
         return approach, None

@@ -38,6 +38,9 @@ TABLE = {
 # that where a path crosses itself (the figure 8) the robot is held to the branch it is on.
 # The follower aborts 0.1 m behind, 0.25 s at 0.4 m/s.
 SEARCH_WINDOW = 2.0
+# Plan samples (20 ms apart) closer than this are a turn in place or a standstill: there the
+# nearest point says nothing of the heading wanted, the time does. 0.1 mm in 20 ms is 5 mm/s.
+MIN_STEP = 1e-4
 MAGNIFY = 50  # the plot's exaggeration of the distance from the path
 
 
@@ -147,7 +150,7 @@ def _nearest(plan_xy, plan_s, plan_yaw, lo, hi, p):
     k = int(np.argmin(dist))
     i = lo + k
     s = plan_s[i] + u[k] * (plan_s[i + 1] - plan_s[i])
-    yaw = plan_yaw[i] + u[k] * (plan_yaw[i + 1] - plan_yaw[i]) if len2[k] > 1e-12 else None
+    yaw = plan_yaw[i] + u[k] * (plan_yaw[i + 1] - plan_yaw[i]) if len2[k] > MIN_STEP ** 2 else None
     return float(dist[k]), float(s), yaw, foot[k]
 
 
@@ -228,6 +231,7 @@ def analyse(name, points, speed, plan, truth, t_end, result_duration=None, bound
         yaw_max=float(np.abs(yaw_errs).max()) if len(yaw_errs) else float('nan'),
         final_position=final_pos, final_yaw=final_yaw,
         duration=result_duration if result_duration is not None else measured, measured_duration=measured,
+        plan_duration=plan[-1][0] - t0,
         bound=bound, corners=corner_misses,
         series={'t': np.array(ts) - t0, 'distance': dists, 'tracking': np.array(tracking), 'yaw': yaw_errs,
                 'nearest': np.array(feet).reshape(-1, 2)})
@@ -266,10 +270,10 @@ def report(verdicts):
 def summary(stats):
     """One line for people."""
     return ('%-11s distance RMS %5.2f mm, max %5.2f mm (past %.1f m; %.2f mm over all); yaw RMS %5.3f deg; '
-            'final %5.2f mm %6.3f deg; %5.2f s (bound %5.2f s)' % (
+            'final %5.2f mm %6.3f deg; %5.2f s (bound %5.2f s; the trajectory %5.2f s)' % (
                 stats.name, stats.rms * 1e3, stats.max * 1e3, EXEMPT, stats.max_all * 1e3,
                 math.degrees(stats.yaw_rms), stats.final_position * 1e3, abs(math.degrees(stats.final_yaw)),
-                stats.duration, stats.bound if stats.bound is not None else float('nan')))
+                stats.duration, stats.bound if stats.bound is not None else float('nan'), stats.plan_duration))
 
 
 def plot(stats, png_path, title):
