@@ -6,11 +6,12 @@ pose_topic: /omni_control/pose   # nav_msgs/Odometry of base_link in world (pose
 # run is the same at any sim_speed.
 lockstep: true
 
-# The trajectory runs at 90 % of the base controller's limits (base_controller.yaml:
-# 0.4 m/s, 0.8 / 1.2 m/s^2 per axis, 1.5 rad/s, 3 / 4.5 rad/s^2), leaving 10 % of every
-# axis to the feedback, so that the base's own limiter never clips a correction.
+# The trajectory runs at 95 % of the base controller's linear limits (base_controller.yaml:
+# 0.4 m/s, 0.8 / 1.2 m/s^2 per axis) and 90 % of its angular ones (1.5 rad/s, 3 / 4.5 rad/s^2),
+# leaving the rest of every axis to the feedback, so that the base's own limiter never clips a
+# correction. At 100 % it does: a 0.5 m square at 0.4 m/s ends 8 mm off its path, against 4 mm.
 trajectory:
-  linear: {max_velocity: 0.36, max_acceleration: 0.7, max_deceleration: 1.0}
+  linear: {max_velocity: 0.38, max_acceleration: 0.76, max_deceleration: 1.14}
   angular: {max_velocity: 1.35, max_acceleration: 2.7, max_deceleration: 4.0}
 
 # Paths (the follow_path action, the path topic, rviz waypoints; a goal is a path of one

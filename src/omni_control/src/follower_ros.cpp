@@ -228,7 +228,6 @@ void FollowerRos::start() {
   updater_->setHardwareID("trajectory_follower");
   updater_->add("follower", this, &FollowerRos::diagnose);
   publishWorkspace();
-  publishWaypoints();
 
   if (lockstep_) {
     // The clock wakes the lockstep thread when it alone can make a step ready (a dead pose
@@ -855,12 +854,14 @@ void FollowerRos::publishWorkspace() {
     m.points.push_back(p);
   }
   workspace_pub_.publish(m);
+  publishWaypoints();
 }
 
 void FollowerRos::publishWaypoints() {
-  std::vector<Eigen::Vector2d> points;
+  std::vector<Eigen::Vector2d> points, allowed;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    allowed = goals_.area().allowed();
     points = clicked_.points();
     if (points.empty() && goals_.follower().busy())
       for (const PathWaypoint& w : goals_.follower().path().waypoints) points.emplace_back(w.pose.x, w.pose.y);
@@ -888,6 +889,22 @@ void FollowerRos::publishWaypoints() {
     array.markers.push_back(label);
   }
   if (!points.empty()) array.markers.push_back(dots);
+  // The allowed area filled, faintly: rviz's "Publish Point" only takes a point on something
+  // drawn, and this is where waypoints are allowed. A fan: exact for a convex area (the default).
+  if (allowed.size() >= 3) {
+    visualization_msgs::Marker fill =
+        pathMarker(world_frame_, "waypoints", -1, visualization_msgs::Marker::TRIANGLE_LIST);
+    fill.scale.x = fill.scale.y = fill.scale.z = 1.0;
+    fill.color.r = 1.0f, fill.color.g = 0.6f, fill.color.a = 0.12f;
+    for (std::size_t i = 1; i + 1 < allowed.size(); ++i)
+      for (const Eigen::Vector2d* v : {&allowed[0], &allowed[i], &allowed[i + 1]}) {
+        geometry_msgs::Point q;
+        q.x = v->x();
+        q.y = v->y();
+        fill.points.push_back(q);
+      }
+    array.markers.push_back(fill);
+  }
   markers_pub_.publish(array);
 }
 

@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """rostest: the camera pipeline killed mid-run; the robot stops, and the joystick still drives it.
 
+The run is the seed goal through /move_base, or (~path true) the same line as a path of two
+waypoints through /omni_control/follow_path.
+
 In the middle of the seed run (cruising at 0.40 m/s along the line) the test SIGKILLs the
 process of camera_manager, the nodelet manager that holds the simulated camera and the tracker:
 what a crashed camera computer looks like to the rest. Then, against /sim/ground_truth:
@@ -14,8 +17,8 @@ what a crashed camera computer looks like to the rest. Then, against /sim/ground
 The stop budget, from the configuration: the fusion falls silent when its last fix is older than
 camera_timeout (pose_fusion.yaml), the follower stops when its fused pose is older than
 pose_timeout (follower.yaml), at its next 20 ms step; then the base brakes for a stop at
-stop_deceleration per axis (base_controller.yaml, 2.5 m/s^2) from (0.18, 0.36) m/s: 0.14 s and
-27 mm. The kill can come up to one frame (33 ms) after the last fix. The budget must fit the
+stop_deceleration per axis (base_controller.yaml, 2.5 m/s^2) from the cruise, (0.19, 0.38) m/s:
+0.15 s and 32 mm. The kill can come up to one frame (33 ms) after the last fix. The budget must fit the
 issue's 100 mm and 0.5 s, and the measured stop must fit both.
 """
 import errno
@@ -42,7 +45,6 @@ from omni_system.sim_client import make_goal, yaw_of, move_base_client
 START = (0.0, 1.2, 0.0)  # sim.launch's default start
 GOAL = (0.4, 2.0, 0.0)
 STEP = 0.02                 # the follower's control period
-CRUISE = (0.18, 0.36)       # m/s in (x, y) on the seed line
 MAX_STOP = (0.5, 0.100)     # s, m: what the issue asks of a camera loss
 # At rest: the drivers' PI loops hold the wheels within a few mm/s of zero for a while after
 # a hard stop (the carpet's creep); below this the robot travels well under a millimetre.
@@ -61,8 +63,11 @@ class CameraLossTest(unittest.TestCase):
         camera_timeout = rospy.get_param('/pose_fusion/camera_timeout')
         pose_timeout = rospy.get_param('/follower/pose_timeout')
         stop_decel = rospy.get_param('/control_loop/linear/stop_deceleration')
-        brake_time = max(CRUISE) / stop_decel
-        brake_distance = math.hypot(*(v * v / (2.0 * stop_decel) for v in CRUISE))
+        # Cruise on the seed line: y (0.8 m of it) at the trajectory's axis limit, x at half.
+        vy = rospy.get_param('/follower/trajectory/linear/max_velocity')
+        cruise = (0.5 * vy, vy)
+        brake_time = max(cruise) / stop_decel
+        brake_distance = math.hypot(*(v * v / (2.0 * stop_decel) for v in cruise))
         fifo = rospy.get_param('/joy_node/dev')
         if os.path.lexists(fifo):
             os.unlink(fifo)
@@ -76,8 +81,21 @@ class CameraLossTest(unittest.TestCase):
         # The seed goal through the /move_base action, once the fused pose is there: the test
         # may start seconds after the simulation (a loaded machine), the run must not.
         self.wait_for(lambda: rec.fused, 60.0, 'no fused pose (/omni_control/pose)')
-        action = move_base_client()
-        action.send_goal(make_goal(*GOAL))
+        if rospy.get_param('~path', False):
+            # The same line as a path through the follow_path action: its midpoint, then the goal.
+            import actionlib
+            from nav_msgs.msg import Path
+            from omni_msgs.msg import FollowPathAction, FollowPathGoal
+            action = actionlib.SimpleActionClient('/omni_control/follow_path', FollowPathAction)
+            self.assertTrue(action.wait_for_server(rospy.Duration(30)), 'no /omni_control/follow_path action server')
+            path = Path()
+            path.header.frame_id = 'world'
+            mid = make_goal((START[0] + GOAL[0]) / 2, (START[1] + GOAL[1]) / 2).target_pose
+            path.poses = [mid, make_goal(*GOAL).target_pose]
+            action.send_goal(FollowPathGoal(path=path))
+        else:
+            action = move_base_client()
+            action.send_goal(make_goal(*GOAL))
 
         # 1. Mid-run: 1.2 s into the trajectory (it cruises from 0.5 s to 2.1 s).
         window = self.wait_for(rec.trajectory_window, 30.0, 'the seed goal never started')

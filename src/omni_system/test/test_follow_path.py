@@ -127,7 +127,7 @@ class FollowPath(unittest.TestCase):
         nan = make_path([(0.1, 1.7), (float('nan'), 1.8)])
         tilted = make_path([(0.1, 1.7)])
         tilted.poses[0].pose.orientation.x, tilted.poses[0].pose.orientation.w = math.sin(0.3), math.cos(0.3)
-        # 0.3 m in 0.2 s: beyond the 0.36 m/s of an axis.
+        # 0.3 m in 0.2 s: beyond the 0.38 m/s of an axis (follower.yaml).
         too_fast = make_path([(0.3, 1.6)], stamps=[0.2])
         cases = [(make_path([]), False, 'the path is empty'),
                  (nan, False, 'waypoint 1: '),
@@ -173,8 +173,8 @@ class FollowPath(unittest.TestCase):
         self.assertLessEqual(result.rms_error, result.max_error)
         self.assertLess(result.max_error, 0.01)
         self.assertEqual(result.final_pose.header.frame_id, 'world')
-        # 0.6 m with two stops at 0.36 m/s: about 3.4 s with the ramps; settling adds little.
-        self.assertGreater(result.duration, 0.6 / 0.36)
+        # 0.6 m with two stops at 0.38 m/s: about 3.3 s with the ramps; settling adds little.
+        self.assertGreater(result.duration, 0.6 / 0.38)
         self.assertLess(result.duration, 6.0)
         for wx, wy, *_ in points[:2]:
             self.assertLess(self.closest(track, wx, wy), 0.003, f'waypoint ({wx}, {wy}) not passed')

@@ -15,6 +15,11 @@ them), presses 'g' and drags from the pixel of the intended goal towards screen 
     within 1.5 px of the point of the pixel actually clicked;
   - the follower runs it (/omni_control/goal) and reports success;
   - the ground truth ends within 5 mm of the received goal.
+With ~waypoint_x and ~waypoint_y it first presses 'c' ("Publish Point") and clicks that point:
+rviz must publish it on /clicked_point within 3 cm (as the goal), the follower must show it as
+waypoint 1 (/omni_control/path_markers), and the robot must stop on it on the way to the goal
+(a corner, stopped at): within 5 mm, the camera's error (vision_accuracy.test) and the
+follower's 2 mm with room.
 The click is retried only if no goal was received.
 """
 import ctypes
@@ -34,8 +39,9 @@ import rospy
 import rostest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PointStamped, PoseStamped
 from nav_msgs.msg import Odometry
+from visualization_msgs.msg import MarkerArray
 
 from omni_system.sim_client import yaw_of
 
@@ -242,7 +248,11 @@ class RvizClickGoal(unittest.TestCase):
         self.assertEqual(view.fixed_frame, 'world')
         target = (rospy.get_param('~goal_x'), rospy.get_param('~goal_y'))
         lock = threading.Lock()
-        got = {'goals': [], 'running': None, 'outcome': None, 'truth': None, 'fresh_pose': False}
+        got = {'goals': [], 'running': None, 'outcome': None, 'truth': None, 'fresh_pose': False, 'points': [],
+               'labels': set(), 'closest': math.inf}
+        waypoint = None
+        if rospy.has_param('~waypoint_x'):
+            waypoint = (rospy.get_param('~waypoint_x'), rospy.get_param('~waypoint_y'))
 
         def on_diag(msg):
             for s in msg.status:
@@ -264,11 +274,24 @@ class RvizClickGoal(unittest.TestCase):
         def on_truth(msg):
             with lock:
                 got['truth'] = msg
+                if waypoint:
+                    q = msg.pose.pose.position
+                    got['closest'] = min(got['closest'], math.hypot(q.x - waypoint[0], q.y - waypoint[1]))
+
+        def on_point(msg):
+            with lock:
+                got['points'].append(msg)
+
+        def on_markers(msg):
+            with lock:
+                got['labels'] |= {m.text for m in msg.markers if m.ns == 'waypoints' and m.text}
 
         subs = [rospy.Subscriber('/diagnostics', DiagnosticArray, on_diag),
                 rospy.Subscriber('/move_base_simple/goal', PoseStamped, on_goal),
                 rospy.Subscriber('/omni_control/goal', PoseStamped, on_running),
-                rospy.Subscriber('/sim/ground_truth', Odometry, on_truth)]
+                rospy.Subscriber('/sim/ground_truth', Odometry, on_truth),
+                rospy.Subscriber('/clicked_point', PointStamped, on_point),
+                rospy.Subscriber('/omni_control/path_markers', MarkerArray, on_markers)]
 
         main = self.main_window()
         # rviz is up once its displays have subscribed; then let it render a few frames.
@@ -296,6 +319,31 @@ class RvizClickGoal(unittest.TestCase):
             self.assertLess(min(abs(f - e) for f in found), 3.0, f'marker edge at {e:.1f} px not in {found}')
         print(f'[rviz click] render window {gw}x{gh} at ({gx}, {gy}); marker edges expected at '
               f'{expect[0]:.1f}, {expect[1]:.1f} px, drawn at {found}', flush=True)
+
+        if waypoint:
+            wu, wv = (int(round(c)) for c in view.to_pixel(*waypoint, size))
+            for attempt in range(3):
+                self.xdo('mousemove', '--sync', gx + wu, gy + wv)
+                time.sleep(0.3)
+                self.xdo('click', '1')
+                time.sleep(0.5)
+                self.x('xdotool', 'windowfocus', main)
+                self.xdo('key', 'c')  # rviz: Publish Point (one click, then back to Interact)
+                time.sleep(0.5)
+                self.xdo('click', '1')
+                deadline = time.monotonic() + 10
+                while time.monotonic() < deadline and not got['points']:
+                    time.sleep(0.1)
+                if got['points']:
+                    break
+                rospy.logwarn('rviz click %d: no point on /clicked_point; trying again', attempt + 1)
+            self.assertTrue(got['points'], 'rviz sent no point after 3 clicks')
+            point = got['points'][0]
+            self.assertEqual(point.header.frame_id, 'world')
+            self.assertLess(math.hypot(point.point.x - waypoint[0], point.point.y - waypoint[1]), 0.03)
+            self.wait_for('the follower to show waypoint 1', lambda: '1' in got['labels'], 10)
+            print(f'[rviz click] waypoint intended ({waypoint[0]:.4f}, {waypoint[1]:.4f}); received '
+                  f'({point.point.x:.4f}, {point.point.y:.4f})', flush=True)
 
         u, v = (int(round(c)) for c in view.to_pixel(*target, size))
         clicked = view.to_world(u, v, size)
@@ -353,6 +401,13 @@ class RvizClickGoal(unittest.TestCase):
         print(f'[rviz click] follower: {outcome}; ground truth ({q.x:.4f}, {q.y:.4f}), '
               f'{error * 1e3:.2f} mm from the received goal', flush=True)
         self.assertLess(error, 0.005)
+        if waypoint:
+            p = got['points'][0].point
+            with lock:
+                truth_track = got['closest']
+            # Against the point received; the intended one is within the click's 3 cm.
+            print(f'[rviz click] the robot passed {truth_track * 1e3:.2f} mm from the intended waypoint', flush=True)
+            self.assertLess(truth_track, math.hypot(p.x - waypoint[0], p.y - waypoint[1]) + 0.005)
         for s in subs:
             s.unregister()
 
