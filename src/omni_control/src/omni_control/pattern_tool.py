@@ -93,7 +93,7 @@ def drive(client, points, speed, frame='world', say=print, before_pattern=None, 
             say('  %3.0f %%  tracking error %5.1f mm  to the end %6.3f m %6.1f deg' % (
                 fb.progress * 100.0, fb.tracking_error * 1e3, fb.dist_to_goal, math.degrees(fb.angle_to_goal)))
 
-    timeout = 3.0 * patterns.duration_bound(points, speed or 0.36) + 30.0
+    timeout = 3.0 * patterns.duration_bound(points, speed) + 30.0
     # The first waypoint is where the robot now is: the path's first segment starts there.
     pattern = _send(client, points[1:], speed, frame, timeout, on_feedback)
     return approach, pattern
@@ -122,7 +122,7 @@ def main(argv=None):
     args = parse_args(rospy.myargv(sys.argv)[1:] if argv is None else argv)
     heading = math.radians(args.heading)
     points = patterns.waypoints(args.name, args.size, args.centre, heading)
-    bound = patterns.duration_bound(points, args.speed or 0.36)
+    bound = patterns.duration_bound(points, args.speed)
     rospy.init_node('pattern', anonymous=True)
     print(patterns.describe(args.name, args.size, args.speed, args.centre, heading), flush=True)
     print('  %d waypoints, %.3f m, %.0f deg turned; at most %.2f s' % (

@@ -32,7 +32,9 @@ MAX_TURN = math.radians(5.0)
 # A turn in place is split in three: each step is under 180 deg, so the short way round
 # (how headings are interpolated) is the way meant.
 SPIN_STEPS = 3
-# The follower's trajectory limits (omni_control/config/follower.yaml), for the duration bound.
+# The follower's trajectory limits (omni_control/config/follower.yaml), for the duration
+# bound of a path sent at "the configured limit" (speed 0) and of a turn in place.
+LINEAR_SPEED = 0.38
 ANGULAR_SPEED = 1.35
 
 
@@ -155,9 +157,11 @@ def corners(points, corner_angle=math.radians(10.0)):
 
 
 def duration_bound(points, speed, angular_speed=ANGULAR_SPEED):
-    """The issue's bound on the time a pattern may take: 1.15 x (length / speed) + 1.5 s.
-    A turn in place (no length) takes its angle at the angular limit instead."""
+    """The issue's bound on the time a pattern may take: 1.15 x (length / speed) + 1.5 s
+    (speed 0: the configured limit). A turn in place (no length) takes its angle at the
+    angular limit instead."""
     length = path_length(points)
+    speed = speed or LINEAR_SPEED
     if length > 1e-9:
         return 1.15 * length / speed + 1.5
     return 1.15 * turned(points) / angular_speed + 1.5

@@ -348,7 +348,7 @@ def run_pattern(action, record, name, size=None, speed=None, centre=None, headin
     speed = patterns.DEFAULTS[name][1] if speed is None else speed
     centre = patterns.CENTRE if centre is None else centre
     points = patterns.waypoints(name, size, centre, heading)
-    bound = patterns.duration_bound(points, speed or 0.36)
+    bound = patterns.duration_bound(points, speed)
     marks = {}
 
     def before_pattern():
