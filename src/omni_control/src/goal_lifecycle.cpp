@@ -66,7 +66,8 @@ GoalOutcome GoalLifecycle::outcome(GoalStatus status, const std::string& text, d
   const TrackingStats& stats = follower_.stats();
   o.result.rms_error = stats.rms;
   o.result.max_error = stats.max;
-  o.result.duration = now - follower_.pathStart();
+  const bool arrived = status == GoalStatus::Succeeded && follower_.arrival() >= follower_.pathStart();
+  o.result.duration = (arrived ? follower_.arrival() : now) - follower_.pathStart();
   if (pose.pose) {
     const Pose2D& goal = follower_.goal();
     o.result.final_position_error = std::hypot(goal.x - pose.pose->x, goal.y - pose.pose->y);

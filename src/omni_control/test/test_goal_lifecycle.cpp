@@ -317,7 +317,8 @@ TEST(GoalLifecycle, TheOutcomeCarriesThePathsResult) {
   ASSERT_TRUE(o.result.final_pose);
   EXPECT_NEAR(o.result.final_position_error, 0.0005, 1e-12);
   EXPECT_NEAR(o.result.final_yaw_error, 0.001, 1e-12);
-  EXPECT_NEAR(o.result.duration, t - kDt, 1e-9);
+  // To the arrival, not to the success that settle_time later confirms it.
+  EXPECT_NEAR(o.result.duration, t - kDt - g.config().settle_time, kDt + 1e-9);
   EXPECT_GT(o.result.max_error, 0.0);  // the reference moves the half millimetre; the pose does not
   EXPECT_LE(o.result.rms_error, o.result.max_error);
 }

@@ -133,6 +133,9 @@ class PoseFollower {
   const TrackingStats& stats() const { return stats_; }
   // When the path started (s), and when the current trajectory did (later after a hold).
   double pathStart() const { return started_; }
+  // When the robot came within the tolerances for good (Succeeded only): the path's end, the
+  // settle_time after it being the check that it stays.
+  double arrival() const { return in_tolerance_since_; }
   double trajectoryStart() const { return t0_; }
   // The waypoints the current trajectory runs through: path().waypoints from this index on.
   std::size_t firstWaypoint() const { return first_waypoint_; }

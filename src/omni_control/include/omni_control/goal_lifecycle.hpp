@@ -29,7 +29,9 @@ struct PathResult {
   double rms_error = 0.0, max_error = 0.0;  // m
   double final_position_error = 0.0;        // m from the last waypoint
   double final_yaw_error = 0.0;             // rad, last waypoint − pose
-  double duration = 0.0;                    // s from the start to the end
+  // s from the start to the end: for a path reached, to when the robot came within the
+  // tolerances for good (not counting the settle_time that confirms it).
+  double duration = 0.0;
   std::optional<Pose2D> final_pose;         // none when the path never started
 };
 
