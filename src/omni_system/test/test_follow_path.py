@@ -143,6 +143,8 @@ class FollowPath(unittest.TestCase):
             state = self.wait_state([GoalStatus.REJECTED, GoalStatus.ACTIVE, GoalStatus.SUCCEEDED], 5.0)
             self.assertEqual(state, GoalStatus.REJECTED, f'{reason}: got {NAMES.get(state)}')
             self.assertIn(reason, self.client.get_goal_status_text())
+            # The result comes on its own topic, maybe after the status.
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(5)), f'{reason}: no result')
             self.assertIn(reason, self.client.get_result().message)
             print(f'REJECTED: {self.client.get_goal_status_text()}', flush=True)
         # The topic refuses the same with a warning.
