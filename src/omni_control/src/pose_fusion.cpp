@@ -68,6 +68,11 @@ double PoseHistory::newest() const {
   return samples_.empty() ? std::numeric_limits<double>::quiet_NaN() : samples_.back().t;
 }
 
+double PoseHistory::spacing() const {
+  return samples_.size() < 2 ? std::numeric_limits<double>::quiet_NaN()
+                             : samples_.back().t - samples_[samples_.size() - 2].t;
+}
+
 // ---- PoseFusion ----
 
 const char* toString(FixResult result) {
@@ -143,6 +148,17 @@ FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now)
   arrivals_.push_back(now);
   while (!arrivals_.empty() && arrivals_.front() <= now - config_.rate_window) arrivals_.pop_front();
   return done(FixResult::Accepted);
+}
+
+bool PoseFusion::odometryDue(double stamp) const {
+  const double period = history_.spacing();
+  // NaN compares false: no period known, nothing due.
+  return history_.newest() + period <= stamp + 1e-9;
+}
+
+std::optional<StampedPose> PoseFusion::latest() const {
+  if (history_.empty() || !fresh(history_.newest())) return std::nullopt;
+  return StampedPose{history_.newest(), fuse(history_.newestPose())};
 }
 
 double PoseFusion::fixAge(double now) const {

@@ -1,11 +1,14 @@
 // omni_control/PoseFusion: the camera fixes (/omni_vision/pose, in world, stamped at
 // capture) and wheel odometry (/odom) in; tf world -> odom and the fused pose
-// (/omni_control/pose) out, both at every odometry message and stamped with it.
+// (/omni_control/pose) out, both at every odometry message and stamped with it. The fused
+// pose also goes out at each accepted fix, at the newest odometry's stamp, so that the
+// follower steers on a fix as soon as it is in (tf does not: its stamp would repeat).
 // A thin shell: parameters, message conversion and diagnostics around PoseFusion.
 #include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -135,6 +138,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
       NODELET_WARN("odometry stamp %.3f s is before the previous one (%.3f s): time went back; pose fusion "
                    "starts again from the initial correction", stamp.toSec(), history.newest());
       fusion_->reset();
+      pending_fix_.reset();
       was_fresh_ = false;
       force_diagnostics_ = true;
     }
@@ -156,25 +160,37 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     tf.transform.rotation = quaternionOf(c.yaw);
     tf_broadcaster_->sendTransform(tf);
 
-    // The fused pose only while the camera is fresh: silence means "camera lost".
-    if (fusion_->fresh(stamp.toSec())) {
-      const Pose2D w = fusion_->fuse(odom);
-      // A shared pointer: the follower in the same manager gets it without a copy, inside
-      // publish() (its callback is inline).
-      auto out = boost::make_shared<nav_msgs::Odometry>();
-      out->header.stamp = stamp;
-      out->header.frame_id = world_frame_;
-      out->child_frame_id = base_frame_;
-      out->pose.pose.position.x = w.x;
-      out->pose.pose.position.y = w.y;
-      out->pose.pose.orientation = quaternionOf(w.yaw);
-      // The fix's own uncertainty: odometry adds well under a millimetre over a camera_timeout
-      // (and a gain below 1 averages noise down, so this errs on the safe side).
-      out->pose.covariance = fix_covariance_;
-      out->twist = msg->twist;  // body frame, as odometry gives it
-      pose_pub_.publish(out);
+    odom_twist_ = msg->twist;
+    publishPose();
+    if (pending_fix_) {
+      // A fix that came before this odometry (which is at or before its stamp) goes in now,
+      // after this odometry's pose: the same order as had the odometry come first.
+      const auto fix = std::move(pending_fix_);
+      pending_fix_.reset();
+      takeFix(fix);
     }
     tick(stamp);
+  }
+
+  // The fused pose at the newest odometry, only while the camera is fresh: silence means
+  // "camera lost" (lock held).
+  void publishPose() {
+    const std::optional<StampedPose> w = fusion_->latest();
+    if (!w) return;
+    // A shared pointer: the follower in the same manager gets it without a copy, inside
+    // publish() (its callback is inline).
+    auto out = boost::make_shared<nav_msgs::Odometry>();
+    out->header.stamp = ros::Time(w->stamp);
+    out->header.frame_id = world_frame_;
+    out->child_frame_id = base_frame_;
+    out->pose.pose.position.x = w->pose.x;
+    out->pose.pose.position.y = w->pose.y;
+    out->pose.pose.orientation = quaternionOf(w->pose.yaw);
+    // The fix's own uncertainty: odometry adds well under a millimetre over a camera_timeout
+    // (and a gain below 1 averages noise down, so this errs on the safe side).
+    out->pose.covariance = fix_covariance_;
+    out->twist = odom_twist_;  // body frame, as the newest odometry gives it
+    pose_pub_.publish(out);
   }
 
   // The newest time known to have passed on this PC: ROS time, or the newest odometry stamp
@@ -189,6 +205,22 @@ class PoseFusionNodelet : public nodelet::Nodelet {
 
   void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
+    // Odometry due at or before the fix's stamp is waited for (the next odometry message),
+    // so that the fix is taken in on the same odometry whichever message came first: in
+    // simulation a frame at an odometry instant races that odometry here.
+    if (!pending_fix_ && bare(msg->header.frame_id) == world_frame_ && fusion_->odometryDue(msg->header.stamp.toSec())) {
+      pending_fix_ = msg;
+      return;
+    }
+    if (pending_fix_) {  // no odometry came: the older fix first
+      const auto fix = std::move(pending_fix_);
+      pending_fix_.reset();
+      takeFix(fix);
+    }
+    takeFix(msg);
+  }
+
+  void takeFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
     const ros::Time now = knownNow();
     if (bare(msg->header.frame_id) != world_frame_) {
       ++wrong_frame_;
@@ -211,6 +243,8 @@ class PoseFusionNodelet : public nodelet::Nodelet {
                      now.toSec() - stamp, world_frame_.c_str(), odom_frame_.c_str(), c.x, c.y, c.yaw);
       }
       last_outcome_ = toString(result);
+      // Now, not at the next odometry: that wait was most of the camera-to-command latency.
+      publishPose();
       return;
     }
     std::ostringstream why;
@@ -321,6 +355,8 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   PoseFusionConfig config_;
   std::unique_ptr<PoseFusion> fusion_;
   boost::array<double, 36> fix_covariance_{};
+  geometry_msgs::TwistWithCovariance odom_twist_;  // of the newest odometry
+  geometry_msgs::PoseWithCovarianceStamped::ConstPtr pending_fix_;  // waits for the odometry due before it
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   ros::Publisher pose_pub_;
   ros::Subscriber odom_sub_, fix_sub_;

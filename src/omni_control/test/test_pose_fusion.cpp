@@ -203,6 +203,72 @@ TEST(PoseFusion, RejectsBadFixesAndCountsThem) {
   expectPose(s.odom_origin, f.correction(), 4e-5, 1e-6);
 }
 
+TEST(PoseFusion, LatestBringsEachFixForwardToTheNewestOdometry) {
+  // 0.3 m/s on a line; the odometry slips about 13 mm and 0.02 rad between two fixes (its
+  // origin in world moves), and the second fix, 50 ms old, must correct the pose at the newest
+  // odometry sample at once, with no odometry after it.
+  Scenario s;
+  s.odom_origin = {0.0, 1.2, 0.0};
+  s.truth = [](double t) { return arc({0.0, 1.2, 0.4}, 0.3, 0.0, t); };
+  PoseFusion f{PoseFusionConfig{}};
+  EXPECT_FALSE(f.latest());  // no odometry
+  s.feed(f, 0.0, 1.0);
+  EXPECT_FALSE(f.latest());  // no fix: not fresh
+  ASSERT_EQ(f.addFix(0.95, s.truth(0.95), 1.0), FixResult::Accepted);
+  ASSERT_TRUE(f.latest());
+  EXPECT_DOUBLE_EQ(f.latest()->stamp, 1.0);
+  expectPose(s.truth(1.0), f.latest()->pose, 1e-9, 1e-9);
+
+  s.odom_origin = {0.004, 1.188, -0.02};
+  s.feed(f, 1.02, 1.08);
+  const Pose2D before = f.latest()->pose;  // the old correction on slipped odometry
+  EXPECT_GT(std::hypot(before.x - s.truth(1.08).x, before.y - s.truth(1.08).y), 0.01);
+  ASSERT_EQ(f.addFix(1.03, s.truth(1.03), 1.08), FixResult::Accepted);
+  ASSERT_TRUE(f.latest());
+  EXPECT_DOUBLE_EQ(f.latest()->stamp, 1.08);
+  expectPose(s.truth(1.08), f.latest()->pose, 1e-9, 1e-9);
+}
+
+TEST(PoseFusion, LatestAfterAFixNewerThanTheOdometry) {
+  // No camera latency (the simulated camera): a fix between odometry samples is newer than
+  // the newest one. The odometry is extrapolated to the fix's stamp for the correction, and
+  // the pose goes out at the newest odometry sample, not at the fix's stamp.
+  Scenario s;
+  s.odom_origin = {0.1, 1.0, 0.2};
+  s.truth = [](double t) { return arc({0.0, 1.2, 0.0}, 0.25, 0.0, t); };
+  PoseFusion f{PoseFusionConfig{}};
+  s.feed(f, 0.0, 0.12);
+  const double stamp = 0.1 + 1.0 / 30.0;  // 13 ms past the newest odometry
+  ASSERT_EQ(f.addFix(stamp, s.truth(stamp), stamp + 0.001), FixResult::Accepted);
+  ASSERT_TRUE(f.latest());
+  EXPECT_DOUBLE_EQ(f.latest()->stamp, 0.12);
+  expectPose(s.truth(0.12), f.latest()->pose, 1e-9, 1e-9);
+  // Fresh until camera_timeout past the fix, judged at the newest odometry.
+  PoseFusionConfig c;
+  c.camera_timeout = 0.075;
+  PoseFusion g(c);
+  s.feed(g, 0.0, 0.12);
+  ASSERT_EQ(g.addFix(0.1, s.truth(0.1), 0.12), FixResult::Accepted);
+  s.feed(g, 0.14, 0.16);
+  EXPECT_TRUE(g.latest());
+  s.feed(g, 0.18, 0.18);
+  EXPECT_FALSE(g.latest());  // 80 ms after the fix
+}
+
+TEST(PoseFusion, OdometryDueByItsPeriod) {
+  PoseFusion f{PoseFusionConfig{}};
+  EXPECT_FALSE(f.odometryDue(1.0));  // no odometry
+  ASSERT_TRUE(f.addOdometry(0.08, {}));
+  EXPECT_TRUE(std::isnan(f.history().spacing()));
+  EXPECT_FALSE(f.odometryDue(1.0));  // no period yet
+  ASSERT_TRUE(f.addOdometry(0.10, {}));
+  EXPECT_NEAR(f.history().spacing(), 0.02, 1e-12);
+  EXPECT_FALSE(f.odometryDue(0.1 + 1.0 / 60.0));  // before the next sample: none due before it
+  EXPECT_TRUE(f.odometryDue(0.12));               // the next sample's own time
+  EXPECT_TRUE(f.odometryDue(0.13));
+  EXPECT_FALSE(f.odometryDue(0.09));              // older than the newest (camera latency)
+}
+
 TEST(PoseFusion, StaleAfterCameraTimeout) {
   PoseFusionConfig c;
   c.camera_timeout = 0.2;

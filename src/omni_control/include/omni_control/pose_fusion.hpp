@@ -49,6 +49,8 @@ class PoseHistory {
   std::size_t size() const { return samples_.size(); }
   double oldest() const;  // NaN when empty
   double newest() const;  // NaN when empty
+  // The time between the two newest samples: the odometry's period. NaN with fewer than two.
+  double spacing() const;
   const Pose2D& newestPose() const { return samples_.back().pose; }  // not empty
   double length() const { return length_; }
   void clear() { samples_.clear(); }
@@ -90,6 +92,12 @@ struct PoseFusionConfig {
 // Empty when valid; otherwise a message naming the field, its value and what is allowed.
 std::string validate(const PoseFusionConfig& config);
 
+// base_link in world at `stamp`.
+struct StampedPose {
+  double stamp = 0.0;
+  Pose2D pose;
+};
+
 class PoseFusion {
  public:
   // Throws std::invalid_argument for an invalid config (see validate()).
@@ -101,11 +109,20 @@ class PoseFusion {
 
   // A camera fix: base_link in world at `stamp`, received at time `now`.
   FixResult addFix(double stamp, const Pose2D& world_pose, double now);
+  // Whether an odometry sample at or before `stamp` is still due, by the odometry's period: a
+  // fix that beat that sample in is better taken after it (interpolated, not extrapolated),
+  // and then does not depend on which of the two came first.
+  bool odometryDue(double stamp) const;
 
   // world -> odom: the initial value until the first fix.
   const Pose2D& correction() const { return correction_; }
   // base_link in world for an odometry pose: correction ∘ odom.
   Pose2D fuse(const Pose2D& odom) const { return compose(correction_, odom); }
+  // The fused pose at the newest odometry sample, stamped with it: what goes out at each
+  // odometry sample and also at each accepted fix, so that a fix's correction reaches the
+  // follower at once rather than at the next odometry. Empty without odometry, or while the
+  // last fix is not fresh at that sample (silence means "camera lost").
+  std::optional<StampedPose> latest() const;
 
   bool hasFix() const { return has_fix_; }
   double lastFixStamp() const { return last_fix_stamp_; }
