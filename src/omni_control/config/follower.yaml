@@ -5,6 +5,9 @@ pose_topic: /omni_control/pose   # nav_msgs/Odometry of base_link in world (pose
 # In simulation (use_sim_time) the follower is a lockstep client of the simulator, so a
 # run is the same at any sim_speed.
 lockstep: true
+# Lockstep only: the simulated camera's lockstep client. Each of its frames between two steps
+# gets a step of its own on the fix's fused pose; "" steps at `rate` only.
+camera_sync_client: /sim_camera
 
 # The trajectory runs at 90 % of the base controller's limits (base_controller.yaml:
 # 0.4 m/s, 0.8 / 1.2 m/s^2 per axis, 1.5 rad/s, 3 / 4.5 rad/s^2), leaving 10 % of every

@@ -191,10 +191,35 @@ void FollowerRos::start() {
     // process with use_sim_time roscpp already receives it, so this adds no connection.
     ros::NodeHandle clock_nh;
     clock_sub_ = omni_description::subscribeInline(clock_nh, "/clock", 10, &FollowerRos::onClock, this, inline_queue_);
+    // The simulated camera's syncs say when its next frame comes: a step of its own then.
+    camera_client_ = readParam<std::string>(pnh_, "camera_sync_client", "/sim_camera");
+    if (!camera_client_.empty() && camera_client_[0] != '/') camera_client_ = "/" + camera_client_;
+    if (!camera_client_.empty())
+      sim_sync_sub_ = omni_description::subscribeInline(clock_nh, "/sim/sync", 100, &FollowerRos::onSimSync, this, inline_queue_);
     lockstep_thread_ = omni_description::guardedThread("follower_step", [this] { runLockstep(); }, [this] { stopRobot(); });
-    ROS_INFO("follower: lockstep with the simulator at %.0f Hz", rate_);
+    ROS_INFO("follower: lockstep with the simulator at %.0f Hz%s%s", rate_,
+             camera_client_.empty() ? "" : ", and at each frame of ", camera_client_.c_str());
   } else {
-    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent& e) { tick(e.current_real); });
+    // A step on each pose as it comes, and one at least every period (a pose source gone
+    // silent must still stop the robot): the timer restarts at each pose's step.
+    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent& e) {
+      std::lock_guard<std::mutex> step(step_mutex_);
+      tick(e.current_real);
+    });
+    pose_step_thread_ = omni_description::guardedThread("follower_pose_step", [this] {
+      std::uint64_t seen = 0;
+      while (running_ && ros::ok()) {
+        {
+          std::unique_lock<std::mutex> lock(mutex_);
+          pose_cv_.wait(lock, [&] { return poses_ != seen || !running_; });
+          seen = poses_;
+        }
+        if (!running_) break;
+        std::lock_guard<std::mutex> step(step_mutex_);
+        tick(ros::Time::now());
+        timer_.setPeriod(ros::Duration(1.0 / rate_), true);
+      }
+    }, [this] { stopRobot(); });
   }
 }
 
@@ -203,8 +228,13 @@ void FollowerRos::stop() {
   timer_.stop();
   pose_sub_.shutdown();  // the inline callbacks: no more of them past this point
   clock_sub_.shutdown();
+  sim_sync_sub_.shutdown();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);  // a waiter between its check and its wait still wakes
+  }
   pose_cv_.notify_all();
   if (lockstep_thread_.joinable()) lockstep_thread_.join();
+  if (pose_step_thread_.joinable()) pose_step_thread_.join();
 }
 
 // ---- inputs ----
@@ -232,15 +262,24 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
                       stamp - now, goals_.config().max_future);
     return;
   }
-  if (stamp < pose_.stamp - kTimeEps) {
+  const double last = pending_poses_.empty() ? pose_.stamp : pending_poses_.back().stamp;
+  if (stamp < last - kTimeEps) {
     // Time went back (a simulator restart): start afresh rather than mix two histories.
     pose_period_ = 0.0;
-  } else if (pose_.stamp > 0.0 && stamp > pose_.stamp) {
-    const double gap = stamp - pose_.stamp;
+  } else if (last > 0.0 && stamp > last) {
+    const double gap = stamp - last;
     pose_period_ = pose_period_ > 0.0 ? 0.9 * pose_period_ + 0.1 * gap : gap;
   }
-  pose_.pose = Pose2D{p.position.x, p.position.y, yaw};
-  pose_.stamp = stamp;
+  // In lockstep a pose takes effect at a step, in the order they came (runLockstep): an
+  // odometry's pose and a fix's of the same instant may come together.
+  if (lockstep_) {
+    if (stamp < last - kTimeEps) pending_poses_.clear();
+    pending_poses_.push_back({Pose2D{p.position.x, p.position.y, yaw}, stamp});
+  } else {
+    pose_.pose = Pose2D{p.position.x, p.position.y, yaw};
+    pose_.stamp = stamp;
+  }
+  ++poses_;
   ++wake_seq_;
   pose_cv_.notify_all();
 }
@@ -249,8 +288,23 @@ void FollowerRos::onClock(const rosgraph_msgs::Clock::ConstPtr& msg) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // Kept here too: roscpp sets ros::Time on another thread, maybe after this runs.
-    sim_clock_ = msg->clock.toSec();
+    const double clock = msg->clock.toSec();
+    if (clock < sim_clock_ - kTimeEps) clock_step_ = 0.0;  // a new simulation
+    else if (sim_clock_ > 0.0 && clock > sim_clock_ + kTimeEps)
+      clock_step_ = clock_step_ > 0.0 ? std::min(clock_step_, clock - sim_clock_) : clock - sim_clock_;
+    sim_clock_ = clock;
     if (wake_clock_ < 0.0 || sim_clock_ < wake_clock_ - kTimeEps) return;
+    ++wake_seq_;
+  }
+  pose_cv_.notify_all();
+}
+
+void FollowerRos::onSimSync(const omni_msgs::SimSync::ConstPtr& msg) {
+  const std::string& c = msg->client;
+  if (c != camera_client_ && "/" + c != camera_client_) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    camera_until_ = msg->until.toSec();
     ++wake_seq_;
   }
   pose_cv_.notify_all();
@@ -549,13 +603,47 @@ void FollowerRos::sendSync(double until) {
 // In simulation: step k runs at exactly t_k = k / rate of simulated time, with the pose
 // of t_k, and the simulator is not let past t_k before the step's command is in. So the
 // same run results at any sim_speed.
+//
+// A camera frame's fix is acted on at once, not at the next t_k: a camera frame due before
+// t_k gets a step of its own at the camera's sync time (the simulator waits for the camera
+// there anyway), held until the camera has published and the fused pose of its fix is in.
+// Whether such a step runs, and on what, is thus decided by simulated time, and the fusion
+// has taken the fix in before the simulator reaches the next odometry. A fix not in
+// kFixGrace of wall time after the camera moved on is taken as none (the tracker found no
+// robot; kFirstFixGrace before the first pose, whose connection may still be being made);
+// after kMaxMissed of those in a row, frames get no step until the pose is fresh again, so
+// that a camera that sees no robot does not slow the simulation down. The camera's syncs
+// are followed on /sim/sync.
 void FollowerRos::runLockstep() {
+  constexpr double kFixGrace = 0.05;  // s of wall time; the fix leaves before the camera's sync
+  constexpr double kFirstFixGrace = 0.5;
+  constexpr int kMaxMissed = 3;
   const double period = 1.0 / rate_;
+  auto wall = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
   while (running_ && ros::ok() && ros::Time::now().isZero())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::int64_t k = static_cast<std::int64_t>(std::floor(ros::Time::now().toSec() * rate_ + kTimeEps)) + 1;
   double last_clock = ros::Time::now().toSec();
-  sendSync(k * period);
+  double target = k * period;       // what the simulator was last told it may run to
+  bool camera_step = false;         // target is a camera frame's, before t_k
+  double camera_done_at = -1.0;     // wall time the camera was seen past target
+  double target_at = wall();        // wall time target was set (a resent sync does not count)
+  bool camera_absent = false;       // no sync of the camera's seen in time: steps go without it
+  int missed = 0;                   // camera steps in a row that got no pose
+  // The target after a step at `after` (lock held): the camera's frame if it comes first.
+  auto chooseTarget = [&](double after) {
+    const double t = k * period, cu = camera_until_;
+    camera_step = cu > after + kTimeEps && cu < t - kTimeEps && (missed < kMaxMissed || poseFresh(cu));
+    target = camera_step ? cu : t;
+    camera_done_at = -1.0;
+    target_at = wall();
+    return target;
+  };
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    chooseTarget(last_clock);
+  }
+  sendSync(target);
   while (running_ && ros::ok()) {
     const double t = k * period;
     double clock = 0.0;
@@ -572,33 +660,91 @@ void FollowerRos::runLockstep() {
       ROS_WARN("follower: simulated time went back from %.3f to %.3f s; joining again", last_clock, clock);
       k = static_cast<std::int64_t>(std::floor(clock * rate_ + kTimeEps)) + 1;
       last_clock = clock;
-      sendSync(k * period);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        camera_until_ = -1.0;  // the old run's
+        pending_poses_.clear();
+        missed = 0;
+        chooseTarget(clock);
+      }
+      sendSync(target);
       continue;
     }
     last_clock = clock;
-    bool ready = false;
+    bool ready = false, act = true;
+    double step_time = t, sync_until = -1.0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const bool have_pose_of_t = pose_.pose && pose_.stamp >= t - kTimeEps;
-      // No pose to wait for if the source is dead, or its next one is not due by t.
-      const bool source_dead = !poseFresh(t);
-      const bool none_due = pose_.pose && pose_period_ > 0.0 && pose_.stamp + 0.5 * pose_period_ > t + kTimeEps;
-      ready = have_pose_of_t || (clock >= t - kTimeEps && (source_dead || none_due));
+      if (camera_step) {
+        const bool camera_done = camera_until_ > target + kTimeEps;
+        if (camera_done && camera_done_at < 0.0) camera_done_at = wall();
+        act = !pending_poses_.empty();
+        const double grace = pose_.pose ? kFixGrace : kFirstFixGrace;
+        ready = camera_done && (act || wall() - camera_done_at > grace);
+        // A camera that dies at its frame never moves on; the simulator drops it.
+        const double step = clock_step_ > 0.0 ? clock_step_ : 0.002;
+        if (!ready && !camera_done && clock > target - step + kTimeEps && wall() - target_at > 0.2) {
+          ROS_WARN("follower: the camera (%s) did not move on from its frame at %.3f s; stepping without it",
+                   camera_client_.c_str(), target);
+          camera_until_ = -1.0;
+          camera_absent = true;
+          ready = true;
+        }
+        if (ready) {
+          for (; !pending_poses_.empty(); pending_poses_.pop_front()) pose_ = pending_poses_.front();
+          missed = act ? 0 : missed + 1;
+          step_time = target;
+          sync_until = chooseTarget(target);
+        }
+      } else {
+        // Poses older than t are taken now; the first of t (odometry's) by this step.
+        for (; !pending_poses_.empty() && pending_poses_.front().stamp < t - kTimeEps; pending_poses_.pop_front())
+          pose_ = pending_poses_.front();
+        const bool pose_of_t_in = !pending_poses_.empty();
+        const bool have_pose_of_t = pose_of_t_in || (pose_.pose && pose_.stamp >= t - kTimeEps);
+        // No pose to wait for if the source is dead, or its next one is not due by t.
+        const bool source_dead = !poseFresh(t);
+        const bool none_due = pose_.pose && pose_period_ > 0.0 && pose_.stamp + 0.5 * pose_period_ > t + kTimeEps;
+        ready = have_pose_of_t || (clock >= t - kTimeEps && (source_dead || none_due));
+        if (!ready && clock >= t - kTimeEps && sync_.sinceSent() > 0.2) ready = true;  // late pose: go on
+        // The simulator got past the camera's last frame only after the camera's sync: wait
+        // for it here too, so that the next target sees the camera's next frame.
+        const bool camera_stale = camera_until_ >= 0.0 && camera_until_ < t - kTimeEps;
+        // Nor has its first sync come yet: it may have gone before this thread subscribed.
+        const bool camera_unknown = !camera_client_.empty() && camera_until_ < 0.0 && !camera_absent;
+        if (ready && (camera_stale || camera_unknown)) {
+          if (wall() - target_at > 0.2) {
+            ROS_WARN("follower: no sync of the camera (%s) %s; stepping without it until it syncs", camera_client_.c_str(),
+                     camera_stale ? "since its last frame" : "yet");
+            camera_until_ = -1.0;
+            camera_absent = true;
+          } else {
+            ready = false;
+          }
+        }
+        if (ready) {
+          if (pose_of_t_in) {
+            pose_ = pending_poses_.front();
+            pending_poses_.pop_front();
+          }
+          ++k;
+          sync_until = chooseTarget(t);
+        }
+      }
     }
-    if (!ready && clock >= t - kTimeEps && sync_.sinceSent() > 0.2) ready = true;  // late pose: go on
     if (ready) {
-      ++k;
-      tick(ros::Time(t), k * period);
+      if (act) tick(ros::Time(step_time), sync_until);
+      else sendSync(sync_until);
       continue;
     }
     if (sync_.sinceSent() > 1.0) {
       std::lock_guard<std::mutex> lock(mutex_);
-      ROS_WARN_THROTTLE(5.0, "follower: step at %.3f s waits for the simulator (clock %.3f s, pose of %.3f s)", t,
+      ROS_WARN_THROTTLE(5.0, "follower: step at %.3f s waits for the simulator (clock %.3f s, pose of %.3f s)", target,
                         clock, pose_.stamp);
     }
-    if (sync_.sinceSent() > 0.1 && clock < t - kTimeEps) sendSync(k * period);  // a sync lost while connections were being made
-    // Until a pose, or the clock at t (a dead pose source), came since the check above. The
-    // timeout is for the wall-time rules above: a late pose, a lost sync.
+    if (sync_.sinceSent() > 0.1 && clock < target - kTimeEps) sendSync(target);  // a sync lost while connections were being made
+    // Until a pose, the camera's sync, or the clock at t (a dead pose source), came since the
+    // check above. The timeout is for the wall-time rules above: a late pose, a lost sync.
     std::unique_lock<std::mutex> lock(mutex_);
     pose_cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return wake_seq_ != seen || !running_; });
   }

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -68,6 +69,7 @@ class FollowerRos {
   void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
   void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
+  void onSimSync(const omni_msgs::SimSync::ConstPtr& msg);  // the camera's, in lockstep
   void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void onReconfigure(omni_control::FollowerParamsConfig& config, uint32_t level);
@@ -102,7 +104,11 @@ class FollowerRos {
   std::condition_variable pose_cv_;  // a new pose, or the clock reached wake_clock_ (wakes the lockstep thread)
   double wake_clock_ = -1.0;  // the lockstep step's time: a clock at it wakes the thread
   double sim_clock_ = 0.0;    // the newest /clock (lockstep only)
+  double clock_step_ = 0.0;   // the simulator's cycle, measured from /clock (0: not yet)
   std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
+  std::uint64_t poses_ = 0;     // poses taken in, so that a step knows one came
+  std::string camera_client_;   // the simulated camera's lockstep client ("" = none)
+  double camera_until_ = -1.0;  // its newest sync: its next frame's time (negative: none)
   GoalLifecycle goals_;  // the follower, the hardware gate and the area goals are allowed in
   std::map<GoalId, GoalHandle> handles_;  // the action goals pending or running
   GoalId next_id_ = 1;
@@ -111,6 +117,7 @@ class FollowerRos {
   CommandMux mux_;
   std::size_t follower_input_ = 0, teleop_input_ = 1;
   MeasuredPose pose_;
+  std::deque<MeasuredPose> pending_poses_;  // lockstep: come in, taken by the steps in order
   double pose_period_ = 0.0;  // measured spacing of pose stamps
   std::uint64_t bad_poses_ = 0, future_poses_ = 0, bad_teleop_ = 0, bad_diagnostics_ = 0;
   std::uint64_t published_ = 0;
@@ -121,6 +128,7 @@ class FollowerRos {
 
   omni_description::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
   ros::Subscriber pose_sub_, simple_goal_sub_, teleop_sub_, footprint_sub_, clock_sub_, diagnostics_sub_;
+  ros::Subscriber sim_sync_sub_;
   ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_;
   omni_description::LockstepClient<omni_msgs::SimSync> sync_;  // its steps are the simulator's cycles
   ros::ServiceServer stop_srv_;
@@ -132,6 +140,8 @@ class FollowerRos {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   std::thread lockstep_thread_;
+  std::thread pose_step_thread_;  // without lockstep: a step on each pose
+  std::mutex step_mutex_;         // one step at a time (without lockstep: the timer's and the pose's)
   std::atomic<bool> running_{false};
 };
 
