@@ -202,9 +202,9 @@ void FollowerRos::start() {
   } else {
     // A step on each pose as it comes, and one at least every period (a pose source gone
     // silent must still stop the robot): the timer restarts at each pose's step.
-    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent& e) {
+    timer_ = nh_.createTimer(ros::Duration(1.0 / rate_), [this](const ros::TimerEvent&) {
       std::lock_guard<std::mutex> step(step_mutex_);
-      tick(e.current_real);
+      tick(ros::Time::now());  // read in the lock: steps in time order
     });
     pose_step_thread_ = omni_description::guardedThread("follower_pose_step", [this] {
       std::uint64_t seen = 0;
@@ -617,6 +617,7 @@ void FollowerRos::sendSync(double until) {
 void FollowerRos::runLockstep() {
   constexpr double kFixGrace = 0.05;  // s of wall time; the fix leaves before the camera's sync
   constexpr double kFirstFixGrace = 0.5;
+  constexpr double kCameraSilence = 0.15;  // s of wall time at its frame: the camera is gone
   constexpr int kMaxMissed = 3;
   const double period = 1.0 / rate_;
   auto wall = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
@@ -628,6 +629,8 @@ void FollowerRos::runLockstep() {
   bool camera_step = false;         // target is a camera frame's, before t_k
   double camera_done_at = -1.0;     // wall time the camera was seen past target
   double target_at = wall();        // wall time target was set (a resent sync does not count)
+  double held_at = -1.0;            // wall time the clock was seen at the camera's frame
+  bool camera_framed = false;       // the camera has moved on from a frame of ours before
   bool camera_absent = false;       // no sync of the camera's seen in time: steps go without it
   int missed = 0;                   // camera steps in a row that got no pose
   // The target after a step at `after` (lock held): the camera's frame if it comes first.
@@ -636,6 +639,7 @@ void FollowerRos::runLockstep() {
     camera_step = cu > after + kTimeEps && cu < t - kTimeEps && (missed < kMaxMissed || poseFresh(cu));
     target = camera_step ? cu : t;
     camera_done_at = -1.0;
+    held_at = -1.0;
     target_at = wall();
     return target;
   };
@@ -681,9 +685,14 @@ void FollowerRos::runLockstep() {
         act = !pending_poses_.empty();
         const double grace = pose_.pose ? kFixGrace : kFirstFixGrace;
         ready = camera_done && (act || wall() - camera_done_at > grace);
-        // A camera that dies at its frame never moves on; the simulator drops it.
+        if (camera_done) camera_framed = true;
+        // A camera that dies at its frame never moves on; the simulator drops it at once, and
+        // this step goes on soon after: its frames take milliseconds (the first one, with the
+        // scene to build and connections to make, longer).
         const double step = clock_step_ > 0.0 ? clock_step_ : 0.002;
-        if (!ready && !camera_done && clock > target - step + kTimeEps && wall() - target_at > 0.2) {
+        if (!camera_done && held_at < 0.0 && clock > target - step + kTimeEps) held_at = wall();
+        const double bound = camera_framed ? kCameraSilence : kFirstFixGrace;
+        if (!ready && !camera_done && held_at >= 0.0 && wall() - held_at > bound) {
           ROS_WARN("follower: the camera (%s) did not move on from its frame at %.3f s; stepping without it",
                    camera_client_.c_str(), target);
           camera_until_ = -1.0;
