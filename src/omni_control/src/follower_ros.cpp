@@ -771,8 +771,14 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   if (goal_msg) goal_pub_.publish(*goal_msg);
   if (new_plan) publishPlannedPath();
   if (publish_actual) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    actual_pub_.publish(actual_path_);
+    // Copied out, published unlocked: a publish takes roscpp's topic lock, and the fusion's
+    // publish holds that lock while it runs onPose inline, which takes mutex_.
+    nav_msgs::Path actual;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      actual = actual_path_;
+    }
+    actual_pub_.publish(actual);
   }
   finish(ended);
   if (waypoints_changed) publishWaypoints();

@@ -130,7 +130,9 @@ class AnalysisTest(unittest.TestCase):
         self.assertEqual([m for i, m in enumerate(misses) if i != 2], [0.0, 0.0, 0.0])
         verdicts = {v[0]: v for v in path_record.check(stats)}
         self.assertTrue(verdicts['corner 3 (0.250, 2.250) closest (m)'][3])
-        self.assertFalse(verdicts['duration (s)'][3])  # 7.5 s against the bound 7.25 s
+        # Within 5 mm of the end from 7.98 s (the result's 7.5 s is the follower's, not judged).
+        self.assertAlmostEqual(stats.duration, 8.0 - 0.005 / 0.25, delta=0.005)
+        self.assertFalse(verdicts['duration (s)'][3])
 
 
 if __name__ == '__main__':

@@ -220,6 +220,14 @@ def analyse(name, points, speed, plan, truth, t_end, result_duration=None, bound
         near = min((math.hypot(s[1] - c[0], s[2] - c[1]) for s in samples), default=float('nan'))
         corner_misses.append((c, near))
     measured = (t_end - t0) if samples else float('nan')
+    # The path's time: until the robot is within the table's end tolerances of its last
+    # waypoint for good (the follower's own, tighter ones and its settle_time come later).
+    arrival = float('nan')
+    for s in reversed(samples):
+        if math.hypot(s[1] - goal[0], s[2] - goal[1]) > FINAL_POSITION or \
+                abs(math.degrees(wrap(s[3] - goal[2]))) > FINAL_YAW_DEG:
+            break
+        arrival = s[0] - t0
     return PathStats(
         name=name, speed=speed, points=points, plan=plan, truth=samples, t0=t0, t_end=t_end,
         pattern_length=sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(points, points[1:])),
@@ -230,7 +238,7 @@ def analyse(name, points, speed, plan, truth, t_end, result_duration=None, bound
         yaw_rms=float(np.sqrt(np.mean(yaw_errs ** 2))) if len(yaw_errs) else float('nan'),
         yaw_max=float(np.abs(yaw_errs).max()) if len(yaw_errs) else float('nan'),
         final_position=final_pos, final_yaw=final_yaw,
-        duration=result_duration if result_duration is not None else measured, measured_duration=measured,
+        duration=arrival, result_duration=result_duration, measured_duration=measured,
         plan_duration=plan[-1][0] - t0,
         bound=bound, corners=corner_misses,
         series={'t': np.array(ts) - t0, 'distance': dists, 'tracking': np.array(tracking), 'yaw': yaw_errs,
