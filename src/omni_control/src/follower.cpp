@@ -97,11 +97,15 @@ std::string PoseFollower::setConfig(const FollowerConfig& config) {
   return "";
 }
 
-void PoseFollower::plan(const Pose2D& from, double now, std::size_t first) {
-  const std::vector<PathWaypoint> waypoints(path_.waypoints.begin() + static_cast<std::ptrdiff_t>(first),
-                                            path_.waypoints.end());
-  const bool timed = path_.timed && first == 0;
-  trajectory_ = PathTrajectory(from, waypoints, pathLimits(config_, path_), pathOptions(config_, timed));
+PathTrajectory PoseFollower::planFrom(const Pose2D& from, const PathGoal& path, std::size_t first) const {
+  const std::vector<PathWaypoint> waypoints(path.waypoints.begin() + static_cast<std::ptrdiff_t>(first),
+                                            path.waypoints.end());
+  const bool timed = path.timed && first == 0;
+  return PathTrajectory(from, waypoints, pathLimits(config_, path), pathOptions(config_, timed));
+}
+
+void PoseFollower::adopt(PathTrajectory trajectory, double now, std::size_t first) {
+  trajectory_ = std::move(trajectory);
   first_waypoint_ = first;
   t0_ = now;
   last_reference_time_ = 0.0;
@@ -114,16 +118,27 @@ void PoseFollower::plan(const Pose2D& from, double now, std::size_t first) {
   ++plans_;
 }
 
-std::string PoseFollower::check(const Pose2D& from, const PathGoal& path) const {
+namespace {
+// What is wrong with a path before any planning, or empty.
+std::string requestError(const PathGoal& path) {
   if (path.waypoints.empty()) return "the path is empty";
   if (!std::isfinite(path.max_speed) || path.max_speed < 0.0)
     return "max_speed " + omni_description::formatNumber(path.max_speed) + " m/s (allowed: 0, the configured limit, or more)";
+  return "";
+}
+}  // namespace
+
+std::string PoseFollower::check(const Pose2D& from, const PathGoal& path) const {
+  const std::string error = requestError(path);
+  if (!error.empty()) return error;
   return PathTrajectory::check(from, path.waypoints, pathLimits(config_, path), pathOptions(config_, path.timed));
 }
 
 void PoseFollower::start(const Pose2D& from, const PathGoal& path, double now) {
-  const std::string error = check(from, path);
+  const std::string error = requestError(path);
   if (!error.empty()) throw std::invalid_argument(error);
+  // Planned before anything changes: a refused path leaves the follower as it was.
+  PathTrajectory trajectory = planFrom(from, path, 0);
   path_ = path;
   stats_ = {};
   error_sq_sum_ = 0.0;
@@ -131,7 +146,7 @@ void PoseFollower::start(const Pose2D& from, const PathGoal& path, double now) {
   started_ = now;
   progress_base_ = 0.0;
   progress_span_ = 1.0;
-  plan(from, now, 0);
+  adopt(std::move(trajectory), now, 0);
 }
 
 void PoseFollower::addSample(double error) {
@@ -183,7 +198,7 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
   }
   if (state_ == FollowerState::Holding) {
     try {
-      plan(*pose, now, resume_from_);  // the old timing is void
+      adopt(planFrom(*pose, path_, resume_from_), now, resume_from_);  // the old timing is void
     } catch (const std::invalid_argument& e) {
       abort(std::string("the path cannot resume from here: ") + e.what());
       return out;

@@ -448,14 +448,7 @@ bool FollowerRos::readPath(const nav_msgs::Path& msg, double max_speed, bool pla
     reason = "plan is true: planning round obstacles is not available (send plan false to follow the path as it is)";
     return false;
   }
-  if (msg.poses.empty()) {
-    reason = "the path is empty";
-    return false;
-  }
-  if (!std::isfinite(max_speed) || max_speed < 0.0) {
-    reason = "max_speed " + std::to_string(max_speed) + " m/s (allowed: 0, the configured limit, or more)";
-    return false;
-  }
+  // An empty path and a bad max_speed are the follower's to refuse (GoalLifecycle::submit).
   path = PathGoal();
   path.max_speed = max_speed;
   std::vector<double> stamps;
@@ -474,6 +467,12 @@ bool FollowerRos::readPath(const nav_msgs::Path& msg, double max_speed, bool pla
   }
   reason = readTiming(msg.header.stamp.toSec(), stamps, path);
   return reason.empty();
+}
+
+void FollowerRos::refuseInput(const std::string& reason) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  goals_.refuse(reason);
+  force_diagnostics_ = true;
 }
 
 bool FollowerRos::submitPath(const PathGoal& path, const std::optional<Handle>& handle, const std::string& source,
@@ -511,9 +510,7 @@ void FollowerRos::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) 
     }
     accepted = submitPath(path, std::nullopt, clicked ? "rviz waypoints" : "move_base_simple/goal", reason, replaced);
   } else {
-    std::lock_guard<std::mutex> lock(mutex_);
-    goals_.refuse(reason);
-    force_diagnostics_ = true;
+    refuseInput(reason);
   }
   if (!accepted)
     ROS_WARN("follower: goal from %s refused%s: %s", simple_goal_sub_.getTopic().c_str(),
@@ -527,11 +524,7 @@ void FollowerRos::onMoveBaseGoal(MoveBaseHandle handle) {
   std::vector<Finished> replaced;
   const geometry_msgs::PoseStamped& target = handle.getGoal()->target_pose;
   const std::optional<Pose2D> goal = toWorld(target.header.frame_id, target.pose, reason);
-  if (!goal) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    goals_.refuse(reason);
-    force_diagnostics_ = true;
-  }
+  if (!goal) refuseInput(reason);
   if (!goal || !submitPath(singleGoal(*goal), Handle(handle), "the move_base action", reason, replaced)) {
     ROS_WARN("follower: move_base goal refused: %s", reason.c_str());
     handle.setRejected(move_base_msgs::MoveBaseResult(), reason);
@@ -548,9 +541,7 @@ void FollowerRos::onPathGoal(PathHandle handle) {
   PathGoal path;
   bool accepted = readPath(goal->path, goal->max_speed, goal->plan, path, reason);
   if (!accepted) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    goals_.refuse(reason);
-    force_diagnostics_ = true;
+    refuseInput(reason);
   } else {
     accepted = submitPath(path, Handle(handle), "the follow_path action", reason, replaced);
   }
@@ -572,9 +563,7 @@ void FollowerRos::onPathTopic(const nav_msgs::Path::ConstPtr& msg) {
   PathGoal path;
   bool accepted = readPath(*msg, 0.0, false, path, reason);
   if (!accepted) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    goals_.refuse(reason);
-    force_diagnostics_ = true;
+    refuseInput(reason);
   } else {
     accepted = submitPath(path, std::nullopt, path_sub_.getTopic(), reason, replaced);
   }

@@ -155,15 +155,14 @@ void GoalLifecycle::startDue(double now, const MeasuredPose& pose, Step& s) {
   } else if (!poseFresh(now, pose)) {
     refused("no fresh pose of the robot when the goal was due to start");
   } else {
-    // Checked again from where the robot is now (it was checked from its pose at submission).
-    const std::string why = follower_.check(*pose.pose, pending_->path);
-    if (!why.empty()) {
-      refused("refused at its start: " + why);
-    } else {
+    // Planned again from where the robot is now (it was checked from its pose at submission).
+    try {
       follower_.start(*pose.pose, pending_->path, start_time >= 0.0 && now - start_time < kLateStart ? start_time : now);
       s.started = pending_->path.last();
       active_ = pending_->id;
       s.new_plan = true;
+    } catch (const std::invalid_argument& e) {
+      refused(std::string("refused at its start: ") + e.what());
     }
   }
   pending_.reset();

@@ -162,13 +162,9 @@ class PoseFusionNodelet : public nodelet::Nodelet {
 
     odom_twist_ = msg->twist;
     publishPose();
-    if (pending_fix_) {
-      // A fix that came before this odometry (which is at or before its stamp) goes in now,
-      // after this odometry's pose: the same order as had the odometry come first.
-      const auto fix = std::move(pending_fix_);
-      pending_fix_.reset();
-      takeFix(fix);
-    }
+    // A fix that came before this odometry (which is at or before its stamp) goes in now,
+    // after this odometry's pose: the same order as had the odometry come first.
+    takePendingFix();
     tick(stamp);
   }
 
@@ -212,12 +208,16 @@ class PoseFusionNodelet : public nodelet::Nodelet {
       pending_fix_ = msg;
       return;
     }
-    if (pending_fix_) {  // no odometry came: the older fix first
-      const auto fix = std::move(pending_fix_);
-      pending_fix_.reset();
-      takeFix(fix);
-    }
+    takePendingFix();  // no odometry came: the older fix first
     takeFix(msg);
+  }
+
+  // The fix waiting for its odometry, if any (lock held).
+  void takePendingFix() {
+    if (!pending_fix_) return;
+    const auto fix = std::move(pending_fix_);
+    pending_fix_.reset();
+    takeFix(fix);
   }
 
   void takeFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {

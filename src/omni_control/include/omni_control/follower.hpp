@@ -143,8 +143,11 @@ class PoseFollower {
   unsigned planCount() const { return plans_; }
 
  private:
-  // Plans from `from` through the waypoints from `first` on; timed only from the start.
-  void plan(const Pose2D& from, double now, std::size_t first);
+  // The trajectory from `from` through path's waypoints from `first` on, timed only from the
+  // start; throws std::invalid_argument as PathTrajectory does.
+  PathTrajectory planFrom(const Pose2D& from, const PathGoal& path, std::size_t first) const;
+  // Runs `trajectory` from `now`, the feedback afresh.
+  void adopt(PathTrajectory trajectory, double now, std::size_t first);
   void addSample(double error);
 
   FollowerConfig config_;

@@ -94,6 +94,8 @@ class FollowerRos {
   std::optional<Pose2D> toWorld(const std::string& frame, const geometry_msgs::Pose& pose, std::string& reason);
   // A path message into world, its timing read; false with `reason` when refused.
   bool readPath(const nav_msgs::Path& msg, double max_speed, bool plan, PathGoal& path, std::string& reason);
+  // Counts an input refused before it became a path in world: its frame, values or stamps.
+  void refuseInput(const std::string& reason);
   // Submits a path in world; `reason` says why it was refused (lock not held).
   bool submitPath(const PathGoal& path, const std::optional<Handle>& handle, const std::string& source,
                   std::string& reason, std::vector<Finished>& replaced);
