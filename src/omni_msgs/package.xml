@@ -3,7 +3,8 @@
   <name>omni_msgs</name>
   <version>0.1.0</version>
   <description>
-    Every message, service and action of the omni stack: the simulator's lockstep (SimSync)
+    Every message, service and action of the omni stack: the simulator's lockstep (SimSync), its
+    world (SimState, SimObstacle) and obstacles (SpawnObstacle, RemoveObstacle),
     and the fault injection of the simulated wheels and motor drivers (SetWheelFault,
     SetDriverFault), and the path action (FollowPath). It depends on no other package of the stack.
   </description>

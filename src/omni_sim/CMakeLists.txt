@@ -6,7 +6,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS camera_info_manager diagnostic_msgs diagnostic_updater image_transport
-  nav_msgs nodelet omni_description omni_hw omni_msgs pluginlib roscpp rosgraph_msgs sensor_msgs)
+  nav_msgs nodelet omni_description omni_hw omni_msgs pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs
+  visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 # Bullet through its own pkg-config file: the float64 build, whose flags carry
@@ -16,9 +17,10 @@ pkg_check_modules(BULLET REQUIRED bullet-float64)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_camera ${PROJECT_NAME}_drivers ${PROJECT_NAME}_ros ${PROJECT_NAME}_world
+  LIBRARIES ${PROJECT_NAME}_camera ${PROJECT_NAME}_drivers ${PROJECT_NAME}_obstacles ${PROJECT_NAME}_ros
+    ${PROJECT_NAME}_world
   CATKIN_DEPENDS camera_info_manager diagnostic_msgs diagnostic_updater image_transport nav_msgs nodelet
-    omni_description omni_hw omni_msgs pluginlib roscpp rosgraph_msgs sensor_msgs
+    omni_description omni_hw omni_msgs pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs visualization_msgs
   DEPENDS EIGEN3 OpenCV
 )
 
@@ -32,34 +34,39 @@ target_link_libraries(${PROJECT_NAME}_drivers ${omni_hw_LIBRARIES})
 
 # ROS-free core: the Bullet world with the base in it and the RobotHW over it, and the
 # lockstep barrier.
+# ROS-free core: an obstacle of the world (its pose over time), for the physics and the camera.
+add_library(${PROJECT_NAME}_obstacles src/obstacle.cpp)
+
 add_library(${PROJECT_NAME}_world src/lockstep_barrier.cpp src/omni_physics.cpp src/sim_robot_hw.cpp)
 target_compile_options(${PROJECT_NAME}_world PUBLIC ${BULLET_CFLAGS_OTHER})
-target_link_libraries(${PROJECT_NAME}_world ${PROJECT_NAME}_drivers ${BULLET_LDFLAGS})
+target_link_libraries(${PROJECT_NAME}_world ${PROJECT_NAME}_drivers ${PROJECT_NAME}_obstacles ${BULLET_LDFLAGS})
 
 # ROS-free simulated camera: when frames are taken, and ray-cast images of the robot's
 # marker balls and chassis on a textured floor, with its own projection code (none of the
 # tracker's).
 add_library(${PROJECT_NAME}_camera src/floor_texture.cpp src/frame_scheduler.cpp src/image_noise.cpp
   src/sim_camera_renderer.cpp)
-target_link_libraries(${PROJECT_NAME}_camera ${OpenCV_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_camera ${PROJECT_NAME}_obstacles ${OpenCV_LIBRARIES})
 
-# Thin ROS layer: the drivers' parameters; the simulated base as the hardware plugin "bullet"
+# Thin ROS layer: the drivers' parameters and the obstacles' messages; the simulated base as the hardware plugin "bullet"
 # (ground truth, wheel faults, the clock); the simulated camera nodelet; the CUnet driver
 # simulator (launch/driver_sim.launch).
-add_library(${PROJECT_NAME}_ros src/driver_params_ros.cpp)
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_drivers ${catkin_LIBRARIES})
+add_library(${PROJECT_NAME}_ros src/driver_params_ros.cpp src/obstacle_ros.cpp)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_drivers ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_hardware src/bullet_hardware_plugin.cpp src/ground_truth_robot_hw.cpp
   src/lockstep_clock.cpp)
 target_link_libraries(${PROJECT_NAME}_hardware ${PROJECT_NAME}_ros ${PROJECT_NAME}_world ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_hardware ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_nodelets src/sim_camera_nodelet.cpp)
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_camera ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_camera ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS})
 add_executable(cunet_driver_sim src/cunet_driver_sim_node.cpp)
 target_link_libraries(cunet_driver_sim ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 add_dependencies(cunet_driver_sim ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_camera ${PROJECT_NAME}_drivers ${PROJECT_NAME}_hardware ${PROJECT_NAME}_nodelets
+  ${PROJECT_NAME}_obstacles
   ${PROJECT_NAME}_ros ${PROJECT_NAME}_world
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -73,7 +80,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/bad_parameters.test)
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
-  catkin_add_gtest(test_${PROJECT_NAME}_world test/test_omni_physics.cpp test/test_lockstep_barrier.cpp)
+  catkin_add_gtest(test_${PROJECT_NAME}_world test/test_omni_physics.cpp test/test_obstacles.cpp
+    test/test_lockstep_barrier.cpp)
   target_link_libraries(test_${PROJECT_NAME}_world ${PROJECT_NAME}_world gtest_main)
   # The motor driver, and the CUnet hardware interface against the simulated driver stations.
   catkin_add_gtest(test_${PROJECT_NAME}_drivers test/test_motor_driver.cpp test/test_cunet_robot_hw.cpp)
@@ -81,8 +89,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # The renderer against cv::projectPoints, the frame schedule. The tests of the camera in lockstep with the
   # simulator and the tracker's accuracy on its frames are omni_system's.
-  catkin_add_gtest(test_sim_camera_renderer test/test_sim_camera_renderer.cpp test/test_frame_scheduler.cpp
-    test/test_image_noise.cpp)
+  catkin_add_gtest(test_sim_camera_renderer test/test_sim_camera_renderer.cpp test/test_sim_camera_obstacles.cpp
+    test/test_frame_scheduler.cpp test/test_image_noise.cpp)
   target_link_libraries(test_sim_camera_renderer ${PROJECT_NAME}_camera ${OpenCV_LIBRARIES} gtest_main)
 
   # Benchmarks are built with the tests and run by `make bench`, never as tests.

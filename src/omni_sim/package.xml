@@ -30,6 +30,8 @@
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>visualization_msgs</depend>
   <!-- sim_base.launch: the base, from omni_control, on the simulated hardware -->
   <exec_depend>omni_control</exec_depend>
   <test_depend>gtest</test_depend>

@@ -21,6 +21,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/camera_loss.test ARGS path:=true)
   add_rostest(test/bad_inputs.test)
   add_rostest(test/stale_goal.test)
+  add_rostest(test/sim_obstacles.test)
   add_rostest(test/diagnostics_agg.test)
   # A lockstep client's process killed: simulated time goes on at once.
   add_rostest(test/lockstep_client_killed.test)

@@ -7,6 +7,8 @@
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0"/>
   <arg name="sim_speed" default="1.0" doc="1 = real time, 0 = as fast as the CPU allows"/>
+  <arg name="obstacles" default="" doc="a YAML list of obstacles to place (config/obstacles_example.yaml)"/>
+  <arg name="obstacles_at" default="0.0" doc="s of simulated time at which they are placed"/>
 
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
@@ -18,5 +20,7 @@
     <param name="start_y" value="$(arg start_y)"/>
     <param name="start_yaw" value="$(arg start_yaw)"/>
     <param name="sim_speed" value="$(arg sim_speed)"/>
+    <rosparam if="$(eval obstacles != '')" command="load" file="$(arg obstacles)" param="obstacles"/>
+    <param name="obstacles_at" value="$(arg obstacles_at)"/>
   </group>
 </launch>

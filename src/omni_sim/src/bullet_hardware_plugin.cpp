@@ -9,6 +9,7 @@
 #include "omni_sim/driver_params_ros.hpp"
 #include "omni_sim/ground_truth_robot_hw.hpp"
 #include "omni_sim/lockstep_clock.hpp"
+#include "omni_sim/obstacle_ros.hpp"
 
 using omni_description::ParameterError;
 using omni_description::readParam;
@@ -38,17 +39,25 @@ class BulletHardware : public omni_hw::HardwarePlugin {
     const double start_y = readRange(pnh, "start_y", 0.0, -100.0, 100.0, false);
     const double start_yaw = readRange(pnh, "start_yaw", 0.0, -10.0, 10.0, false);
     const double gt_rate = readRange(pnh, "ground_truth_rate", 100.0, 0.0, 1000.0);
+    // The launch's obstacles, placed once simulated time reaches obstacles_at: after the
+    // obstacle sensing has learned the empty floor, when it learns at start.
+    std::vector<Obstacle> obstacles = obstaclesFromParam(pnh, "obstacles");
+    const double obstacles_at = readRange(pnh, "obstacles_at", 0.0, 0.0, 3600.0, false);
 
     auto world = std::make_unique<OmniPhysics>(setup.model, floor, physics, omni_hw::readMotorParams(pnh),
                                                readDriverParams(pnh));
     world->reset(start_x, start_y, start_yaw);
     ros::NodeHandle nh = setup.nh;
-    auto robot = std::make_unique<GroundTruthRobotHW>(setup.joints, std::move(world), nh, gt_rate);
+    const std::size_t n_obstacles = obstacles.size();
+    auto robot = std::make_unique<GroundTruthRobotHW>(setup.joints, std::move(world), nh, gt_rate,
+                                                      std::move(obstacles), obstacles_at);
     GroundTruthRobotHW* state = robot.get();
     auto clock = std::make_unique<LockstepClock>(nh, pnh, setup.loop_rate,
                                                  [state](double time) { state->publishState(time); });
-    ROS_INFO("Bullet fake hardware: floor '%s' (mu %.2f), start (%.3f, %.3f, %.3f rad), %.0f Hz physics",
-             floor.name.c_str(), floor.friction, start_x, start_y, start_yaw, 1.0 / physics.step);
+    ROS_INFO("Bullet fake hardware: floor '%s' (mu %.2f), start (%.3f, %.3f, %.3f rad), %.0f Hz physics, "
+             "%zu obstacles at %.2f s",
+             floor.name.c_str(), floor.friction, start_x, start_y, start_yaw, 1.0 / physics.step, n_obstacles,
+             obstacles_at);
     return {std::move(robot), std::move(clock)};
   }
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -74,6 +75,46 @@ double GroundTruth::yaw() const {
   return std::atan2(r(1, 0), r(0, 0));
 }
 
+namespace {
+
+// Obstacles are a collision group of their own that meets only the robot: not the floor
+// (they stand on it by construction) and not the wheels' floor rays.
+constexpr int kObstacleGroup = 64;
+// The wheels' collision boxes stop this far above the floor: they never touch it, so the
+// floor contact stays the wheel model's alone, yet they meet any obstacle taller than this.
+constexpr double kWheelClearance = 0.02;
+// A contact starts at a penetration (or gap) below kTouch and ends once every point of the
+// pair has stayed clear by more than kClear for kRelease: a push that chatters or bounces at
+// the surface counts once.
+constexpr double kTouch = 0.0005;
+constexpr double kClear = 0.005;
+constexpr double kRelease = 0.25;  // s
+
+struct ObstacleBody {
+  std::unique_ptr<btCollisionShape> shape;
+  std::unique_ptr<btDefaultMotionState> motion;
+  std::unique_ptr<btRigidBody> body;
+  bool touching = false;
+  double clear_since = -1.0;  // s; while touching, since when it has been clear
+};
+
+btTransform obstacleTransform(const Obstacle& o, double t) {
+  const Eigen::Vector2d c = o.centreAt(t);
+  return btTransform(btQuaternion(btVector3(0, 0, 1), o.yaw), btVector3(c.x(), c.y(), 0.5 * o.height));
+}
+
+// Any contact closer than kTouch between two bodies.
+struct OverlapTest : btCollisionWorld::ContactResultCallback {
+  bool overlap = false;
+  btScalar addSingleResult(btManifoldPoint& p, const btCollisionObjectWrapper*, int, int,
+                           const btCollisionObjectWrapper*, int, int) override {
+    if (p.getDistance() < kTouch) overlap = true;
+    return 0;
+  }
+};
+
+}  // namespace
+
 struct OmniPhysics::Bullet {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
@@ -86,6 +127,8 @@ struct OmniPhysics::Bullet {
   btCompoundShape body_shape;
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
+  std::vector<std::unique_ptr<btBoxShape>> wheel_boxes;
+  std::vector<ObstacleBody> obstacles;  // in step with OmniPhysics::obstacle_specs_
   explicit Bullet(const btVector3& half) : body_cylinder(half) {}
 };
 
@@ -130,6 +173,19 @@ OmniPhysics::OmniPhysics(const SimRobotModel& model, const FloorParams& floor,
   Eigen::Isometry3d cylinder_in_base = Eigen::Isometry3d::Identity();
   cylinder_in_base.translation() << 0.0, 0.0, model_.body_z;
   bullet_->body_shape.addChildShape(toBt(body_from_base_ * cylinder_in_base), &bullet_->body_cylinder);
+  // The wheels stand out of the chassis: each is a box round its tyre, for obstacles to meet.
+  for (const Wheel& w : wheels_) {
+    const SimWheel& g = w.geometry;
+    const double top = g.hub.z() + g.radius;
+    if (top <= kWheelClearance) continue;
+    bullet_->wheel_boxes.push_back(
+        std::make_unique<btBoxShape>(btVector3(0.5 * g.width, g.radius, 0.5 * (top - kWheelClearance))));
+    Eigen::Isometry3d box_in_base = Eigen::Isometry3d::Identity();
+    box_in_base.linear() =
+        Eigen::AngleAxisd(std::atan2(g.axle.y(), g.axle.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    box_in_base.translation() << g.hub.x(), g.hub.y(), 0.5 * (top + kWheelClearance);
+    bullet_->body_shape.addChildShape(toBt(body_from_base_ * box_in_base), bullet_->wheel_boxes.back().get());
+  }
   bullet_->motion = std::make_unique<btDefaultMotionState>();
   btRigidBody::btRigidBodyConstructionInfo info(model_.mass, bullet_->motion.get(),
                                                 &bullet_->body_shape, toBt(moments));
@@ -144,6 +200,7 @@ OmniPhysics::OmniPhysics(const SimRobotModel& model, const FloorParams& floor,
 
 OmniPhysics::~OmniPhysics() {
   if (bullet_) {
+    for (ObstacleBody& o : bullet_->obstacles) bullet_->world.removeRigidBody(o.body.get());
     bullet_->world.removeRigidBody(bullet_->body.get());
     bullet_->world.removeRigidBody(bullet_->floor.get());
   }
@@ -189,9 +246,103 @@ void OmniPhysics::step() {
     w.state.speed += dt * w.state.torque / w.inertia;
   }
   applyContacts(dt);
+  moveKinematicObstacles(time_ + dt);
   bullet_->world.stepSimulation(dt, 0);
   for (Wheel& w : wheels_) w.state.angle += w.state.speed * dt;
   time_ += dt;
+  countCollisions();
+}
+
+void OmniPhysics::moveKinematicObstacles(double t) {
+  // Bullet takes a kinematic body's velocity from its motion state's pose at the step's end.
+  for (std::size_t i = 0; i < obstacle_specs_.size(); ++i)
+    if (obstacle_specs_[i].moving()) bullet_->obstacles[i].motion->setWorldTransform(obstacleTransform(obstacle_specs_[i], t));
+}
+
+void OmniPhysics::countCollisions() {
+  if (obstacle_specs_.empty()) return;
+  std::vector<double> nearest(obstacle_specs_.size(), std::numeric_limits<double>::infinity());
+  btDispatcher& dispatcher = bullet_->dispatcher;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    const btCollisionObject* other = a == bullet_->body.get() ? b : b == bullet_->body.get() ? a : nullptr;
+    if (!other) continue;
+    for (std::size_t i = 0; i < bullet_->obstacles.size(); ++i) {
+      if (bullet_->obstacles[i].body.get() != other) continue;
+      for (int k = 0; k < manifold->getNumContacts(); ++k)
+        nearest[i] = std::min(nearest[i], static_cast<double>(manifold->getContactPoint(k).getDistance()));
+    }
+  }
+  for (std::size_t i = 0; i < nearest.size(); ++i) {
+    ObstacleBody& o = bullet_->obstacles[i];
+    if (!o.touching) {
+      if (nearest[i] < kTouch) {
+        o.touching = true;
+        o.clear_since = -1.0;
+        ++collisions_;
+      }
+    } else if (nearest[i] <= kClear) {
+      o.clear_since = -1.0;
+    } else if (o.clear_since < 0.0) {
+      o.clear_since = time_;
+    } else if (time_ - o.clear_since >= kRelease) {
+      o.touching = false;
+    }
+  }
+}
+
+std::string OmniPhysics::placeObstacle(Obstacle o) {
+  o.since = time_;
+  if (const std::string e = validate(o); !e.empty()) return e;
+  ObstacleBody made;
+  const double hx = 0.5 * o.size_x, hy = o.shape == Obstacle::Shape::Cylinder ? hx : 0.5 * o.size_y;
+  if (o.shape == Obstacle::Shape::Cylinder)
+    made.shape = std::make_unique<btCylinderShapeZ>(btVector3(hx, hx, 0.5 * o.height));
+  else
+    made.shape = std::make_unique<btBoxShape>(btVector3(hx, hy, 0.5 * o.height));
+  made.motion = std::make_unique<btDefaultMotionState>(obstacleTransform(o, time_));
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, made.motion.get(), made.shape.get());
+  info.m_friction = 0.5;
+  made.body = std::make_unique<btRigidBody>(info);
+  if (o.moving()) {
+    made.body->setCollisionFlags(made.body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    made.body->setActivationState(DISABLE_DEACTIVATION);
+  }
+  OverlapTest overlap;
+  bullet_->world.contactPairTest(bullet_->body.get(), made.body.get(), overlap);
+  if (overlap.overlap) {
+    const GroundTruth gt = groundTruth();
+    std::ostringstream s;
+    s << "obstacle '" << o.name << "' at (" << o.x << ", " << o.y << ") would overlap the robot at ("
+      << gt.pose.translation().x() << ", " << gt.pose.translation().y() << ")";
+    return s.str();
+  }
+  std::size_t i = 0;
+  while (i < obstacle_specs_.size() && obstacle_specs_[i].name != o.name) ++i;
+  if (i < obstacle_specs_.size()) {
+    made.touching = bullet_->obstacles[i].touching;
+    bullet_->world.removeRigidBody(bullet_->obstacles[i].body.get());
+    obstacle_specs_[i] = o;
+    bullet_->obstacles[i] = std::move(made);
+  } else {
+    obstacle_specs_.push_back(o);
+    bullet_->obstacles.push_back(std::move(made));
+  }
+  bullet_->world.addRigidBody(bullet_->obstacles[i].body.get(), kObstacleGroup, btBroadphaseProxy::DefaultFilter);
+  return {};
+}
+
+bool OmniPhysics::removeObstacle(const std::string& name) {
+  for (std::size_t i = 0; i < obstacle_specs_.size(); ++i) {
+    if (obstacle_specs_[i].name != name) continue;
+    bullet_->world.removeRigidBody(bullet_->obstacles[i].body.get());
+    bullet_->obstacles.erase(bullet_->obstacles.begin() + static_cast<std::ptrdiff_t>(i));
+    obstacle_specs_.erase(obstacle_specs_.begin() + static_cast<std::ptrdiff_t>(i));
+    return true;
+  }
+  return false;
 }
 
 void OmniPhysics::applyContacts(double dt) {

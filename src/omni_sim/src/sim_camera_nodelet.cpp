@@ -1,7 +1,8 @@
 // omni_sim/SimCamera: the simulated overhead camera, a lockstep client of the simulator.
 //
-// Frame k is captured at the simulated time t_k = k / fps, rendered from the ground truth
-// (/sim/ground_truth, interpolated between the two samples around t_k) and published on
+// Frame k is captured at the simulated time t_k = k / fps, rendered from the simulator's state
+// (/sim/state: the robot's true pose, interpolated between the two samples around t_k, and the
+// obstacles of the last sample at or before t_k) and published on
 // camera/image_raw + camera/camera_info at t_k + latency, stamped t_k. After each frame it
 // tells the simulator (/sim/sync, omni_msgs/SimSync) how far it may run: to the first cycle
 // at or after the next publication time, so that every image reaches its subscribers at the
@@ -12,8 +13,10 @@
 // t_k + offset, while capture and publication stay at t_k and t_k + latency. Negative: the
 // clock is behind (frames whose stamp would fall before time 0 are not taken).
 //
+// /sim/light (std_msgs/Float64) sets the room's light factor from the next frame on.
+//
 // All the work is done on one thread of its own; the subscriber callbacks only store the
-// clock and the ground truth.
+// clock, the state and the light.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -30,14 +33,15 @@
 #include <camera_info_manager/camera_info_manager.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <image_transport/image_transport.h>
-#include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
+#include <omni_msgs/SimState.h>
 #include <omni_msgs/SimSync.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
+#include <std_msgs/Float64.h>
 
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/inline_callback_queue.hpp"
@@ -46,6 +50,7 @@
 #include "omni_description/urdf_geometry.hpp"
 #include "omni_hw/loop_timing.hpp"
 #include "omni_sim/frame_scheduler.hpp"
+#include "omni_sim/obstacle_ros.hpp"
 #include "omni_sim/sim_camera_renderer.hpp"
 
 namespace omni_sim {
@@ -74,11 +79,26 @@ std::string cameraNameOf(const std::string& url) {
   return ok ? stem : "camera";
 }
 
+using Obstacles = std::shared_ptr<const std::vector<Obstacle>>;
+
 struct TruthSample {
   double stamp = 0.0;
   Eigen::Vector3d position{0.0, 0.0, 0.0};
   Eigen::Quaterniond orientation{1.0, 0.0, 0.0, 0.0};
+  Obstacles obstacles;  // shared by the samples between two changes
 };
+
+bool sameObstacles(const std::vector<Obstacle>& a, const std::vector<omni_msgs::SimObstacle>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Obstacle o = fromMsg(b[i]);
+    if (o.name != a[i].name || o.shape != a[i].shape || o.x != a[i].x || o.y != a[i].y || o.yaw != a[i].yaw ||
+        o.size_x != a[i].size_x || o.size_y != a[i].size_y || o.height != a[i].height || o.rgb != a[i].rgb ||
+        o.vx != a[i].vx || o.vy != a[i].vy || o.since != a[i].since)
+      return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -88,6 +108,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     // The callbacks run on roscpp's network thread, not the nodelet's queue: stop them first.
     clock_sub_.shutdown();
     truth_sub_.shutdown();
+    light_sub_.shutdown();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
@@ -122,7 +143,8 @@ class SimCameraNodelet : public nodelet::Nodelet {
     // /clock, which it has no use for.
     ros::NodeHandle clock_nh;
     clock_sub_ = omni_description::subscribeInline(clock_nh, "/clock", 100, &SimCameraNodelet::onClock, this, inline_queue_);
-    truth_sub_ = omni_description::subscribeInline(nh, "/sim/ground_truth", 1000, &SimCameraNodelet::onTruth, this, inline_queue_);
+    truth_sub_ = omni_description::subscribeInline(nh, "/sim/state", 1000, &SimCameraNodelet::onTruth, this, inline_queue_);
+    light_sub_ = nh.subscribe("/sim/light", 10, &SimCameraNodelet::onLight, this);
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, getPrivateNodeHandle(), getName());
     updater_->setHardwareID("sim_camera");
     updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
@@ -245,10 +267,19 @@ class SimCameraNodelet : public nodelet::Nodelet {
     cv_.notify_all();
   }
 
-  void onTruth(const nav_msgs::Odometry::ConstPtr& msg) {
+  void onLight(const std_msgs::Float64& msg) {
+    if (!(std::isfinite(msg.data) && msg.data >= 0.0 && msg.data <= 10.0)) {
+      NODELET_WARN_THROTTLE(5.0, "sim camera: light %g on /sim/light refused; allowed: [0, 10]", msg.data);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    light_ = msg.data;
+  }
+
+  void onTruth(const omni_msgs::SimState::ConstPtr& msg) {
     TruthSample s;
     s.stamp = msg->header.stamp.toSec();
-    const auto& p = msg->pose.pose;
+    const auto& p = msg->robot;
     s.position = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
     s.orientation = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
     if (!(s.position.allFinite() && s.orientation.coeffs().allFinite()) || s.orientation.norm() < 1e-6) return;
@@ -270,6 +301,17 @@ class SimCameraNodelet : public nodelet::Nodelet {
         start_pose_ = s;
         start_pose_known_ = true;
       }
+      if (!obstacles_ || !sameObstacles(*obstacles_, msg->obstacles)) {
+        auto list = std::make_shared<std::vector<Obstacle>>();
+        try {
+          for (const auto& o : msg->obstacles) list->push_back(fromMsg(o));
+        } catch (const std::invalid_argument& e) {
+          NODELET_WARN_THROTTLE(5.0, "sim camera: obstacles on /sim/state refused: %s", e.what());
+          list->clear();
+        }
+        obstacles_ = list;
+      }
+      s.obstacles = obstacles_;
       truth_.push_back(s);
       if (truth_.size() > 100000) truth_.pop_front();  // nobody is capturing: bound the history
       ++truth_received_;
@@ -306,8 +348,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
     sync_.send(target, 0, cycle);
   }
 
-  // The pose at t, interpolated between the samples around it (lock held, truth_ not empty).
-  Eigen::Isometry3d poseAt(double t, bool& interpolated) const {
+  // The pose at t, interpolated between the samples around it, and the obstacles of the last
+  // sample at or before it (lock held, truth_ not empty).
+  Eigen::Isometry3d poseAt(double t, bool& interpolated, Obstacles& obstacles) const {
     auto after = std::lower_bound(truth_.begin(), truth_.end(), t,
                                   [](const TruthSample& s, double time) { return s.stamp < time; });
     TruthSample a, b;
@@ -324,6 +367,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
       w = std::clamp((t - a.stamp) / (b.stamp - a.stamp), 0.0, 1.0);
       interpolated = true;
     }
+    obstacles = (w >= 1.0 || (after != truth_.end() && std::abs(after->stamp - t) < kTimeEps)) ? b.obstacles : a.obstacles;
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = a.orientation.slerp(w, b.orientation).toRotationMatrix();
     pose.translation() = (1.0 - w) * a.position + w * b.position;
@@ -358,7 +402,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
           break;
         case Action::Skip:
           ++frames_skipped_;
-          NODELET_WARN_THROTTLE(5.0, "sim camera: no ground truth on /sim/ground_truth; frame at %.3f s skipped",
+          NODELET_WARN_THROTTLE(5.0, "sim camera: no state on /sim/state; frame at %.3f s skipped",
                                 schedule.captureTime(d.frame));
           if (d.sync) {
             lock.unlock();
@@ -368,14 +412,17 @@ class SimCameraNodelet : public nodelet::Nodelet {
           break;
         case Action::Capture: {
           bool interpolated = false;
-          const Eigen::Isometry3d pose = poseAt(schedule.captureTime(d.frame), interpolated);
+          Obstacles obstacles;
+          const double capture = schedule.captureTime(d.frame);
+          const Eigen::Isometry3d pose = poseAt(capture, interpolated, obstacles);
+          const double light = light_;
           if (!interpolated) ++frames_from_newest_;
           // The oldest sample still needed is the last one at or before the next capture.
           const double next_cap = schedule.captureTime(d.frame + 1);
           while (truth_.size() >= 2 && truth_[1].stamp <= next_cap) truth_.pop_front();
           const Eigen::Vector2d start = start_pose_.position.head<2>();
           lock.unlock();
-          Pending p{d.frame, renderFrame(pose, d.frame, start)};
+          Pending p{d.frame, renderFrame(pose, d.frame, start, obstacles, capture, light)};
           lock.lock();
           pending.push_back(std::move(p));
           break;
@@ -411,7 +458,8 @@ class SimCameraNodelet : public nodelet::Nodelet {
     }
   }
 
-  sensor_msgs::ImagePtr renderFrame(const Eigen::Isometry3d& pose, std::uint64_t k, const Eigen::Vector2d& start) {
+  sensor_msgs::ImagePtr renderFrame(const Eigen::Isometry3d& pose, std::uint64_t k, const Eigen::Vector2d& start,
+                                    const Obstacles& obstacles, double capture, double light) {
     if (!renderer_) {
       // Built at the first frame: the distractors keep away from where the robot starts.
       SimRenderSettings s = settings_;
@@ -421,6 +469,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
       NODELET_INFO("sim camera: scene ready in %.0f ms (robot starts at %.3f, %.3f)", (omni_hw::monotonicNow() - t0) * 1e3,
                    start.x(), start.y());
     }
+    if (light >= 0.0) renderer_->setLight(light);
+    const std::size_t n_obstacles = obstacles ? obstacles->size() : 0;
+    renderer_->setObstacles(obstacles ? *obstacles : std::vector<Obstacle>{}, capture);
     auto image = boost::make_shared<sensor_msgs::Image>();
     image->header.stamp = ros::Time(stampOf(k));
     image->header.frame_id = frame_id_;
@@ -440,6 +491,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
     render_sum_ += dt;
     render_max_ = std::max(render_max_, dt);
     last_stamp_ = stampOf(k);
+    obstacles_drawn_ = n_obstacles;
     return image;
   }
 
@@ -448,7 +500,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (frames_rendered_ == 0)
-      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no frame yet (waiting for /sim/ground_truth)");
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no frame yet (waiting for /sim/state)");
     else if (frames_skipped_ > 0)
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "frames skipped for want of ground truth");
     else
@@ -462,6 +514,8 @@ class SimCameraNodelet : public nodelet::Nodelet {
     stat.add("render time mean (ms)", frames_rendered_ ? render_sum_ / frames_rendered_ * 1e3 : 0.0);
     stat.add("render time max (ms)", render_max_ * 1e3);
     stat.add("last frame stamp (s)", last_stamp_);
+    stat.add("obstacles drawn", obstacles_drawn_);
+    stat.add("light", light_ >= 0.0 ? light_ : settings_.light);
     const FrameScheduler::Config& timing = schedule_->config();
     stat.add("fps", timing.fps);
     stat.add("latency (s)", timing.latency);
@@ -482,7 +536,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   image_transport::CameraPublisher camera_pub_;
   omni_description::LockstepClient<omni_msgs::SimSync> sync_;  // camera thread only
   omni_description::InlineCallbackQueue inline_queue_;  // outlives the subscribers
-  ros::Subscriber clock_sub_, truth_sub_;
+  ros::Subscriber clock_sub_, truth_sub_, light_sub_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
 
   // Camera thread only.
@@ -498,6 +552,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
   double clock_ = -1.0, first_clock_ = -1.0, clock_step_ = 0.0, truth_step_ = 0.0;
   double wake_at_ = -1.0;  // the simulated time the camera thread waits for
   std::deque<TruthSample> truth_;
+  Obstacles obstacles_;  // the newest sample's
+  double light_ = -1.0;  // from /sim/light; negative: as launched
+  std::size_t obstacles_drawn_ = 0;
   TruthSample start_pose_;
   bool start_pose_known_ = false;
   std::uint64_t truth_received_ = 0, frames_rendered_ = 0, frames_published_ = 0, frames_skipped_ = 0,

@@ -222,11 +222,11 @@ void SimCameraRenderer::buildFloor() {
   const Eigen::Matrix3d R_wo = world_from_optical_.linear();
   const double h = pose_.height;
   // The floor is lit by the same light as the robot.
-  const double lit = (kAmbient + kDiffuse * std::max(0.0, lightDirection().z())) * 255.0 * settings_.light;
+  const double lit = (kAmbient + kDiffuse * std::max(0.0, lightDirection().z())) * 255.0;
   const Eigen::Vector3d wall(0.45, 0.45, 0.45);
-  floor_.create(H, W, CV_32FC3);
+  floor_albedo_.create(H, W, CV_32FC3);
   for (int v = 0; v < H; ++v) {
-    cv::Vec3f* row = floor_.ptr<cv::Vec3f>(v);
+    cv::Vec3f* row = floor_albedo_.ptr<cv::Vec3f>(v);
     for (int u = 0; u < W; ++u) {
       const float* m = &ray_map_[(static_cast<std::size_t>(v) * W + u) * 6];
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -246,6 +246,7 @@ void SimCameraRenderer::buildFloor() {
       row[u] = cv::Vec3f(static_cast<float>(rgb[2]), static_cast<float>(rgb[1]), static_cast<float>(rgb[0]));
     }
   }
+  floor_albedo_.convertTo(floor_, CV_32FC3, settings_.light);
 }
 
 void SimCameraRenderer::placeDistractors() {
@@ -355,13 +356,77 @@ void SimCameraRenderer::boundObjects(std::vector<Object>& objects,
   }
 }
 
+void SimCameraRenderer::addObstacleObjects(const std::vector<Object>& shapes, std::vector<Object>& objects,
+                                           std::vector<cv::Point3d>& corners) const {
+  for (const Object& shape : shapes) {
+    Object o = shape;
+    o.bgr = shape.bgr * settings_.light;
+    objects.push_back(o);
+    // The eight corners of its footprint's bounding rectangle, at the floor and the top.
+    const double hx = o.shape == Object::Shape::Box ? o.half_x : o.radius;
+    const double hy = o.shape == Object::Shape::Box ? o.half_y : o.radius;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d c = omni_description::boxCorner(Eigen::Vector3d(-hx, -hy, o.z0), Eigen::Vector3d(hx, hy, o.z1), k);
+      corners.emplace_back(o.centre.x() + o.cos_yaw * c.x() - o.sin_yaw * c.y(),
+                           o.centre.y() + o.sin_yaw * c.x() + o.cos_yaw * c.y(), c.z());
+    }
+  }
+}
+
+void SimCameraRenderer::setObstacles(const std::vector<Obstacle>& obstacles, double time) {
+  std::vector<Object> standing, moving;
+  for (const Obstacle& ob : obstacles) {
+    if (const std::string e = omni_sim::validate(ob); !e.empty()) fail(e);
+    Object o;
+    o.small = false;
+    const Eigen::Vector2d c = ob.centreAt(time);
+    o.centre = Eigen::Vector3d(c.x(), c.y(), 0.0);
+    o.z0 = 0.0;
+    o.z1 = ob.height;
+    if (ob.shape == Obstacle::Shape::Cylinder) {
+      o.shape = Object::Shape::Cylinder;
+      o.in_world = true;
+      o.radius = 0.5 * ob.size_x;
+    } else {
+      o.shape = Object::Shape::Box;
+      o.half_x = 0.5 * ob.size_x;
+      o.half_y = 0.5 * ob.size_y;
+      o.cos_yaw = std::cos(ob.yaw);
+      o.sin_yaw = std::sin(ob.yaw);
+    }
+    o.bgr = bgr255(ob.rgb, 1.0);
+    (ob.moving() ? moving : standing).push_back(o);
+  }
+  moving_ = std::move(moving);
+  auto same = [](const Object& a, const Object& b) {
+    return a.shape == b.shape && a.centre == b.centre && a.radius == b.radius && a.z1 == b.z1 &&
+           a.half_x == b.half_x && a.half_y == b.half_y && a.cos_yaw == b.cos_yaw && a.sin_yaw == b.sin_yaw &&
+           a.bgr == b.bgr;
+  };
+  const bool changed = standing.size() != standing_.size() ||
+                       !std::equal(standing.begin(), standing.end(), standing_.begin(), same);
+  if (!changed) return;
+  standing_ = std::move(standing);
+  buildBackground();
+}
+
+void SimCameraRenderer::setLight(double light) {
+  if (!(std::isfinite(light) && light >= 0.0 && light <= 10.0))
+    fail("light level " + formatNumber(light) + " is not in [0, 10]");
+  if (light == settings_.light) return;
+  settings_.light = light;
+  floor_albedo_.convertTo(floor_, CV_32FC3, light);
+  buildBackground();
+}
+
 void SimCameraRenderer::buildBackground() {
   floor_.convertTo(background_sharp_, CV_8UC3);  // rounds and saturates
-  if (!distractors_.empty()) {
+  if (!distractors_.empty() || !standing_.empty()) {
     std::vector<Object> objects;
     addDistractorObjects(objects);
     std::vector<cv::Point3d> corners;
     for (const Object& o : objects) addSphereBox(o, corners);
+    addObstacleObjects(standing_, objects, corners);
     boundObjects(objects, corners);
     renderObjects(objects, Eigen::Isometry3d::Identity(), background_sharp_, cv::Point(0, 0));
   }
@@ -402,7 +467,7 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
   };
   auto cast = [&](const Eigen::Vector3d& d, RayHit& hit) {
     bool need_base = false;
-    for (int i : cand) need_base |= objects[i].shape == Object::Shape::Cylinder;
+    for (int i : cand) need_base |= objects[i].shape == Object::Shape::Cylinder && !objects[i].in_world;
     const Eigen::Vector3d d_base = need_base ? Eigen::Vector3d(g.R_bw * d) : Eigen::Vector3d::Zero();
     for (int i : cand) intersect(g, objects[i], i, d, d_base, hit);
   };
@@ -463,7 +528,7 @@ void SimCameraRenderer::renderObjects(const std::vector<Object>& objects,
         candidates_at(u, v, false);
         RayHit hit;
         cast(rayDirection(&ray_map_[(static_cast<std::size_t>(v) * W + u) * 6], g.R_wo, du, dv), hit);
-        sc.corner_ids[j * cw + i] = hit.object >= 0 ? 1 + 4 * hit.object + hit.face : 0;
+        sc.corner_ids[j * cw + i] = hit.object >= 0 ? 1 + kRayFaces * hit.object + hit.face : 0;
       }
     }
     for (int j = 0; j < b.height; ++j) {
@@ -552,16 +617,19 @@ void SimCameraRenderer::render(const Eigen::Isometry3d& world_from_base, std::ui
     const double r = robot_.chassis_radius;
     add_base_box(-r, r, -r, r, chassis.z0, chassis.z1);
   }
-  const std::size_t n_robot = objects.size();
+  // Then what moves with it (the moving obstacles), then what the background holds already.
+  addObstacleObjects(moving_, objects, corners);
+  const std::size_t n_moving = objects.size();
   addDistractorObjects(objects);
-  for (std::size_t i = n_robot; i < objects.size(); ++i) addSphereBox(objects[i], corners);
+  for (std::size_t i = n_moving; i < objects.size(); ++i) addSphereBox(objects[i], corners);
+  addObstacleObjects(standing_, objects, corners);
   boundObjects(objects, corners);
 
-  // Distractors are in the background already; they are cast again only where the robot
-  // may hide them.
-  for (std::size_t i = n_robot; i < objects.size(); ++i) {
+  // Distractors and standing obstacles are in the background already; they are cast again
+  // only where something moving may hide them or be hidden by them.
+  for (std::size_t i = n_moving; i < objects.size(); ++i) {
     bool overlaps = false;
-    for (std::size_t j = 0; j < n_robot; ++j) overlaps |= !(objects[i].box & objects[j].box).empty();
+    for (std::size_t j = 0; j < n_moving; ++j) overlaps |= !(objects[i].box & objects[j].box).empty();
     if (!overlaps) objects[i].box = cv::Rect();
   }
   cv::Rect robot_box;  // every pixel cast this frame

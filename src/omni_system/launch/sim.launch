@@ -21,6 +21,10 @@
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="bullet" doc="fake hardware: bullet (physics) or loopback (ideal wheels)"/>
+  <arg name="obstacles" default="" doc="a YAML list of obstacles to place in the world ($(find omni_sim)/config/obstacles_example.yaml)"/>
+  <arg name="floor_model" default=""
+       doc="the obstacle sensing's saved floor model; empty: it learns the empty floor at start, and the obstacles are placed after that"/>
+  <arg name="obstacles_at" default="$(eval 0.0 if floor_model else 1.0)" doc="s of simulated time at which the obstacles are placed"/>
   <!-- The paper's two-PC split (README "Two PCs"): run `pc:=control` on the robot's PC and
        `pc:=vision` on the camera's, against one master. The groups below are not indented, to
        keep this file's history readable. -->
@@ -41,6 +45,8 @@
     <arg name="start_y" value="$(arg start_y)"/>
     <arg name="start_yaw" value="$(arg start_yaw)"/>
     <arg name="sim_speed" value="$(arg sim_speed)"/>
+    <arg name="obstacles" value="$(arg obstacles)"/>
+    <arg name="obstacles_at" value="$(arg obstacles_at)"/>
   </include>
 
   <!-- Simulated time starts once the camera and the follower are up (lockstep clients), so a

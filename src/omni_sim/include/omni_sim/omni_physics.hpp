@@ -22,6 +22,7 @@
 
 #include "omni_description/sim_model.hpp"
 #include "omni_sim/motor_driver.hpp"
+#include "omni_sim/obstacle.hpp"
 
 class btDiscreteDynamicsWorld;
 class btRigidBody;
@@ -91,6 +92,18 @@ class OmniPhysics {
   GroundTruth groundTruth() const;
   const FloorParams& floor() const { return floor_; }
 
+  // Obstacles: immovable rigid bodies, or kinematic ones moving at their velocity, that the
+  // robot's chassis and wheels collide with (the wheels' floor rays pass through them).
+  // Places `o` from now on (its `since` becomes time()), or moves and resizes the obstacle of
+  // that name. Returns why not ("" when placed): a bad value, or an overlap with the robot.
+  std::string placeObstacle(Obstacle o);
+  // False when there is no obstacle of that name.
+  bool removeObstacle(const std::string& name);
+  const std::vector<Obstacle>& obstacles() const { return obstacle_specs_; }
+  // Robot-obstacle contact onsets so far: one per obstacle each time it starts touching
+  // the robot after having been clear of it.
+  unsigned collisionCount() const { return collisions_; }
+
  private:
   struct Wheel {
     SimWheel geometry;
@@ -105,7 +118,12 @@ class OmniPhysics {
   PhysicsParams physics_;
   std::vector<Wheel> wheels_;
   Eigen::Isometry3d body_from_base_;  // base_link pose in the Bullet body (COM, principal) frame
+  void moveKinematicObstacles(double t);
+  void countCollisions();
+
   double time_ = 0.0;
+  std::vector<Obstacle> obstacle_specs_;  // in step with the Bullet bodies
+  unsigned collisions_ = 0;
 
   struct Bullet;
   std::unique_ptr<Bullet> bullet_;

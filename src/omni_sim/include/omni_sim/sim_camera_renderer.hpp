@@ -22,6 +22,7 @@
 #include <opencv2/core.hpp>
 
 #include "omni_sim/image_noise.hpp"
+#include "omni_sim/obstacle.hpp"
 #include "omni_sim/ray_shapes.hpp"
 
 namespace omni_sim {
@@ -65,7 +66,7 @@ struct SimRenderSettings {
   double noise = 1.0;        // Gaussian pixel noise σ per channel, grey levels, in [0, 25]
                              // (1 = "clean")
   double blur = 0.0;         // Gaussian optical blur σ, pixels (0 = none)
-  double light = 1.0;        // multiplies the whole image before the noise
+  double light = 1.0;        // multiplies the whole image before the noise (setLight changes it)
   bool distractors = false;  // extra balls on the floor (see distractors())
   std::uint64_t seed = 1;    // floor texture, distractor positions and noise
   // Where the robot starts (world x, y): distractors keep 0.35 m away from it.
@@ -92,6 +93,14 @@ class SimCameraRenderer {
   // height × width CV_8UC3 matrix; it may wrap a message's buffer).
   cv::Mat render(const Eigen::Isometry3d& world_from_base, std::uint64_t frame_index);
   void render(const Eigen::Isometry3d& world_from_base, std::uint64_t frame_index, cv::Mat& out);
+
+  // The obstacles standing in the world at `time` (the simulated time of the next frames),
+  // drawn from the next render() on. Standing ones go into the background, which is redrawn
+  // only when they change; moving ones are cast in every frame. Throws std::invalid_argument
+  // for an obstacle that obstacle.hpp's validate() refuses.
+  void setObstacles(const std::vector<Obstacle>& obstacles, double time);
+  // The room's light factor from the next render() on (as settings.light; in [0, 10]).
+  void setLight(double light);
 
   // The true camera: optical frame in world, and cv::projectPoints' rvec, tvec (world to
   // optical).
@@ -120,6 +129,8 @@ class SimCameraRenderer {
   void placeDistractors();
   void buildBackground();
   void addDistractorObjects(std::vector<Object>& objects) const;
+  void addObstacleObjects(const std::vector<Object>& shapes, std::vector<Object>& objects,
+                          std::vector<cv::Point3d>& corners) const;
   void boundObjects(std::vector<Object>& objects, const std::vector<cv::Point3d>& corners) const;
   void renderObjects(const std::vector<Object>& objects, const Eigen::Isometry3d& world_from_base,
                      cv::Mat& target, const cv::Point& origin);
@@ -135,6 +146,8 @@ class SimCameraRenderer {
   // Per pixel: normalized image coordinates (x/z, y/z) of its centre's ray and their
   // derivatives with respect to u and v (for rays through sub-pixel positions).
   std::vector<float> ray_map_;  // 6 floats per pixel: x, y, dx/du, dy/du, dx/dv, dy/dv
+  std::vector<Object> standing_, moving_;  // obstacles in world; colours unlit (0..255)
+  cv::Mat floor_albedo_;        // CV_32FC3 BGR 0..255 at light 1
   cv::Mat floor_;               // CV_32FC3 BGR 0..255, lit floor only (what a missed ray sees)
   cv::Mat background_sharp_;    // CV_8UC3 floor + distractors
   cv::Mat background_;          // the same, blurred when blur > 0
