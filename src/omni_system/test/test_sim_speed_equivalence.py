@@ -6,7 +6,9 @@ same lockstep client. Physics, control and command timing are all on simulated t
 the client's commands reach the simulator at the same simulated instants, so the two runs
 are the same to the last bit; the stated tolerance is 1 µm (and 1e-6 rad), far below
 anything physical, to leave room only for floating-point reassociation. The hard floor is
-used so that slip, the most path-dependent part of the model, is part of the run.
+used so that slip, the most path-dependent part of the model, is part of the run, and the
+first command pushes the robot into a box (launch file: its face at x = 0.40 m stops the tyres,
+0.165 m ahead of the centre, at x = 0.235 m; unhindered it would reach 0.3 m), so that contact is part of it too.
 """
 import math
 import subprocess
@@ -46,10 +48,14 @@ class SpeedEquivalence(unittest.TestCase):
         self.assertEqual(len(real_time), len(fast))
         worst_pos = max(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in zip(real_time, fast))
         worst_yaw = max(abs(math.remainder(a[2] - b[2], 2 * math.pi)) for a, b in zip(real_time, fast))
-        moved = math.hypot(real_time[-1][0] - real_time[0][0], real_time[-1][1] - real_time[0][1])
-        print(f'sim_speed 1 vs 0 over {len(fast)} samples ({moved:.3f} m moved): largest difference '
-              f'{worst_pos:.2e} m, {worst_yaw:.2e} rad', flush=True)
+        moved = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(real_time, real_time[1:]))
+        max_x = max(p[0] for p in real_time)
+        print(f'sim_speed 1 vs 0 over {len(fast)} samples ({moved:.3f} m travelled, x {max_x:.4f} m at most): '
+              f'largest difference {worst_pos:.2e} m, {worst_yaw:.2e} rad', flush=True)
         self.assertGreater(moved, 0.2)
+        # The box held the first second's 0.4 m/s: the robot got no farther than its face.
+        self.assertLess(max_x, 0.24)
+        self.assertGreater(max_x, 0.22)
         self.assertLess(worst_pos, 1e-6)
         self.assertLess(worst_yaw, 1e-6)
 
