@@ -80,4 +80,7 @@ if(CATKIN_ENABLE_TESTING)
   # The path analysis (omni_system.path_record) on made-up runs of known error; no master.
   catkin_run_tests_target(pyunit test_path_analysis pyunit-test_path_analysis.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_path_analysis.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_path_analysis.xml")
+  # The obstacle map's judge (omni_system.obstacle_eval) on made-up maps of known error; no master.
+  catkin_run_tests_target(pyunit test_obstacle_eval pyunit-test_obstacle_eval.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_obstacle_eval.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_obstacle_eval.xml")
 endif()
