@@ -15,11 +15,11 @@ them), presses 'g' and drags from the pixel of the intended goal towards screen 
     within 1.5 px of the point of the pixel actually clicked;
   - the follower runs it (/omni_control/goal) and reports success;
   - the ground truth ends within 5 mm of the received goal.
-With ~waypoint_x and ~waypoint_y it first presses 'c' ("Publish Point") and clicks that point:
-rviz must publish it on /clicked_point within 3 cm (as the goal), the follower must show it as
-waypoint 1 (/omni_control/path_markers), and the robot must stop on it on the way to the goal
-(a corner, stopped at): within 5 mm, the camera's error (vision_accuracy.test) and the
-follower's 2 mm with room.
+With ~waypoints ("x,y;x,y;...") it first presses 'c' ("Publish Point") and clicks each point
+in turn: rviz must publish each on /clicked_point within 3 cm (as the goal), the follower must
+show them numbered 1, 2, ... (/omni_control/path_markers), and the robot must stop on each on
+the way to the goal (corners, stopped at): within 5 mm, the camera's error
+(vision_accuracy.test) and the follower's 2 mm with room.
 The click is retried only if no goal was received.
 """
 import ctypes
@@ -249,10 +249,9 @@ class RvizClickGoal(unittest.TestCase):
         target = (rospy.get_param('~goal_x'), rospy.get_param('~goal_y'))
         lock = threading.Lock()
         got = {'goals': [], 'running': None, 'outcome': None, 'truth': None, 'fresh_pose': False, 'points': [],
-               'labels': set(), 'closest': math.inf}
-        waypoint = None
-        if rospy.has_param('~waypoint_x'):
-            waypoint = (rospy.get_param('~waypoint_x'), rospy.get_param('~waypoint_y'))
+               'labels': set(), 'closest': []}
+        waypoints = [tuple(float(c) for c in w.split(',')) for w in rospy.get_param('~waypoints', '').split(';') if w]
+        got['closest'] = [math.inf] * len(waypoints)
 
         def on_diag(msg):
             for s in msg.status:
@@ -274,9 +273,9 @@ class RvizClickGoal(unittest.TestCase):
         def on_truth(msg):
             with lock:
                 got['truth'] = msg
-                if waypoint:
-                    q = msg.pose.pose.position
-                    got['closest'] = min(got['closest'], math.hypot(q.x - waypoint[0], q.y - waypoint[1]))
+                q = msg.pose.pose.position
+                for i, w in enumerate(waypoints):
+                    got['closest'][i] = min(got['closest'][i], math.hypot(q.x - w[0], q.y - w[1]))
 
         def on_point(msg):
             with lock:
@@ -320,7 +319,7 @@ class RvizClickGoal(unittest.TestCase):
         print(f'[rviz click] render window {gw}x{gh} at ({gx}, {gy}); marker edges expected at '
               f'{expect[0]:.1f}, {expect[1]:.1f} px, drawn at {found}', flush=True)
 
-        if waypoint:
+        for n, waypoint in enumerate(waypoints, start=1):
             wu, wv = (int(round(c)) for c in view.to_pixel(*waypoint, size))
             for attempt in range(3):
                 self.xdo('mousemove', '--sync', gx + wu, gy + wv)
@@ -332,17 +331,17 @@ class RvizClickGoal(unittest.TestCase):
                 time.sleep(0.5)
                 self.xdo('click', '1')
                 deadline = time.monotonic() + 10
-                while time.monotonic() < deadline and not got['points']:
+                while time.monotonic() < deadline and len(got['points']) < n:
                     time.sleep(0.1)
-                if got['points']:
+                if len(got['points']) >= n:
                     break
                 rospy.logwarn('rviz click %d: no point on /clicked_point; trying again', attempt + 1)
-            self.assertTrue(got['points'], 'rviz sent no point after 3 clicks')
-            point = got['points'][0]
+            self.assertEqual(len(got['points']), n, 'rviz sent no point for waypoint %d after 3 clicks' % n)
+            point = got['points'][n - 1]
             self.assertEqual(point.header.frame_id, 'world')
             self.assertLess(math.hypot(point.point.x - waypoint[0], point.point.y - waypoint[1]), 0.03)
-            self.wait_for('the follower to show waypoint 1', lambda: '1' in got['labels'], 10)
-            print(f'[rviz click] waypoint intended ({waypoint[0]:.4f}, {waypoint[1]:.4f}); received '
+            self.wait_for('the follower to show waypoint %d' % n, lambda: str(n) in got['labels'], 10)
+            print(f'[rviz click] waypoint {n} intended ({waypoint[0]:.4f}, {waypoint[1]:.4f}); received '
                   f'({point.point.x:.4f}, {point.point.y:.4f})', flush=True)
 
         u, v = (int(round(c)) for c in view.to_pixel(*target, size))
@@ -401,12 +400,13 @@ class RvizClickGoal(unittest.TestCase):
         print(f'[rviz click] follower: {outcome}; ground truth ({q.x:.4f}, {q.y:.4f}), '
               f'{error * 1e3:.2f} mm from the received goal', flush=True)
         self.assertLess(error, 0.005)
-        if waypoint:
-            p = got['points'][0].point
+        for n, waypoint in enumerate(waypoints, start=1):
+            p = got['points'][n - 1].point
             with lock:
-                truth_track = got['closest']
+                truth_track = got['closest'][n - 1]
             # Against the point received; the intended one is within the click's 3 cm.
-            print(f'[rviz click] the robot passed {truth_track * 1e3:.2f} mm from the intended waypoint', flush=True)
+            print(f'[rviz click] the robot passed {truth_track * 1e3:.2f} mm from waypoint {n} as intended',
+                  flush=True)
             self.assertLess(truth_track, math.hypot(p.x - waypoint[0], p.y - waypoint[1]) + 0.005)
         for s in subs:
             s.unregister()
