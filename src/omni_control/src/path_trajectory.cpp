@@ -119,22 +119,25 @@ double stepTime(double v, double a, double ds) {
 // The largest a <= a_hi with a <= a_prev + jerk · (time of the step at a): the acceleration
 // may rise by at most jerk × the step's own duration.
 double jerkLimited(double v, double ds, double a_prev, double jerk, double a_hi) {
-  if (a_hi <= a_prev + jerk * stepTime(v, a_hi, ds)) return a_hi;
-  // h(a) = a − a_prev − jerk · t(a) is increasing and concave, so Newton's steps from a_hi
-  // land on the allowed side (h <= 0) and then climb to the root.
-  double a = a_hi;
-  for (int it = 0; it < 8; ++it) {
-    const double w = std::sqrt(std::max(0.0, v * v + 2.0 * a * ds));
-    if (w <= 1e-12) break;
-    const double sum = v + w;
-    const double h = a - a_prev - jerk * 2.0 * ds / sum;
-    const double dh = 1.0 + jerk * 2.0 * ds * ds / (w * sum * sum);
-    const double step = h / dh;
-    a -= step;
-    if (std::abs(step) <= 1e-9 * (1.0 + std::abs(a))) break;
+  const double w_hi = std::sqrt(std::max(0.0, v * v + 2.0 * a_hi * ds));
+  if (v + w_hi <= 0.0 || a_hi <= a_prev + jerk * 2.0 * ds / (v + w_hi)) return a_hi;
+  // In u = v + w, w the speed at the step's end, the bound a − a_prev = jerk · 2 ds / u
+  // with a = u (u − 2v) / (2 ds) is the cubic f(u) = u³ − 2v u² − 2 ds a_prev u − 4 jerk ds²,
+  // increasing and convex from u_hi (where f > 0) down to its root: Newton's steps from u_hi
+  // stay above the root and need no square root.
+  const double c1 = -2.0 * v, c2 = -2.0 * ds * a_prev, c3 = -4.0 * jerk * ds * ds;
+  double u = v + w_hi;
+  for (int it = 0; it < 12; ++it) {
+    const double f = ((u + c1) * u + c2) * u + c3;
+    const double df = (3.0 * u + 2.0 * c1) * u + c2;
+    if (!(df > 0.0)) break;
+    const double step = f / df;
+    u -= step;
+    if (step <= 1e-12 * u) break;
   }
-  // Never above the root, never below the previous acceleration.
-  return std::clamp(a, a_prev, a_hi);
+  const double a = u * (u - 2.0 * v) / (2.0 * ds);
+  // Never above the limit, never below the previous acceleration.
+  return std::clamp(a, std::min(a_prev, a_hi), a_hi);
 }
 
 // Monotone cubic Hermite on [0, h] with values y0, y1 and end slopes m0, m1.
@@ -394,55 +397,233 @@ PathTrajectory::Geometry PathTrajectory::geometryAt(double sigma, bool from_left
   return g;
 }
 
+namespace {
+// A speed sample: σ, the bounds on its right (and on its left at piece boundaries) and
+// x = σ̇², first its limit, then planned.
+struct Node {
+  double sigma = 0.0;
+  double x = 0.0;
+  Bounds right;
+  int left = -1;  // index of the left-hand bounds, at piece boundaries
+  bool rest = false;
+};
+
+// With a jerk limit the acceleration steps from one sample to the next, so a step must take
+// at most this long (s) where the limit ramps the acceleration and on the step where the
+// ramp ends: the steps then stay small over any window of a few of them. Longer steps are
+// split as the passes plan them, so no pass is run twice; where the speed rides a limit
+// curve the jerk is not bounded and the grid stays as it is.
+constexpr double kJerkStep = 0.01;
+// At most this many samples are added inside one interval of the grid.
+constexpr int kMaxSplits = 64;
+// Changes of σ̈ below this are no change (for splitting).
+constexpr double kSteady = 1e-6;
+
+// The largest acceleration from speed v over ds that still closes a speed gap (to a curve
+// whose own slope is `slope`) by the interval's end with the jerk limit: a² = 2 J gap.
+double ease(double jerk, double v, double ds, double a, double gap, double slope) {
+  const double dt = std::min(stepTime(v, a, ds), 1.0);
+  const double jt = jerk * dt;
+  return slope - jt + std::sqrt(jt * jt + 2.0 * jerk * std::max(0.0, gap));
+}
+
+// Where a step from speed v should end so that it lasts about kJerkStep at the most the
+// jerk limit lets the acceleration rise after a_prev: the distance covered, or 0 for none.
+double splitDistance(double v, double a_prev, double jerk) {
+  const double a_step = a_prev + jerk * kJerkStep;
+  return std::max(0.0, v * kJerkStep + 0.5 * a_step * kJerkStep * kJerkStep);
+}
+}  // namespace
+
 void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& options) {
   // Samples of σ: each piece evenly, its ends included, so that every station is a sample.
-  sigma_.clear();
-  std::vector<bool> boundary;
+  // Bounds on either side of each sample: an interval is checked with the right-hand
+  // bounds at its start and the left-hand ones at its end, so that curvature or heading
+  // changes at piece boundaries count for the pieces they belong to. The samples are made
+  // from the end as the backward pass reaches them, so that only its output is stored.
   const double spacing = std::max(options.sample_spacing, total_sigma_ / options.max_samples);
-  for (const Piece& p : pieces_) {
-    const int n = std::max(kMinIntervals, static_cast<int>(std::ceil(p.length / spacing)));
-    for (int j = 0; j < n; ++j) {
-      sigma_.push_back(p.sigma0 + p.length * j / n);
-      boundary.push_back(j == 0);
-    }
+  std::vector<int> intervals(pieces_.size());
+  std::size_t grid_size = 1;
+  for (std::size_t p = 0; p < pieces_.size(); ++p) {
+    intervals[p] = std::max(kMinIntervals, static_cast<int>(std::ceil(pieces_[p].length / spacing)));
+    grid_size += static_cast<std::size_t>(intervals[p]);
   }
-  sigma_.push_back(total_sigma_);
-  boundary.push_back(true);
-  speedProfile(limits, boundary);
+  std::vector<Bounds> left_bounds;
+  left_bounds.reserve(pieces_.size() + 1);
+  // Stations sit on piece boundaries, so a rest is a boundary sample at a stopping station.
+  const auto stopsAtSigma = [&](double sigma) {
+    for (auto it = std::lower_bound(station_sigma_.begin(), station_sigma_.end(), sigma);
+         it != station_sigma_.end() && *it == sigma; ++it)
+      if (station_stops_[static_cast<std::size_t>(it - station_sigma_.begin())]) return true;
+    return false;
+  };
+  const auto sample = [&](double sigma, bool boundary) {
+    Node n;
+    n.sigma = sigma;
+    n.right = boundsAt(geometryAt(sigma), limits);
+    if (boundary) {
+      n.left = static_cast<int>(left_bounds.size());
+      left_bounds.push_back(boundsAt(geometryAt(sigma, true), limits));
+      n.right.x_max = std::min(n.right.x_max, left_bounds.back().x_max);
+      n.rest = sigma <= 0.0 || sigma >= total_sigma_ || stopsAtSigma(sigma);
+    }
+    n.x = n.rest ? 0.0 : n.right.x_max;
+    return n;
+  };
 
-  // With a jerk limit the acceleration steps between samples, so slow samples where it
-  // changes (near rests above all) are split at equal times until each takes at most
-  // kJerkStep: the steps stay small over any window of a few of them.
-  constexpr double kJerkStep = 0.01;
-  for (int round = 0; limits.max_jerk > 0.0 && round < 2; ++round) {
-    std::vector<double> sigma;
-    std::vector<bool> fine_boundary;
-    bool split = false;
-    for (std::size_t i = 0; i + 1 < sigma_.size(); ++i) {
-      sigma.push_back(sigma_[i]);
-      fine_boundary.push_back(boundary[i]);
-      const double dt = time_[i + 1] - time_[i];
-      const double before = i > 0 && speed_[i] > 0.0 ? accel_[i - 1] : 0.0;
-      const double after = i + 2 < sigma_.size() && speed_[i + 1] > 0.0 ? accel_[i + 1] : 0.0;
-      const bool changing = std::max(std::abs(accel_[i] - before), std::abs(accel_[i] - after)) > 1e-6;
-      const int parts = changing ? std::min(64, static_cast<int>(std::ceil(dt / kJerkStep))) : 1;
-      for (int k = 1; k < parts; ++k) {
-        const double tau = dt * k / parts;
-        const double s = sigma_[i] + speed_[i] * tau + 0.5 * accel_[i] * tau * tau;
-        if (s > sigma.back() && s < sigma_[i + 1]) {
-          sigma.push_back(s);
-          fine_boundary.push_back(false);
-          split = true;
+  const double jerk = limits.max_jerk;
+  const auto leftOf = [&](const Node& n) -> const Bounds& { return n.left < 0 ? n.right : left_bounds[n.left]; };
+
+  // Backward pass: every sample slow enough to brake into what follows. Its braking (−σ̈)
+  // per step, for the jerk limit; the samples from the end, split where needed.
+  std::vector<Node> back;
+  back.reserve((jerk > 0.0 ? 3 : 1) * grid_size);
+  back.push_back(sample(total_sigma_, true));
+  back.back().rest = true;
+  back.back().x = 0.0;
+  double back_prev = 0.0;
+  // The step from the last sample in `back` to `to`: sets to.x, returns the braking;
+  // `shaped` tells whether the jerk limit lowered it (a ramp, not a limit curve).
+  bool shaped = false;
+  const auto brake = [&](Node& to) {
+    shaped = false;
+    const Node& next = back.back();
+    const double ds = next.sigma - to.sigma;
+    const double end_lower = leftOf(next).lower(next.x);
+    double xi = std::min(to.x, next.x - 2.0 * ds * std::max(end_lower, to.right.lower(next.x)));
+    xi = std::min(to.x, next.x - 2.0 * ds * std::max(end_lower, to.right.lower(std::max(0.0, xi))));
+    xi = std::max(0.0, xi);
+    double braking = (xi - next.x) / (2.0 * ds);
+    if (jerk > 0.0 && braking > 0.0) {
+      // Ease into the braking (seen backwards: ease out of it into the limit curve).
+      const double v_next = std::sqrt(next.x);
+      const double slope = (to.right.x_max - next.right.x_max) / (2.0 * ds);
+      const double unshaped = braking;
+      braking = std::min(braking, ease(jerk, v_next, ds, braking, std::sqrt(to.right.x_max) - v_next, slope));
+      braking = jerkLimited(v_next, ds, back_prev, jerk, braking);
+      xi = std::clamp(next.x + 2.0 * ds * braking, 0.0, xi);
+      braking = (xi - next.x) / (2.0 * ds);
+      shaped = braking < unshaped - kSteady;
+    }
+    to.x = xi;
+    return braking;
+  };
+  // Braking only: where the speed rises the forward pass sets the acceleration, so a
+  // braking ramp starts from zero (a rising step here would only hold the next one down).
+  // A ramp is split up to the step after it, where the braking settles at a limit.
+  bool back_ramp = false;
+  const auto pushBack = [&](const Node& n, double braking) {
+    back.push_back(n);
+    const double settled = n.rest ? 0.0 : std::max(0.0, braking);
+    back_ramp = shaped;
+    back_prev = settled;
+  };
+  for (std::size_t p = pieces_.size(); p-- > 0;) {
+    for (int j = intervals[p]; j-- > 0;) {
+      const Node target = sample(pieces_[p].sigma0 + pieces_[p].length * j / intervals[p], j == 0);
+      Node to = target;
+      const double braking = brake(to);
+      const bool ramp = shaped || (back_ramp && std::abs(std::max(0.0, braking) - back_prev) > kSteady);
+      const bool split = ramp && stepTime(std::sqrt(back.back().x), braking, back.back().sigma - to.sigma) > kJerkStep;
+      if (split) {
+        // A long step while the braking ramps: samples about kJerkStep apart, until the
+        // braking settles or the interval is done.
+        for (int parts = 0; parts < kMaxSplits; ++parts) {
+          const double d = splitDistance(std::sqrt(back.back().x), back_prev, jerk);
+          if (!(d > 1e-9 && d < back.back().sigma - target.sigma - 1e-9)) break;
+          Node mid = sample(back.back().sigma - d, false);
+          const double b = brake(mid);
+          const bool settling = !shaped && back_ramp;
+          pushBack(mid, b);
+          if (!shaped && !settling) break;
         }
+        to = target;
+        const double b_last = brake(to);
+        pushBack(to, b_last);
+      } else {
+        pushBack(to, braking);
       }
     }
-    if (!split) break;
-    sigma.push_back(sigma_.back());
-    fine_boundary.push_back(true);
-    sigma_ = std::move(sigma);
-    boundary = std::move(fine_boundary);
-    speedProfile(limits, boundary);
   }
+  back.back().rest = true;  // the start
+
+  // Forward pass: accelerate as hard as allowed, never above the backward pass, split where
+  // a long step changes the acceleration.
+  sigma_.clear();
+  speed_.clear();
+  sigma_.reserve(back.size() + back.size() / 2);
+  speed_.reserve(sigma_.capacity());
+  sigma_.push_back(back.back().sigma);
+  speed_.push_back(back.back().x);
+  Node cur = back.back();
+  double accel_prev = 0.0;
+  // The step from cur to `to` under the cap to.x: returns x there and the acceleration.
+  const auto accelerate = [&](const Node& to, double cap, double cap_slope, double& accel) {
+    const double ds = to.sigma - cur.sigma;
+    const double start_upper = cur.right.upper(cur.x);
+    const double predicted = std::max(0.0, cur.x + 2.0 * ds * start_upper);
+    const double up = std::min(start_upper, leftOf(to).upper(predicted));
+    double next = std::clamp(cur.x + 2.0 * ds * up, 0.0, cap);
+    accel = (next - cur.x) / (2.0 * ds);
+    shaped = false;
+    if (jerk > 0.0 && accel > 0.0) {
+      const double v = std::sqrt(cur.x);
+      const double unshaped = accel;
+      accel = std::min(accel, ease(jerk, v, ds, accel, std::sqrt(cap) - v, cap_slope));
+      accel = jerkLimited(v, ds, accel_prev, jerk, accel);
+      next = std::clamp(cur.x + 2.0 * ds * accel, 0.0, next);
+      accel = (next - cur.x) / (2.0 * ds);
+      shaped = accel < unshaped - kSteady;
+    }
+    return next;
+  };
+  bool accel_ramp = false;
+  const auto advance = [&](Node to, double x, double accel) {
+    to.x = x;
+    sigma_.push_back(to.sigma);
+    speed_.push_back(x);
+    const double settled = to.rest ? 0.0 : accel;
+    accel_ramp = shaped;
+    accel_prev = settled;
+    cur = to;
+  };
+  for (std::size_t i = back.size() - 1; i-- > 0;) {
+    const Node& a = back[i + 1];
+    const Node& b = back[i];
+    const double cap_slope = (b.x - a.x) / (2.0 * (b.sigma - a.sigma));  // constant braking in between
+    double accel = 0.0;
+    const double x_end = accelerate(b, b.x, cap_slope, accel);
+    const bool ramp = shaped || (accel_ramp && std::abs(accel - accel_prev) > kSteady);
+    const bool split = ramp && stepTime(std::sqrt(cur.x), accel, b.sigma - cur.sigma) > kJerkStep;
+    if (!split) {
+      advance(b, x_end, accel);
+      continue;
+    }
+    for (int parts = 0; parts < kMaxSplits; ++parts) {
+      const double d = splitDistance(std::sqrt(cur.x), accel_prev, jerk);
+      if (!(d > 1e-9 && d < b.sigma - cur.sigma - 1e-9)) break;
+      const Node mid = sample(cur.sigma + d, false);
+      // The backward pass brakes at a constant rate over the interval: its cap in between.
+      const double cap = std::max(0.0, a.x + 2.0 * cap_slope * (mid.sigma - a.sigma));
+      double a_mid = 0.0;
+      const double x_mid = accelerate(mid, std::min(cap, mid.x), cap_slope, a_mid);
+      const bool settling = !shaped && accel_ramp;
+      advance(mid, x_mid, a_mid);
+      if (!shaped && !settling) break;
+    }
+    const double x_last = accelerate(b, b.x, cap_slope, accel);
+    advance(b, x_last, accel);
+  }
+
+  // Time at each sample, constant σ̈ in between.
+  const std::size_t count = sigma_.size();
+  time_.assign(count, 0.0);
+  accel_.assign(count, 0.0);
+  for (std::size_t i = 0; i + 1 < count; ++i)
+    accel_[i] = (speed_[i + 1] - speed_[i]) / (2.0 * (sigma_[i + 1] - sigma_[i]));
+  for (std::size_t i = 0; i < count; ++i) speed_[i] = std::sqrt(speed_[i]);
+  for (std::size_t i = 0; i + 1 < count; ++i)
+    time_[i + 1] = time_[i] + 2.0 * (sigma_[i + 1] - sigma_[i]) / std::max(speed_[i] + speed_[i + 1], 1e-12);
 
   duration_ = time_.back();
   station_times_.resize(station_sigma_.size());
@@ -451,98 +632,6 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
         std::lower_bound(sigma_.begin(), sigma_.end(), station_sigma_[k]) - sigma_.begin());
     station_times_[k] = time_[std::min(i, time_.size() - 1)];
   }
-}
-
-void PathTrajectory::speedProfile(const PathLimits& limits, const std::vector<bool>& boundary) {
-  const std::size_t count = sigma_.size();
-  std::vector<bool> rest(count, false);
-  for (std::size_t k = 0; k < station_sigma_.size(); ++k) {
-    if (!station_stops_[k]) continue;
-    const auto it = std::lower_bound(sigma_.begin(), sigma_.end(), station_sigma_[k]);
-    rest[std::min(static_cast<std::size_t>(it - sigma_.begin()), count - 1)] = true;
-  }
-  rest.front() = rest.back() = true;
-
-  // Bounds on either side of each sample: an interval is checked with the right-hand
-  // bounds at its start and the left-hand ones at its end, so that curvature or heading
-  // changes at piece boundaries count for the pieces they belong to.
-  std::vector<Bounds> right(count), left_extra;
-  std::vector<int> left_of(count, -1);  // index into left_extra at piece boundaries
-  // x = σ̇², kept in speed_ until the end.
-  std::vector<double>& x = speed_;
-  x.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    right[i] = boundsAt(geometryAt(sigma_[i]), limits);
-    if (boundary[i]) {
-      left_of[i] = static_cast<int>(left_extra.size());
-      left_extra.push_back(boundsAt(geometryAt(sigma_[i], true), limits));
-      right[i].x_max = std::min(right[i].x_max, left_extra.back().x_max);
-    }
-    x[i] = rest[i] ? 0.0 : right[i].x_max;
-  }
-  const auto limit = [&](std::size_t i) { return right[i].x_max; };
-  const auto left = [&](std::size_t i) -> const Bounds& { return left_of[i] < 0 ? right[i] : left_extra[left_of[i]]; };
-  const double jerk = limits.max_jerk;
-  // The largest acceleration from speed v over ds that still closes a speed gap (to a curve
-  // whose own slope is `slope`) by the interval's end with the jerk limit: a² = 2 J gap.
-  const auto ease = [jerk](double v, double ds, double a, double gap, double slope) {
-    const double dt = std::min(stepTime(v, a, ds), 1.0);
-    const double jt = jerk * dt;
-    return slope - jt + std::sqrt(jt * jt + 2.0 * jerk * std::max(0.0, gap));
-  };
-
-  // Backward pass: every sample slow enough to brake into what follows.
-  double back_prev = 0.0;  // previous interval's braking (−σ̈), for the jerk limit
-  for (std::size_t i = count - 1; i-- > 0;) {
-    const double ds = sigma_[i + 1] - sigma_[i];
-    const double end_lower = left(i + 1).lower(x[i + 1]);
-    double xi = std::min(x[i], x[i + 1] - 2.0 * ds * std::max(end_lower, right[i].lower(x[i + 1])));
-    xi = std::min(x[i], x[i + 1] - 2.0 * ds * std::max(end_lower, right[i].lower(std::max(0.0, xi))));
-    xi = std::max(0.0, xi);
-    double braking = (xi - x[i + 1]) / (2.0 * ds);
-    if (jerk > 0.0 && braking > 0.0) {
-      // Ease into the braking (seen backwards: ease out of it into the limit curve).
-      const double v_next = std::sqrt(x[i + 1]);
-      const double slope = (limit(i) - limit(i + 1)) / (2.0 * ds);
-      braking = std::min(braking, ease(v_next, ds, braking, std::sqrt(limit(i)) - v_next, slope));
-      braking = jerkLimited(v_next, ds, back_prev, jerk, braking);
-      xi = std::clamp(x[i + 1] + 2.0 * ds * braking, 0.0, xi);
-      braking = (xi - x[i + 1]) / (2.0 * ds);
-    }
-    x[i] = xi;
-    back_prev = rest[i] ? 0.0 : braking;
-  }
-
-  // Forward pass: accelerate as hard as allowed, never above the backward pass.
-  std::vector<double> backward;
-  if (jerk > 0.0) backward = x;
-  double accel_prev = 0.0;
-  for (std::size_t i = 0; i + 1 < count; ++i) {
-    const double ds = sigma_[i + 1] - sigma_[i];
-    const double start_upper = right[i].upper(x[i]);
-    const double predicted = std::max(0.0, x[i] + 2.0 * ds * start_upper);
-    const double up = std::min(start_upper, left(i + 1).upper(predicted));
-    double next = std::clamp(x[i] + 2.0 * ds * up, 0.0, x[i + 1]);
-    double accel = (next - x[i]) / (2.0 * ds);
-    if (jerk > 0.0 && accel > 0.0) {
-      const double v = std::sqrt(x[i]);
-      const double slope = (backward[i + 1] - backward[i]) / (2.0 * ds);
-      accel = std::min(accel, ease(v, ds, accel, std::sqrt(backward[i + 1]) - v, slope));
-      accel = jerkLimited(v, ds, accel_prev, jerk, accel);
-      next = std::clamp(x[i] + 2.0 * ds * accel, 0.0, next);
-      accel = (next - x[i]) / (2.0 * ds);
-    }
-    x[i + 1] = next;
-    accel_prev = rest[i + 1] ? 0.0 : accel;
-  }
-
-  // Time at each sample, constant σ̈ in between.
-  time_.assign(count, 0.0);
-  accel_.assign(count, 0.0);
-  for (std::size_t i = 0; i + 1 < count; ++i) accel_[i] = (x[i + 1] - x[i]) / (2.0 * (sigma_[i + 1] - sigma_[i]));
-  for (std::size_t i = 0; i < count; ++i) speed_[i] = std::sqrt(x[i]);
-  for (std::size_t i = 0; i + 1 < count; ++i)
-    time_[i + 1] = time_[i] + 2.0 * (sigma_[i + 1] - sigma_[i]) / std::max(speed_[i] + speed_[i + 1], 1e-12);
 }
 
 void PathTrajectory::timed(const std::vector<PathWaypoint>& waypoints, const PathLimits& limits) {

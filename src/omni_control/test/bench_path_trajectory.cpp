@@ -56,6 +56,14 @@ void BM_PathTrajectory50Jerk(benchmark::State& state) {
   planPath(state, limits, {});
 }
 
+void BM_PathTrajectory50JerkBlended(benchmark::State& state) {
+  omni_control::PathLimits limits;
+  limits.max_jerk = 3.0;
+  omni_control::PathOptions options;
+  options.corner_tolerance = 0.05;
+  planPath(state, limits, options);
+}
+
 // Sampling the planned trajectory, as a follower would every control cycle.
 void BM_PathTrajectoryAt(benchmark::State& state) {
   const omni_control::PathTrajectory trajectory({0.0, 0.0, 0.0}, windingPath(), {});
@@ -72,5 +80,6 @@ BENCHMARK(BM_Baseline_LineTrajectory)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PathTrajectory50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PathTrajectory50Blended)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PathTrajectory50Jerk)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PathTrajectory50JerkBlended)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PathTrajectoryAt)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -470,3 +470,45 @@ TEST(PathTrajectory, WindingPathOfFiftyWaypointsWithinLimits) {
     EXPECT_LE(std::hypot(s.pose.x - points[i].pose.x, s.pose.y - points[i].pose.y), cut.corner_tolerance + 1e-9);
   }
 }
+
+TEST(PathTrajectory, JerkLimitedWindingPathStaysNearItsUnlimitedDuration) {
+  // The benchmark's path again: the jerk limit costs a few per cent of time, never a stall
+  // (a sample at rest inside a blend once made the duration astronomically long).
+  std::vector<PathWaypoint> points;
+  for (int i = 1; i <= 50; ++i) {
+    const double u = 0.2 * i;
+    points.push_back({{u, 0.6 * std::sin(1.3 * u) + ((i % 7) == 0 ? 0.15 : 0.0), 0.4 * std::sin(0.5 * u)}, 0.0});
+  }
+  PathLimits limits;
+  PathOptions cut;
+  cut.corner_tolerance = 0.05;
+  const PathTrajectory stopped({0.0, 0.0, 0.0}, points, limits);
+  const PathTrajectory blended({0.0, 0.0, 0.0}, points, limits, cut);
+  limits.max_jerk = 3.0;
+  const PathTrajectory smooth_stopped({0.0, 0.0, 0.0}, points, limits);
+  const PathTrajectory smooth_blended({0.0, 0.0, 0.0}, points, limits, cut);
+  std::printf("winding 50, jerk 3: stopped %.3f s (without jerk %.3f s), blended %.3f s (without jerk %.3f s)\n",
+              smooth_stopped.duration(), stopped.duration(), smooth_blended.duration(), blended.duration());
+  EXPECT_GT(smooth_stopped.duration(), stopped.duration());
+  EXPECT_LT(smooth_stopped.duration(), 1.25 * stopped.duration());
+  EXPECT_GT(smooth_blended.duration(), blended.duration());
+  EXPECT_LT(smooth_blended.duration(), 1.25 * blended.duration());
+  // Within 2 % of the duration the jerk-limited stopped path had before planning was sped up.
+  EXPECT_NEAR(smooth_stopped.duration(), 49.654, 0.02 * 49.654);
+  expectWithinLimits(smooth_stopped, limits);
+  expectWithinLimits(smooth_blended, limits);
+}
+
+TEST(PathTrajectory, JerkLimitHoldsOnAStraightRunWithStops) {
+  // Along x only, so the along-path acceleration is the world x acceleration.
+  PathLimits limits;
+  limits.max_jerk = 3.0;
+  const auto run = waypoints({{0.6, 0.0, 0.0}, {0.0, 0.0, 0.0}, {1.5, 0.0, 0.0}});
+  const PathTrajectory path({0.0, 0.0, 0.0}, run, limits);
+  const double h = 0.05;
+  double peak = 0.0;
+  for (double t = 0.0; t + h <= path.duration(); t += 1e-3)
+    peak = std::max(peak, std::abs(path.at(t + h).acceleration.vx - path.at(t).acceleration.vx) / h);
+  EXPECT_LE(peak, 1.25 * limits.max_jerk);
+  expectWithinLimits(path, limits);
+}

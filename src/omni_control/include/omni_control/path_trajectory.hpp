@@ -115,9 +115,9 @@ class PathTrajectory {
   // there rather than the one starting there.
   Geometry geometryAt(double sigma, bool from_left = false) const;
   void build(const Pose2D& start, const std::vector<PathWaypoint>& waypoints, const PathOptions& options);
+  // The speed profile: a backward and a forward pass over samples of σ, with a jerk limit
+  // adding samples inside long steps where the acceleration ramps.
   void timeOptimal(const PathLimits& limits, const PathOptions& options);
-  // The speed profile over the samples sigma_ (boundary: at a piece boundary).
-  void speedProfile(const PathLimits& limits, const std::vector<bool>& boundary);
   void timed(const std::vector<PathWaypoint>& waypoints, const PathLimits& limits);
   // σ at t (clamped to [0, duration]), with its first two time derivatives.
   double sigmaAt(double t, double& rate, double& accel) const;
