@@ -78,4 +78,6 @@ if(CATKIN_ENABLE_TESTING)
     CALIBRATE_EXTRINSICS_PATH="$<TARGET_FILE:calibrate_extrinsics>")
   add_dependencies(test_${PROJECT_NAME}_calibration calibrate_extrinsics)
   add_rostest(test/capture.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
+  # Intrinsics from OpenCV's sample chessboard photos through Debian's camera_calibration.
+  add_rostest(test/intrinsics.test DEPENDENCIES ${PROJECT_NAME}_nodelets camera_tf_publisher)
 endif()

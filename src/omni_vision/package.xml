@@ -35,6 +35,8 @@
   <exec_depend>rospy</exec_depend>
   <!-- rosrun image_view image_view: the debug image and masks without rviz -->
   <exec_depend>image_view</exec_depend>
+  <test_depend>camera_calibration</test_depend>
+  <test_depend>image_geometry</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
   <test_depend>python3-numpy</test_depend>

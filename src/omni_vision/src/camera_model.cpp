@@ -55,8 +55,11 @@ Eigen::Vector3d CameraModel::rayInWorld(const cv::Point2d& pixel) const {
     const double yn = (pixel.y - k(1, 2)) / k(1, 1);
     ray << (pixel.x - k(0, 2) - k(0, 1) * yn) / k(0, 0), yn, 1.0;
   } else {
+    // Iterated to convergence: undistortPoints' default five iterations leave pixels off by
+    // several pixels near the corners of a strongly distorted lens.
     std::vector<cv::Point2d> in{pixel}, out;
-    cv::undistortPoints(in, out, K_, D_);
+    cv::undistortPoints(in, out, K_, D_, cv::noArray(), cv::noArray(),
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
     ray << out[0].x, out[0].y, 1.0;
   }
   return (world_from_optical_.linear() * ray).normalized();
