@@ -1,5 +1,7 @@
 #include "omni_description/urdf_geometry.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -208,6 +210,72 @@ std::vector<MarkerGeometry> markersFromUrdf(const std::string& urdf_xml,
     out.push_back(m);
   }
   return out;
+}
+
+namespace {
+
+// How far a shape reaches along the unit direction e from its centre, given its pose in
+// base_link (for a cylinder: its axis is the z of that pose).
+double reach(const urdf::Geometry& g, const Eigen::Matrix3d& r, const Eigen::Vector3d& e) {
+  switch (g.type) {
+    case urdf::Geometry::SPHERE:
+      return static_cast<const urdf::Sphere&>(g).radius;
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      const double along = std::abs(e.dot(r.col(2)));
+      return along * 0.5 * c.length + c.radius * std::sqrt(std::max(0.0, 1.0 - along * along));
+    }
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      return 0.5 * (std::abs(e.dot(r.col(0))) * b.dim.x + std::abs(e.dot(r.col(1))) * b.dim.y +
+                    std::abs(e.dot(r.col(2))) * b.dim.z);
+    }
+    default:
+      throw std::runtime_error("robot hull: a mesh shape has no known bound");
+  }
+}
+
+}  // namespace
+
+RobotHull hullFromUrdf(const std::string& urdf_xml, const std::string& base_link) {
+  const urdf::ModelInterfaceSharedPtr model = parse(urdf_xml, base_link);
+  std::vector<urdf::LinkSharedPtr> links;
+  model->getLinks(links);
+  RobotHull hull;
+  bool any = false;
+  constexpr int kDirections = 72;  // horizontal directions sampled: 5 deg, under 0.4 % short
+  for (const auto& link : links) {
+    // The link's frame in base_link, through its joint at angle zero if it moves.
+    const Eigen::Isometry3d link_pose =
+        link->name == base_link ? Eigen::Isometry3d::Identity()
+        : link->parent_joint && link->parent_joint->type != urdf::Joint::FIXED
+            ? jointInBase(*model, *link->parent_joint, base_link)
+            : linkInBase(*model, link->name, base_link);
+    std::vector<std::pair<const urdf::Geometry*, urdf::Pose>> shapes;
+    for (const auto& v : link->visual_array)
+      if (v && v->geometry) shapes.emplace_back(v->geometry.get(), v->origin);
+    for (const auto& c : link->collision_array)
+      if (c && c->geometry) shapes.emplace_back(c->geometry.get(), c->origin);
+    if (link->visual_array.empty() && link->visual && link->visual->geometry)
+      shapes.emplace_back(link->visual->geometry.get(), link->visual->origin);
+    if (link->collision_array.empty() && link->collision && link->collision->geometry)
+      shapes.emplace_back(link->collision->geometry.get(), link->collision->origin);
+    for (const auto& [geometry, origin] : shapes) {
+      const Eigen::Isometry3d pose = link_pose * toEigen(origin);
+      const Eigen::Vector3d& c = pose.translation();
+      hull.height = std::max(hull.height, c.z() + reach(*geometry, pose.linear(), Eigen::Vector3d::UnitZ()));
+      for (int k = 0; k < kDirections; ++k) {
+        const double a = 2.0 * M_PI * k / kDirections;
+        const Eigen::Vector3d e(std::cos(a), std::sin(a), 0.0);
+        hull.radius = std::max(hull.radius, c.dot(e) + reach(*geometry, pose.linear(), e));
+      }
+      any = true;
+    }
+  }
+  if (!any) throw std::runtime_error("robot hull: the URDF has no shape");
+  // The sampled directions miss a shape's farthest point by at most 1 - cos(2.5 deg).
+  hull.radius /= std::cos(M_PI / kDirections);
+  return hull;
 }
 
 }  // namespace omni_description

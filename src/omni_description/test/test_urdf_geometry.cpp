@@ -122,3 +122,18 @@ TEST(UrdfGeometry, MarkersAreTheTwoBallsOfInterfaces) {
   EXPECT_GT(markers[1].rgba(1), markers[1].rgba(2));  // green
   EXPECT_THROW(markersFromUrdf(readFile(OMNI_URDF_PATH), {"chassis_link"}), std::runtime_error);
 }
+
+TEST(UrdfGeometry, HullHoldsWheelsAndMarkers) {
+  const RobotHull hull = hullFromUrdf(readFile(OMNI_URDF_PATH));
+  // The wheels' outer faces at 0.15 + 0.015 m; the balls' tops at 0.20 + 0.02 m.
+  EXPECT_GE(hull.radius, 0.165);
+  EXPECT_LT(hull.radius, 0.175);
+  EXPECT_NEAR(hull.height, 0.22, 1e-9);
+  EXPECT_THROW(hullFromUrdf("<robot name='r'><link name='base_link'/></robot>"), std::runtime_error);
+  const RobotHull box = hullFromUrdf(
+      "<robot name='r'><link name='base_link'><visual><origin xyz='0.1 0 0.5' rpy='0 0 0'/>"
+      "<geometry><box size='0.2 0.4 1.0'/></geometry></visual></link></robot>");
+  EXPECT_NEAR(box.height, 1.0, 1e-9);
+  EXPECT_GE(box.radius, std::hypot(0.2, 0.2) - 1e-9);
+  EXPECT_LT(box.radius, std::hypot(0.2, 0.2) * 1.01);
+}

@@ -42,6 +42,17 @@ std::vector<MarkerGeometry> markersFromUrdf(
     const std::vector<std::string>& links = {"marker_center_link", "marker_heading_link"},
     const std::string& base_link = "base_link");
 
+// The vertical cylinder about base_link's z axis that holds the whole robot: every visual and
+// collision shape of every link (cylinders, spheres, boxes), from the floor up to the top of
+// the highest one. Links below moving joints are taken at joint angle zero: a wheel and its
+// rollers turn inside the wheel's own cylinder. What an overhead camera sees of the robot lies
+// inside it. Throws std::runtime_error for a URDF with no shape, or with a mesh (no bound known).
+struct RobotHull {
+  double radius = 0.0;  // m, from the z axis of base_link
+  double height = 0.0;  // m, above the floor (z = 0 of base_link)
+};
+RobotHull hullFromUrdf(const std::string& urdf_xml, const std::string& base_link = "base_link");
+
 // The default wheel joint names, in the order of the paper's eq. 1.
 std::vector<std::string> defaultWheelJoints();
 
