@@ -8,18 +8,18 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
   geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs pluginlib roscpp
-  rosgraph_msgs sensor_msgs tf2 tf2_eigen tf2_ros)
+  rosgraph_msgs sensor_msgs std_srvs tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
 
-generate_dynamic_reconfigure_options(cfg/TrackerParams.cfg)
+generate_dynamic_reconfigure_options(cfg/TrackerParams.cfg cfg/ObstacleParams.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles
   CATKIN_DEPENDS camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater
     dynamic_reconfigure geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs
-    pluginlib roscpp rosgraph_msgs sensor_msgs tf2 tf2_eigen tf2_ros
+    pluginlib roscpp rosgraph_msgs sensor_msgs std_srvs tf2 tf2_eigen tf2_ros
   DEPENDS EIGEN3 OpenCV
 )
 
@@ -29,6 +29,11 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenC
 # ROS-free core of the tracker: camera model (exact pixel <-> world), marker detection.
 add_library(${PROJECT_NAME}_core src/camera_model.cpp src/marker_tracker.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
+
+# ROS-free obstacle sensing: floor model, segmentation, floor grid geometry, self-mask, map.
+add_library(${PROJECT_NAME}_obstacles src/floor_model.cpp src/floor_segmenter.cpp src/floor_grid.cpp
+  src/obstacle_map.cpp src/robot_self_mask.cpp src/obstacle_sensor.cpp)
+target_link_libraries(${PROJECT_NAME}_obstacles ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # Extrinsic calibration (ROS-free): camera pose in world from measured floor points.
 add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp)
@@ -40,16 +45,17 @@ target_link_libraries(calibrate_extrinsics ${PROJECT_NAME}_calibration ${catkin_
 add_dependencies(calibrate_extrinsics ${catkin_EXPORTED_TARGETS})
 install(TARGETS calibrate_extrinsics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Thin ROS layer: every nodelet of the package (camera capture, tracker), in one plugin library.
-add_library(${PROJECT_NAME}_nodelets src/capture_nodelet.cpp src/tracker_nodelet.cpp)
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+# Thin ROS layer: every nodelet of the package (camera capture, tracker, obstacle sensing), in
+# one plugin library.
+add_library(${PROJECT_NAME}_nodelets src/capture_nodelet.cpp src/tracker_nodelet.cpp src/obstacle_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 # The camera -> world static transform from the extrinsics YAML.
 add_executable(camera_tf_publisher src/camera_tf_publisher.cpp)
 target_link_libraries(camera_tf_publisher ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -69,6 +75,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_executable_with_gtest(bench_tracker test/bench_tracker.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_tracker ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_tracker)
+
+  # Obstacle sensing on synthetic frames of the seed camera (test/obstacle_scene.hpp).
+  catkin_add_gtest(test_${PROJECT_NAME}_obstacles test/test_floor_model.cpp test/test_floor_segmenter.cpp
+    test/test_floor_grid.cpp test/test_obstacle_map.cpp test/test_robot_self_mask.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_obstacles ${PROJECT_NAME}_obstacles gtest_main)
+
+  catkin_add_executable_with_gtest(bench_obstacles test/bench_obstacles.cpp EXCLUDE_FROM_ALL)
+  target_link_libraries(bench_obstacles ${PROJECT_NAME}_obstacles benchmark::benchmark)
+  add_dependencies(tests bench_obstacles)
 
   catkin_add_gtest(test_${PROJECT_NAME}_calibration test/test_extrinsic_calibration.cpp
     test/test_calibrate_extrinsics_cli.cpp)

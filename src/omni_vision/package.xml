@@ -5,7 +5,8 @@
   <description>
     Pose of the omni base from an external camera: colour-marker tracking (HSV threshold,
     labelling, noise removal, centroids, exact pixel-to-world), the camera-to-world
-    transform and its calibration, and camera capture.
+    transform and its calibration, camera capture, and obstacle sensing from the same camera
+    (a learned floor model, segmentation, and an occupancy grid of the floor).
   </description>
   <maintainer email="omni@example.com">Omni Stack Team</maintainer>
   <license>BSD-3-Clause</license>
@@ -29,6 +30,7 @@
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>tf2</depend>
   <depend>tf2_eigen</depend>
   <depend>tf2_ros</depend>

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include "obstacle_scene.hpp"
+#include "omni_vision/obstacle_sensor.hpp"
+
+using namespace omni_vision;
+
+namespace {
+
+// The URDF's hull (hullFromUrdf): the wheels' outer corners at 0.172 m, the balls' tops at 0.22 m.
+constexpr double kHullRadius = 0.173, kHullHeight = 0.22;
+
+struct Fixture {
+  CameraModel camera = scene::seedCamera();
+  cv::Mat floor = scene::carpet({320, 240}, 31);
+  cv::RNG rng{4};
+  ObstacleSensor sensor{camera, kHullRadius, kHullHeight, ObstacleSensorConfig{}};
+
+  // Learns with the robot standing at `robot` (its pixels not learned).
+  explicit Fixture(const Eigen::Vector3d& robot) {
+    sensor.startLearning(30);
+    bool learned = false;
+    while (!learned)
+      sensor.process(scene::render(floor, camera, {}, &robot, {1.0, 2.0}, rng), RobotPlacement{robot.head<2>(), 0.0},
+                     0.0, &learned);
+  }
+  void see(const Eigen::Vector3d* robot, const std::vector<scene::Prism>& prisms = {}) {
+    std::optional<RobotPlacement> at;
+    if (robot) at = RobotPlacement{robot->head<2>(), 0.0};
+    ASSERT_TRUE(sensor.process(scene::render(floor, camera, prisms, robot, {1.0, 2.0}, rng), at, 0.0));
+  }
+  std::int8_t at(const Eigen::Vector2d& p) const {
+    return sensor.map().values()[static_cast<std::size_t>(sensor.map().grid().cellAt(p.x(), p.y()))];
+  }
+};
+
+}  // namespace
+
+TEST(RobotSelfMask, ImageCoversTheDrawnRobot) {
+  const CameraModel camera = scene::seedCamera();
+  const RobotSelfMask mask(camera, kHullRadius, kHullHeight);
+  for (const Eigen::Vector3d& pose : {Eigen::Vector3d(0, 2, 0), Eigen::Vector3d(0.6, 1.1, 2.0), Eigen::Vector3d(-0.7, 3.0, -1.0)}) {
+    cv::Mat drawn = cv::Mat::zeros(240, 320, CV_8UC3);
+    scene::drawRobot(drawn, camera, pose);
+    cv::Mat robot_pixels, covered;
+    cv::cvtColor(drawn, robot_pixels, cv::COLOR_BGR2GRAY);
+    robot_pixels = robot_pixels > 0;
+    // 1 cm round the hull covers the drawing's anti-aliased edges.
+    mask.drawImage(pose.head<2>(), 0.01, covered);
+    EXPECT_GT(cv::countNonZero(robot_pixels), 100);
+    EXPECT_EQ(cv::countNonZero(robot_pixels & ~covered), 0) << pose.transpose();
+  }
+  EXPECT_THROW(RobotSelfMask(camera, 0.0, 0.2), std::invalid_argument);
+}
+
+TEST(RobotSelfMask, CellsUnderTheHull) {
+  const CameraModel camera = scene::seedCamera();
+  const RobotSelfMask mask(camera, kHullRadius, kHullHeight);
+  const GridSpec grid = gridOverView(camera, 0.02, 6.0);
+  std::vector<std::uint8_t> keep;
+  mask.markCells(grid, {0.1, 2.0}, 0.03, keep);
+  int n = 0;
+  for (int c = 0; c < grid.cells(); ++c) {
+    const bool inside = (grid.centre(c) - Eigen::Vector2d(0.1, 2.0)).norm() <= kHullRadius + 0.03;
+    EXPECT_EQ(keep[static_cast<std::size_t>(c)] != 0, inside);
+    n += inside;
+  }
+  EXPECT_NEAR(n, M_PI * std::pow(kHullRadius + 0.03, 2) / (0.02 * 0.02), 10);
+}
+
+TEST(RobotSelfMask, TheRobotNeverMapsItselfAndItsHullIsFreeUnseen) {
+  const Eigen::Vector3d start(0.0, 1.6, 0.0);
+  Fixture f(start);
+  // Drives a circle, turning: never an occupied cell, the hull always free.
+  for (int k = 0; k < 40; ++k) {
+    const double a = 2.0 * M_PI * k / 40;
+    const Eigen::Vector3d pose(0.4 * std::sin(a), 1.6 + 0.6 * (1 - std::cos(a)), 2 * a);
+    f.see(&pose);
+    ASSERT_EQ(f.sensor.map().occupiedCount(), 0) << "step " << k;
+    EXPECT_EQ(f.at(pose.head<2>()), ObstacleMap::kFree);
+  }
+  // The floor under the robot while the floor was learned has no model: once the robot has
+  // left it, it is unknown.
+  const Eigen::Vector3d away(0.5, 2.8, 0.0);
+  f.see(&away);
+  EXPECT_EQ(f.at(start.head<2>()), ObstacleMap::kUnknown);
+  EXPECT_EQ(f.sensor.map().occupiedCount(), 0);
+}
+
+TEST(RobotSelfMask, FloorHiddenOnlyByTheRobotKeepsItsLastValue) {
+  const Eigen::Vector3d away(0.6, 1.2, 0.0);
+  Fixture f(away);
+  const scene::Prism box = scene::box(0.0, 2.4, 0.0, 0.12, 0.12, 0.1, cv::Scalar(40, 40, 200));
+  f.see(&away, {box});
+  ASSERT_EQ(f.at({0.0, 2.4}), ObstacleMap::kOccupied);
+  ASSERT_EQ(f.at({0.0, 2.29}), ObstacleMap::kFree);
+  // The robot stops just in front of the box, hiding it and the floor in front of it.
+  const Eigen::Vector3d front(0.0, 2.12, 0.0);
+  f.see(&front, {box});
+  EXPECT_EQ(f.at({0.0, 2.4}), ObstacleMap::kOccupied);
+  EXPECT_EQ(f.at({0.0, 2.29}), ObstacleMap::kFree);
+  // Without a pose, the robot is an obstacle like any other: why its pose is needed.
+  f.sensor.process(scene::render(f.floor, f.camera, {box}, &front, {1.0, 2.0}, f.rng), std::nullopt, 0.0);
+  EXPECT_EQ(f.at({0.0, 2.0}), ObstacleMap::kOccupied);
+}
