@@ -31,8 +31,8 @@ add_library(${PROJECT_NAME}_core src/camera_model.cpp src/marker_tracker.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # ROS-free obstacle sensing: floor model, segmentation, floor grid geometry, self-mask, map.
-add_library(${PROJECT_NAME}_obstacles src/floor_model.cpp src/floor_segmenter.cpp src/floor_grid.cpp
-  src/obstacle_map.cpp src/robot_self_mask.cpp src/obstacle_sensor.cpp)
+add_library(${PROJECT_NAME}_obstacles src/floor_grid.cpp src/floor_model.cpp src/floor_segmenter.cpp
+  src/obstacle_map.cpp src/obstacle_sensor.cpp src/robot_self_mask.cpp)
 target_link_libraries(${PROJECT_NAME}_obstacles ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # Extrinsic calibration (ROS-free): camera pose in world from measured floor points.
@@ -47,7 +47,7 @@ install(TARGETS calibrate_extrinsics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DE
 
 # Thin ROS layer: every nodelet of the package (camera capture, tracker, obstacle sensing), in
 # one plugin library.
-add_library(${PROJECT_NAME}_nodelets src/capture_nodelet.cpp src/tracker_nodelet.cpp src/obstacle_nodelet.cpp)
+add_library(${PROJECT_NAME}_nodelets src/capture_nodelet.cpp src/obstacle_nodelet.cpp src/tracker_nodelet.cpp)
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
@@ -55,7 +55,7 @@ add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORT
 add_executable(camera_tf_publisher src/camera_tf_publisher.cpp)
 target_link_libraries(camera_tf_publisher ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles ${PROJECT_NAME}_nodelets
+install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_obstacles
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

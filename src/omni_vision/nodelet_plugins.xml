@@ -14,4 +14,13 @@
       reconnecting when the device vanishes, with diagnostics.
     </description>
   </class>
+  <class name="omni_vision/ObstacleSensor" type="omni_vision::ObstacleSensorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      Obstacle sensing: the camera image against a learned model of the empty floor, with the
+      robot's own image masked out at its tracked pose, gives the obstacle map
+      (/omni_vision/obstacles, nav_msgs/OccupancyGrid in world); /omni_vision/learn_floor
+      learns the floor again.
+    </description>
+  </class>
 </library>

@@ -1,11 +1,13 @@
 <launch>
-  <!-- The marker tracker on /camera/image_raw + /camera/camera_info, in a nodelet manager
-       (its own, or the camera's), plus the static camera transform. Used by the top-level
-       vision.launch, sim.launch and robot.launch. -->
+  <!-- The marker tracker and the obstacle sensing on /camera/image_raw + /camera/camera_info,
+       in a nodelet manager (its own, or the camera's), plus the static camera transform. Used
+       by the top-level vision.launch, sim.launch and robot.launch. -->
   <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's value"/>
   <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the YAML's"/>
   <arg name="extrinsics" default="$(find omni_vision)/config/extrinsics_seed.yaml"/>
   <arg name="markers" default="$(find omni_vision)/config/markers.yaml"/>
+  <arg name="floor_model" default="" doc="the obstacle sensing's saved floor model (learn_floor writes it); empty or missing: the floor is learned at start"/>
+  <arg name="obstacles_config" default="$(find omni_vision)/config/obstacles.yaml"/>
   <arg name="manager" default="vision_manager" doc="nodelet manager the tracker loads into"/>
   <arg name="start_manager" default="true" doc="false: join a manager started elsewhere (with the camera)"/>
   <arg name="load_description" default="true" doc="load robot_description (the markers' geometry)"/>
@@ -22,6 +24,13 @@
          manager's clock, which this remapping does not touch. -->
     <remap from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg markers)"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="obstacle_sensor" clear_params="true" output="screen"
+        args="load omni_vision/ObstacleSensor $(arg manager)">
+    <remap from="/clock" to="/clock_unused"/>
+    <rosparam command="load" file="$(arg obstacles_config)"/>
+    <param name="floor_model" value="$(arg floor_model)"/>
   </node>
 
   <node pkg="omni_vision" type="camera_tf_publisher" name="camera_tf" clear_params="true" output="screen">
