@@ -6,8 +6,8 @@ analyzers:
   camera:
     type: diagnostic_aggregator/GenericAnalyzer
     path: Camera
-    # the tracker (camera_manager or vision_manager) and the V4L2 capture
-    contains: [': marker_tracker', ': Capture']
+    # the tracker and the obstacle sensing (camera_manager or vision_manager), the V4L2 capture
+    contains: [': marker_tracker', ': obstacle_sensor', ': Capture']
   control:
     type: diagnostic_aggregator/GenericAnalyzer
     path: Control

@@ -10,6 +10,7 @@
        doc="camera_height and camera_tilt_deg, as calibrate_extrinsics writes them; the default is the seed camera's"/>
   <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's"/>
   <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the extrinsics YAML's"/>
+  <arg name="floor_model" default="" doc="the obstacle sensing's saved floor model (/omni_vision/learn_floor writes it); empty or missing: the floor is learned at start"/>
   <arg name="joy" default="true"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
@@ -63,6 +64,7 @@
       <arg name="extrinsics" value="$(arg extrinsics)"/>
       <arg name="camera_height" value="$(arg camera_height)"/>
       <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+      <arg name="floor_model" value="$(arg floor_model)"/>
     </include>
     </group>
   </group>

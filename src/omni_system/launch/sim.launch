@@ -24,7 +24,8 @@
   <arg name="obstacles" default="" doc="a YAML list of obstacles to place in the world ($(find omni_sim)/config/obstacles_example.yaml)"/>
   <arg name="floor_model" default=""
        doc="the obstacle sensing's saved floor model; empty: it learns the empty floor at start, and the obstacles are placed after that"/>
-  <arg name="obstacles_at" default="$(eval 0.0 if floor_model else 1.0)" doc="s of simulated time at which the obstacles are placed"/>
+  <arg name="obstacles_at" default="$(eval 0.0 if floor_model else 2.0)"
+       doc="s of simulated time at which the obstacles are placed (the floor is learned from the first 30 frames, 1 s)"/>
   <!-- The paper's two-PC split (README "Two PCs"): run `pc:=control` on the robot's PC and
        `pc:=vision` on the camera's, against one master. The groups below are not indented, to
        keep this file's history readable. -->
@@ -82,6 +83,7 @@
     <arg name="load_description" value="$(eval pc == 'vision')"/>
     <arg name="camera_height" value="$(arg camera_height)"/>
     <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
+    <arg name="floor_model" value="$(arg floor_model)"/>
   </include>
   </group>
 

@@ -15,6 +15,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 # Every status of the simulation, and the group it belongs to.
 GROUP_OF = {
     'camera_manager: marker_tracker': 'Camera',
+    'camera_manager: obstacle_sensor': 'Camera',
     'control_loop: control_loop': 'Control',
     'control_loop: base_controller': 'Control',
     'pose_fusion: pose_fusion': 'Control',
