@@ -29,12 +29,13 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core: kinematics, base controller and odometry, trajectory and PID follower, goal
-# checks, command mux, teleop, joystick events, pose fusion (the URDF is read by
-# omni_description_urdf).
+# checks, command mux, teleop, joystick events, pose fusion, the global planner on an
+# occupancy grid and its path checks (the URDF is read by omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
   src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
-  src/pose_fusion.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
+  src/pose_fusion.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp
+  src/occupancy_grid.cpp src/grid_inflation.cpp src/grid_planner.cpp src/path_check.cpp src/robot_footprint.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -90,11 +91,21 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
+  # The global planner: optimality against exact shortest paths, refusals, inflation (the
+  # robot's radius from the URDF), the replanning and braking decisions.
+  catkin_add_gtest(test_${PROJECT_NAME}_planner
+    test/test_grid_inflation.cpp test/test_grid_planner.cpp test/test_path_check.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_planner ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
+  target_compile_definitions(test_${PROJECT_NAME}_planner PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
+
   # Benchmarks are built with the tests and run by `make bench`, never as tests.
   find_package(benchmark REQUIRED)
   catkin_add_executable_with_gtest(bench_path_trajectory test/bench_path_trajectory.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_path_trajectory ${PROJECT_NAME}_core benchmark::benchmark)
   add_dependencies(tests bench_path_trajectory)
+  catkin_add_executable_with_gtest(bench_planner test/bench_planner.cpp EXCLUDE_FROM_ALL)
+  target_link_libraries(bench_planner ${PROJECT_NAME}_core benchmark::benchmark)
+  add_dependencies(tests bench_planner)
 
   add_rostest(test/control_loop.test)
   add_rostest(test/bad_parameters.test)
