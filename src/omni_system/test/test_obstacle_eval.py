@@ -98,6 +98,11 @@ class ObstacleEval(unittest.TestCase):
         m = ev.evaluate(grid_of(values), [], self.robot, CAMERA)
         self.assertGreater(m['robot_occupied'], 10)
 
+    def test_near_cells_grow_by_whole_cells(self):
+        g = grid_of(np.zeros((10, 10), np.int16))
+        self.assertEqual(ev.near_cells(g, {55}), {44, 45, 46, 54, 55, 56, 64, 65, 66})
+        self.assertEqual(len(ev.near_cells(g, {0}, steps=2)), 9)
+
     def test_layouts_keep_their_rules(self):
         for seed in range(30):
             layout = ev.random_layout(seed, self.robot, FLOOR_RGB)

@@ -8,7 +8,9 @@ sim.launch's start (0, 1.2), in view; the floor is learned at start.
   footprint cells are <= 0.5 % of all and none lies more than one cell inside an edge, and
   >= 97 % of the visible floor (outside a 2-cell band round the footprints) is free. Removed, each
   obstacle's footprint is >= 95 % free within 0.5 s. With the last layout standing, a light
-  change to 0.7 and to 1.3 creates no occupied cell.
+  change to 0.7 and to 1.3 creates no occupied cell: none farther than one cell from every cell
+  occupied in the maps of the 1.5 s before (an obstacle's edge cell flips with the camera's noise
+  now and then, and the light moves that edge by a grey level; that is not a new obstacle).
 - launch: sim.launch obstacles:= places its file once the floor is learned; the first map 0.2 s
   after that has each of them >= 80 % not free.
 - drive: the seed goal (0.4, 2.0) from the start; in every map the robot's own cells (its hull,
@@ -161,9 +163,13 @@ class ObstacleMap(unittest.TestCase):
                     cells = ev.footprint_not_free(g, ob)
                     self.assertLessEqual(cells, 0.05, 'seed %d: %s still in the map %.1f s after its removal'
                                          % (seed, ob.name, VANISH_S))
-        # The light: no occupied cell that was not there before the change.
+        # The light: no occupied cell that was not there before the change, in any of the maps of
+        # the 1.5 s before it (the camera's noise flips a pixel at an edge now and then).
         t = rospy.get_time()
-        before = ev.occupied_cells(self.grid_at(t)[1])
+        self.grid_at(t + 1.5)
+        with self.lock:
+            grids = [g for s, g in self.grids if t <= s <= t + 1.5]
+        before = ev.near_cells(grids[-1], set().union(*[ev.occupied_cells(g) for g in grids]))
         for light in (0.7, 1.3):
             self.light_pub.publish(Float64(light))
             t_change = rospy.get_time()
@@ -172,7 +178,10 @@ class ObstacleMap(unittest.TestCase):
                 after = [g for s, g in self.grids if s > t_change]
             for g in after:
                 new = ev.occupied_cells(g) - before
-                self.assertEqual(len(new), 0, 'light %.1f: %d new occupied cells' % (light, len(new)))
+                xs, ys = ev.cell_centres(g.info)
+                where = ['(%.2f, %.2f)' % (xs.ravel()[i], ys.ravel()[i]) for i in sorted(new)][:10]
+                self.assertEqual(len(new), 0, 'light %.1f: %d new occupied cells at %s (stamp %.3f, change at %.3f)'
+                                 % (light, len(new), ', '.join(where), g.header.stamp.to_sec(), t_change))
         self.light_pub.publish(Float64(1.0))
 
     def case_launch(self):

@@ -41,16 +41,19 @@ void FloorSegmenter::setConfig(const SegmenterConfig& config) {
 void FloorSegmenter::precompute() {
   const cv::Size size = model_.size();
   threshold_.create(size, CV_16UC1);
+  noise_threshold_.create(size, CV_16UC1);
   brightness_.create(size, CV_16UC1);
   for (int y = 0; y < size.height; ++y) {
     const float* sigma = model_.sigma.ptr<float>(y);
     const uchar* valid = model_.valid.ptr<uchar>(y);
     const cv::Vec3b* mean = model_.mean.ptr<cv::Vec3b>(y);
     std::uint16_t* thr = threshold_.ptr<std::uint16_t>(y);
+    std::uint16_t* noise = noise_threshold_.ptr<std::uint16_t>(y);
     std::uint16_t* bright = brightness_.ptr<std::uint16_t>(y);
     for (int x = 0; x < size.width; ++x) {
       const double t = std::max(config_.min_diff, config_.k_sigma * sigma[x]);
       thr[x] = valid[x] ? static_cast<std::uint16_t>(std::min(765.0, std::round(t))) : kNotLearned;
+      noise[x] = static_cast<std::uint16_t>(std::min(765.0, std::round(config_.k_sigma * sigma[x])));
       bright[x] = static_cast<std::uint16_t>(mean[x][0] + mean[x][1] + mean[x][2]);
     }
   }
@@ -113,12 +116,18 @@ void FloorSegmenter::segment(const cv::Mat& bgr, const cv::Mat& ignore, cv::Mat&
   std::array<uchar, 256> normalise;
   for (int v = 0; v < 256; ++v) normalise[static_cast<std::size_t>(v)] = cv::saturate_cast<uchar>(v / gain_);
 
+  // The camera's noise does not dim with the light: divided by a gain below 1 it grows, and
+  // so does its share of the threshold.
+  const int noise_scale = gain_ < 1.0 ? static_cast<int>(std::ceil(256.0 / gain_)) : 256;  // 8.8 fixed point
+  const int min_diff = static_cast<int>(std::round(config_.min_diff));
+
   obstacle_.create(bgr.size(), CV_8UC1);
   labels.create(bgr.size(), CV_8UC1);
   for (int y = 0; y < bgr.rows; ++y) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
     const cv::Vec3b* m = model_.mean.ptr<cv::Vec3b>(y);
     const std::uint16_t* thr = threshold_.ptr<std::uint16_t>(y);
+    const std::uint16_t* noise = noise_threshold_.ptr<std::uint16_t>(y);
     const uchar* ign = ignore.empty() ? nullptr : ignore.ptr<uchar>(y);
     uchar* obstacle = obstacle_.ptr<uchar>(y);
     uchar* label = labels.ptr<uchar>(y);
@@ -126,7 +135,8 @@ void FloorSegmenter::segment(const cv::Mat& bgr, const cv::Mat& ignore, cv::Mat&
       const bool unlearned = thr[x] == kNotLearned, skip = unlearned || (ign && ign[x]);
       const int d = std::abs(normalise[p[x][0]] - m[x][0]) + std::abs(normalise[p[x][1]] - m[x][1]) +
                     std::abs(normalise[p[x][2]] - m[x][2]);
-      obstacle[x] = !skip && d > thr[x] ? 255 : 0;
+      const int t = noise_scale == 256 ? thr[x] : std::max(min_diff, (noise[x] * noise_scale) >> 8);
+      obstacle[x] = !skip && d > t ? 255 : 0;
       label[x] = unlearned ? kUnlearnedPixel : skip ? kIgnoredPixel : kFloorPixel;
     }
   }

@@ -11,6 +11,7 @@ std::string validate(const MapConfig& c, double camera_height) {
   if (!(c.max_obstacle_height > 0.0 && c.max_obstacle_height < 0.9 * camera_height))
     return "max_obstacle_height must be in (0, 0.9 x the camera height " + std::to_string(camera_height) + " m)";
   if (!(c.max_obstacle_depth > 0.0 && c.max_obstacle_depth <= 10.0)) return "max_obstacle_depth must be in (0, 10] m";
+  if (c.edge_cells < 0 || c.edge_cells > 5) return "edge_cells must be in 0 ... 5";
   return {};
 }
 
@@ -28,6 +29,7 @@ void ObstacleMap::setConfig(const MapConfig& config) {
 
 void ObstacleMap::clear() {
   values_.assign(static_cast<std::size_t>(projection_.grid().cells()), kUnknown);
+  published_ = values_;
   run_start_.assign(values_.size(), -1.0f);
   occupied_ = 0;
 }
@@ -72,8 +74,32 @@ void ObstacleMap::update(const cv::Mat& labels, const std::vector<std::uint8_t>&
           break;
       }
     }
-    occupied_ += value == kOccupied;
   }
+  addEdgeMargin(keep);
+}
+
+void ObstacleMap::addEdgeMargin(const std::vector<std::uint8_t>& keep) {
+  published_ = values_;
+  const GridSpec& g = projection_.grid();
+  const int w = g.width, h = g.height;
+  for (int pass = 0; pass < config_.edge_cells; ++pass) {
+    const std::vector<std::int8_t> before = published_;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        if (before[i] != kFree || (!keep.empty() && keep[i])) continue;
+        bool near = false;
+        for (int dy = -1; dy <= 1 && !near; ++dy)
+          for (int dx = -1; dx <= 1 && !near; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            near = nx >= 0 && ny >= 0 && nx < w && ny < h && before[static_cast<std::size_t>(ny) * w + nx] == kOccupied;
+          }
+        if (near) published_[i] = kOccupied;
+      }
+    }
+  }
+  occupied_ = 0;
+  for (const std::int8_t v : published_) occupied_ += v == kOccupied;
 }
 
 }  // namespace omni_vision

@@ -70,6 +70,7 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
       s.gain_inlier = readRange(pnh, "gain_inlier", s.gain_inlier, 0.0, 0.5);
       config_.map.max_obstacle_height = readRange(pnh, "max_obstacle_height", config_.map.max_obstacle_height, 0.0, 1.5);
       config_.map.max_obstacle_depth = readRange(pnh, "max_obstacle_depth", config_.map.max_obstacle_depth, 0.0, 3.0);
+      config_.map.edge_cells = static_cast<int>(readRange(pnh, "edge_cells", config_.map.edge_cells, 0.0, 5.0, false));
       if (const std::string e = validate(s); !e.empty())
         throw omni_description::ParameterError("'" + pnh.resolveName("") + "': " + e);
     } catch (const std::exception& e) {
@@ -115,7 +116,7 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
     s.open_px = c.open_px;
     s.close_px = c.close_px;
     s.gain_inlier = c.gain_inlier;
-    MapConfig m{c.max_obstacle_height, c.max_obstacle_depth};
+    MapConfig m{c.max_obstacle_height, c.max_obstacle_depth, c.edge_cells};
     std::lock_guard<std::mutex> lock(mutex_);
     try {
       if (const std::string e = validate(s); !e.empty()) throw std::invalid_argument(e);

@@ -96,9 +96,11 @@ TEST(ObstacleMap, TallBoxOccupiesItsFootprintAndHidesTheFloorBehind) {
   EXPECT_EQ(f.at(0.0, 2.9), ObstacleMap::kFree);
   const Score s = score(f, {box});
   EXPECT_EQ(s.footprint_free, 0);
-  // A pixel of the silhouette's edge on seen floor starts a run there: a few cells at the
-  // shadow's sides.
-  EXPECT_LE(s.occupied_outside, 8);
+  // The edge margin grows the occupied run (to max_obstacle_depth, 0.35 m behind the near edge,
+  // hidden floor included) by a cell sideways onto the seen floor beside the shadow: two sides of
+  // about 0.45 m, 2 x 23 cells, and their diagonal steps; a pixel of the silhouette's edge
+  // starts a run on seen floor at a few more.
+  EXPECT_LE(s.occupied_outside, 100);
   EXPECT_GE(s.visible_free, 0.99 * s.visible);
 }
 
@@ -110,6 +112,28 @@ TEST(ObstacleMap, AnObstacleRemovedIsFreeAgain) {
   f.see({});
   EXPECT_EQ(f.at(0.2, 1.5), ObstacleMap::kFree);
   EXPECT_EQ(f.sensor.map().occupiedCount(), 0);
+}
+
+TEST(ObstacleMap, TheEdgeMarginGrowsOccupiedCellsIntoFreeOnesOnly) {
+  Fixture f;
+  // A low box: its near edge at y = 1.95 m, sides at x = +-0.05 m.
+  const scene::Prism box = scene::box(0.0, 2.0, 0.0, 0.1, 0.1, 0.1, cv::Scalar(200, 60, 60));
+  f.see({box});
+  const int with_margin = f.sensor.map().occupiedCount();
+  // One cell (0.02 m) outside the near and the side edges: occupied by the margin; two cells
+  // out: free.
+  EXPECT_EQ(f.at(0.0, 1.935), ObstacleMap::kOccupied);
+  EXPECT_EQ(f.at(0.065, 2.0), ObstacleMap::kOccupied);
+  EXPECT_EQ(f.at(0.0, 1.895), ObstacleMap::kFree);
+  EXPECT_EQ(f.at(0.105, 2.0), ObstacleMap::kFree);
+  ObstacleSensorConfig none;
+  none.map.edge_cells = 0;
+  f.sensor.setConfig(none.segmenter, none.map);
+  f.see({box});
+  EXPECT_EQ(f.at(0.065, 2.0), ObstacleMap::kFree);
+  EXPECT_GT(with_margin, f.sensor.map().occupiedCount());
+  none.map.edge_cells = 6;
+  EXPECT_NE(validate(none.map, 1.83), "");
 }
 
 // Seeded layouts of 1-6 boxes and cylinders, sides 0.08-0.35 m, heights 0.05-0.6 m, colours

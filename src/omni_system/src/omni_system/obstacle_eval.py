@@ -165,8 +165,16 @@ def footprint_not_free(grid, obstacle):
 
 
 def occupied_cells(grid):
-    info = grid.info
     return set(np.flatnonzero(np.asarray(grid.data, np.int16) == OCCUPIED).tolist())
+
+
+def near_cells(grid, cells, steps=1):
+    """The cells (flat indices) within `steps` 8-neighbour steps of `cells`."""
+    info = grid.info
+    mask = np.zeros(info.width * info.height, np.uint8)
+    mask[list(cells)] = 1
+    grown = cv2.dilate(mask.reshape(info.height, info.width), np.ones((2 * steps + 1, 2 * steps + 1), np.uint8))
+    return set(np.flatnonzero(grown.ravel()).tolist())
 
 
 def lab_of(rgb01):

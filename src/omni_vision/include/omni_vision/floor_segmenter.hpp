@@ -68,6 +68,7 @@ class FloorSegmenter {
   FloorModel model_;
   SegmenterConfig config_;
   cv::Mat threshold_;  // CV_16UC1: the per-pixel threshold at g = 1; 0xFFFF where not learned
+  cv::Mat noise_threshold_;  // CV_16UC1: its noise part, k_sigma x sigma (scaled by 1 / g when g < 1)
   cv::Mat brightness_;  // CV_16UC1: B + G + R of the model mean
   cv::Mat open_kernel_, close_kernel_;
   cv::Mat obstacle_;  // CV_8UC1 scratch

@@ -21,6 +21,9 @@
 //   have none yet; they break runs. The robot never appears as an obstacle.
 // So no cell an object stands on is free unless its floor pixel is (at the footprint's
 // edge, within a pixel's reach), and every floor point the camera sees uncovered is free.
+// The edge margin closes that gap: free cells within edge_cells (8-neighbour steps) of an
+// occupied one are published occupied, except under the robot. A cell whose centre is just
+// inside an edge, whose floor pixel straddles the edge, is then still occupied.
 //
 // Known limits: the depth of an object along the ray is not measured, so up to
 // max_obstacle_depth behind its near edge counts as occupied even where it is hidden floor,
@@ -44,6 +47,7 @@ namespace omni_vision {
 struct MapConfig {
   double max_obstacle_height = 0.6;  // m, below the camera
   double max_obstacle_depth = 0.35;  // m, along a camera ray
+  int edge_cells = 1;                // free cells this near an occupied one are occupied
 };
 
 // Empty when usable with a camera at camera_height, else what is wrong.
@@ -64,7 +68,8 @@ class ObstacleMap {
   // Forgets everything: all unknown.
   void clear();
 
-  const std::vector<std::int8_t>& values() const { return values_; }
+  // The published map: the cells' values with the edge margin.
+  const std::vector<std::int8_t>& values() const { return published_; }
   const GridSpec& grid() const { return projection_.grid(); }
   int occupiedCount() const { return occupied_; }
 
@@ -72,7 +77,10 @@ class ObstacleMap {
   const FloorProjection& projection_;
   MapConfig config_;
   double cover_factor_ = 1.0;  // h / (h - H)
-  std::vector<std::int8_t> values_;
+  void addEdgeMargin(const std::vector<std::uint8_t>& keep);
+
+  std::vector<std::int8_t> values_;     // each cell's own value, kept from frame to frame
+  std::vector<std::int8_t> published_;  // with the edge margin
   std::vector<float> run_start_;  // per cell: the radial distance where its run began, or -1
   int occupied_ = 0;
 };
