@@ -86,24 +86,28 @@ Bounds boundsAt(const G& g, const PathLimits& limits) {
       if (std::abs(c) > kTiny) b.x_max = std::min(b.x_max, acc / std::abs(c));
       continue;
     }
-    const double v = axis[j]->max_velocity / u;
+    // One division per axis: planning is bound by their throughput.
+    const double inv = 1.0 / u;
+    const double v = axis[j]->max_velocity * inv;
     b.x_max = std::min(b.x_max, v * v);
     // Moving along +u, a positive axis acceleration speeds the axis up.
     const double lo = u > 0.0 ? -dec : -acc, hi = u > 0.0 ? acc : dec;
-    b.l0[j] = static_cast<float>((u > 0.0 ? lo : hi) / u);
-    b.u0[j] = static_cast<float>((u > 0.0 ? hi : lo) / u);
-    b.k[j] = static_cast<float>(-c / u);
+    b.l0[j] = static_cast<float>((u > 0.0 ? lo : hi) * inv);
+    b.u0[j] = static_cast<float>((u > 0.0 ? hi : lo) * inv);
+    b.k[j] = static_cast<float>(-c * inv);
   }
   const double along = g.dp.norm();
   if (limits.max_speed > 0.0 && along > kTiny) b.x_max = std::min(b.x_max, std::pow(limits.max_speed / along, 2));
   const double lateral = lateralFactor(g);
   if (lateral > kTiny) b.x_max = std::min(b.x_max, limits.max_lateral_acceleration / lateral);
-  // Where the lower and upper bounds on σ̈ cross, no σ̈ keeps every axis inside its limits.
+  // Where the lower and upper bounds on σ̈ cross, no σ̈ keeps every axis inside its limits
+  // (divided out only where that crossing comes below the speed limit already found).
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) {
       if (j == k || !std::isfinite(b.l0[j]) || !std::isfinite(b.u0[k])) continue;
       const double slope = double(b.k[j]) - b.k[k];
-      if (slope > 0.0) b.x_max = std::min(b.x_max, (b.u0[k] - b.l0[j]) / slope);
+      const double gap = b.u0[k] - b.l0[j];
+      if (slope > 0.0 && gap < b.x_max * slope) b.x_max = std::min(b.x_max, gap / slope);
     }
   b.x_max = std::max(0.0, b.x_max);
   return b;
@@ -117,23 +121,29 @@ double stepTime(double v, double a, double ds) {
 }
 
 // The largest a <= a_hi with a <= a_prev + jerk · (time of the step at a): the acceleration
-// may rise by at most jerk × the step's own duration.
-double jerkLimited(double v, double ds, double a_prev, double jerk, double a_hi) {
-  const double w_hi = std::sqrt(std::max(0.0, v * v + 2.0 * a_hi * ds));
-  if (v + w_hi <= 0.0 || a_hi <= a_prev + jerk * 2.0 * ds / (v + w_hi)) return a_hi;
+// may rise by at most jerk × the step's own duration. w_hi and t_hi are the speed at the
+// step's end and its duration at a_hi; t_guess a guess of the duration at the answer.
+inline double jerkLimited(double v, double ds, double a_prev, double jerk, double a_hi, double w_hi, double t_hi,
+                          double t_guess) {
+  const double u_hi = v + w_hi;
+  if (u_hi <= 0.0 || a_hi <= a_prev + jerk * t_hi) return a_hi;
   // In u = v + w, w the speed at the step's end, the bound a − a_prev = jerk · 2 ds / u
   // with a = u (u − 2v) / (2 ds) is the cubic f(u) = u³ − 2v u² − 2 ds a_prev u − 4 jerk ds²,
-  // increasing and convex from u_hi (where f > 0) down to its root: Newton's steps from u_hi
-  // stay above the root and need no square root.
+  // increasing and convex from its root up to u_hi (where f > 0): Newton's steps need no
+  // square root, and from a start below the root (where f rises) the first one lands above it,
+  // after which they descend to it. The guess (exact for steps split at that duration) saves
+  // most of the steps down from u_hi; the cap at u_hi keeps a poor one from overshooting.
   const double c1 = -2.0 * v, c2 = -2.0 * ds * a_prev, c3 = -4.0 * jerk * ds * ds;
-  double u = v + w_hi;
+  double u = u_hi;
+  const double u_guess = 2.0 * ds / t_guess;
+  if (u_guess < u_hi && (3.0 * u_guess + 2.0 * c1) * u_guess + c2 > 0.0) u = u_guess;
   for (int it = 0; it < 12; ++it) {
     const double f = ((u + c1) * u + c2) * u + c3;
     const double df = (3.0 * u + 2.0 * c1) * u + c2;
     if (!(df > 0.0)) break;
     const double step = f / df;
-    u -= step;
-    if (step <= 1e-12 * u) break;
+    u = std::min(u - step, u_hi);
+    if (std::abs(step) <= 1e-12 * u) break;
   }
   const double a = u * (u - 2.0 * v) / (2.0 * ds);
   // Never above the limit, never below the previous acceleration.
@@ -277,6 +287,7 @@ void PathTrajectory::build(const Pose2D& start, const std::vector<PathWaypoint>&
   const auto add = [&](Piece p) {
     if (p.length <= 0.0) return;
     p.sigma0 = sigma;
+    p.dir0 = unit(p.theta0);
     sigma += p.length;
     if (p.kind != Piece::Kind::Spin) length_ += p.length;
     pieces_.push_back(p);
@@ -344,19 +355,52 @@ void PathTrajectory::build(const Pose2D& start, const std::vector<PathWaypoint>&
   }
 }
 
+std::size_t PathTrajectory::headingInterval(double sigma, bool from_left) const {
+  // The last station at or before σ (or before it, from the left), over a non-empty interval.
+  const std::size_t stations = station_sigma_.size();
+  const auto it = from_left ? std::lower_bound(station_sigma_.begin(), station_sigma_.end(), sigma)
+                            : std::upper_bound(station_sigma_.begin(), station_sigma_.end(), sigma);
+  std::size_t k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - station_sigma_.begin() - 1));
+  k = std::min(k, stations - 2);
+  while (k > 0 && station_sigma_[k + 1] <= station_sigma_[k]) --k;
+  while (k + 2 < stations && station_sigma_[k + 1] <= station_sigma_[k] && sigma >= station_sigma_[k + 1]) ++k;
+  return k;
+}
+
+PathTrajectory::Geometry PathTrajectory::derivativesAt(double sigma, const Piece& piece,
+                                                       std::size_t interval) const {
+  Geometry g;
+  const std::size_t k = interval;
+  const double h = station_sigma_[k + 1] - station_sigma_[k];
+  const Hermite y = hermite(station_yaw_[k], station_yaw_[k + 1], slope_out_[k], slope_in_[k + 1], h,
+                            sigma - station_sigma_[k]);
+  g.yaw = y.value, g.dyaw = y.slope, g.ddyaw = y.curvature;
+  pieceDerivatives(piece, std::clamp(sigma - piece.sigma0, 0.0, piece.length), g);
+  return g;
+}
+
+void PathTrajectory::pieceDerivatives(const Piece& p, double s, Geometry& g) {
+  switch (p.kind) {
+    case Piece::Kind::Spin:
+      g.dp.setZero();
+      g.ddp.setZero();
+      break;
+    case Piece::Kind::Line:
+      g.dp = p.dir0;
+      g.ddp.setZero();
+      break;
+    case Piece::Kind::Arc:
+      g.dp = unit(p.theta0 + p.curvature * s);
+      g.ddp = p.curvature * Eigen::Vector2d(-g.dp.y(), g.dp.x());
+      break;
+  }
+}
+
 PathTrajectory::Geometry PathTrajectory::geometryAt(double sigma, bool from_left) const {
   Geometry g;
   sigma = std::clamp(sigma, 0.0, total_sigma_);
-  // Heading interval: the last station at or before σ (or before it, from the left), over a
-  // non-empty interval.
-  const std::size_t stations = station_sigma_.size();
-  if (stations >= 2) {
-    const auto it = from_left ? std::lower_bound(station_sigma_.begin(), station_sigma_.end(), sigma)
-                              : std::upper_bound(station_sigma_.begin(), station_sigma_.end(), sigma);
-    std::size_t k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - station_sigma_.begin() - 1));
-    k = std::min(k, stations - 2);
-    while (k > 0 && station_sigma_[k + 1] <= station_sigma_[k]) --k;
-    while (k + 2 < stations && station_sigma_[k + 1] <= station_sigma_[k] && sigma >= station_sigma_[k + 1]) ++k;
+  if (station_sigma_.size() >= 2) {
+    const std::size_t k = headingInterval(sigma, from_left);
     const double h = station_sigma_[k + 1] - station_sigma_[k];
     const Hermite y = hermite(station_yaw_[k], station_yaw_[k + 1], slope_out_[k], slope_in_[k + 1], h,
                               sigma - station_sigma_[k]);
@@ -377,22 +421,18 @@ PathTrajectory::Geometry PathTrajectory::geometryAt(double sigma, bool from_left
       std::clamp<std::ptrdiff_t>(it - pieces_.begin() - 1, 0, static_cast<std::ptrdiff_t>(pieces_.size()) - 1));
   const Piece& p = pieces_[i];
   const double s = std::clamp(sigma - p.sigma0, 0.0, p.length);
+  pieceDerivatives(p, s, g);
   switch (p.kind) {
     case Piece::Kind::Spin:
       g.p = p.p0;
       break;
     case Piece::Kind::Line:
-      g.dp = unit(p.theta0);
       g.p = p.p0 + s * g.dp;
       break;
-    case Piece::Kind::Arc: {
-      const double theta = p.theta0 + p.curvature * s;
-      g.dp = unit(theta);
-      g.p = p.p0 + Eigen::Vector2d(std::sin(theta) - std::sin(p.theta0), std::cos(p.theta0) - std::cos(theta)) /
-                       p.curvature;
-      g.ddp = p.curvature * Eigen::Vector2d(-g.dp.y(), g.dp.x());
+    case Piece::Kind::Arc:
+      // dir0 is (cos θ0, sin θ0).
+      g.p = p.p0 + Eigen::Vector2d(g.dp.y() - p.dir0.y(), p.dir0.x() - g.dp.x()) / p.curvature;
       break;
-    }
   }
   return g;
 }
@@ -404,7 +444,9 @@ struct Node {
   double sigma = 0.0;
   double x = 0.0;
   Bounds right;
-  int left = -1;  // index of the left-hand bounds, at piece boundaries
+  double v = 0.0;  // √x, once planned
+  int left = -1;   // index of the left-hand bounds, at piece boundaries
+  std::size_t piece = 0;  // the piece starting at the sample or holding it
   bool rest = false;
 };
 
@@ -419,12 +461,27 @@ constexpr int kMaxSplits = 64;
 // Changes of σ̈ below this are no change (for splitting).
 constexpr double kSteady = 1e-6;
 
-// The largest acceleration from speed v over ds that still closes a speed gap (to a curve
-// whose own slope is `slope`) by the interval's end with the jerk limit: a² = 2 J gap.
-double ease(double jerk, double v, double ds, double a, double gap, double slope) {
-  const double dt = std::min(stepTime(v, a, ds), 1.0);
-  const double jt = jerk * dt;
-  return slope - jt + std::sqrt(jt * jt + 2.0 * jerk * std::max(0.0, gap));
+// The acceleration a > 0 from speed v over ds as the jerk limit shapes it: no more than
+// still closes a speed gap (to a curve whose own slope is `slope`) by the interval's end,
+// a² = 2 J gap, and no more than a_prev + J × the step's duration (jerkLimited). The step's
+// end speed and duration at a serve both, and jerkLimited too when the first does not bind.
+double shapeStep(double jerk, double v, double ds, double a, double a_prev, double gap, double slope) {
+  const double w = std::sqrt(std::max(0.0, v * v + 2.0 * a * ds));
+  const double sum = v + w;
+  const double t = sum > 0.0 ? 2.0 * ds / sum : kInf;
+  const double jt = jerk * std::min(t, 1.0);
+  // The easing bound slope − jt + √(jt² + 2 J gap) is below a exactly when the root is
+  // below a − slope + jt: squared, that needs no square root where it does not bind.
+  const double root2 = jt * jt + 2.0 * jerk * std::max(0.0, gap), rhs = a - slope + jt;
+  if (rhs > 0.0 && root2 < rhs * rhs) {
+    const double eased = slope - jt + std::sqrt(root2);
+    if (eased < a) {
+      const double w_e = std::sqrt(std::max(0.0, v * v + 2.0 * eased * ds));
+      const double t_e = v + w_e > 0.0 ? 2.0 * ds / (v + w_e) : kInf;
+      return jerkLimited(v, ds, a_prev, jerk, eased, w_e, t_e, kJerkStep);
+    }
+  }
+  return jerkLimited(v, ds, a_prev, jerk, a, w, t, kJerkStep);
 }
 
 // Where a step from speed v should end so that it lasts about kJerkStep at the most the
@@ -448,6 +505,21 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     intervals[p] = std::max(kMinIntervals, static_cast<int>(std::ceil(pieces_[p].length / spacing)));
     grid_size += static_cast<std::size_t>(intervals[p]);
   }
+  // Each piece's heading interval, so that samples inside a piece skip geometryAt's searches
+  // (it is the one geometryAt finds wherever σ lies inside both; elsewhere it is searched).
+  const bool known_intervals = station_sigma_.size() >= 2;
+  std::vector<std::size_t> piece_heading(pieces_.size(), 0);
+  if (known_intervals)
+    for (std::size_t p = 0; p < pieces_.size(); ++p)
+      piece_heading[p] = headingInterval(pieces_[p].sigma0 + 0.5 * pieces_[p].length, false);
+  const auto insideGeometry = [&](double sigma, std::size_t piece) {
+    const std::size_t k = piece_heading[piece];
+    const double end = piece + 1 < pieces_.size() ? pieces_[piece + 1].sigma0 : total_sigma_;
+    if (known_intervals && sigma >= pieces_[piece].sigma0 && sigma < end && sigma >= station_sigma_[k] &&
+        sigma < station_sigma_[k + 1])
+      return derivativesAt(sigma, pieces_[piece], k);
+    return geometryAt(sigma);
+  };
   std::vector<Bounds> left_bounds;
   left_bounds.reserve(pieces_.size() + 1);
   // Stations sit on piece boundaries, so a rest is a boundary sample at a stopping station.
@@ -457,15 +529,19 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
       if (station_stops_[static_cast<std::size_t>(it - station_sigma_.begin())]) return true;
     return false;
   };
-  const auto sample = [&](double sigma, bool boundary) {
+  // A sample at σ, at the start of `piece` (boundary) or inside it.
+  const auto sample = [&](double sigma, bool boundary, std::size_t piece) {
     Node n;
     n.sigma = sigma;
-    n.right = boundsAt(geometryAt(sigma), limits);
+    n.piece = piece;
     if (boundary) {
+      n.right = boundsAt(geometryAt(sigma), limits);
       n.left = static_cast<int>(left_bounds.size());
       left_bounds.push_back(boundsAt(geometryAt(sigma, true), limits));
       n.right.x_max = std::min(n.right.x_max, left_bounds.back().x_max);
       n.rest = sigma <= 0.0 || sigma >= total_sigma_ || stopsAtSigma(sigma);
+    } else {
+      n.right = boundsAt(insideGeometry(sigma, piece), limits);
     }
     n.x = n.rest ? 0.0 : n.right.x_max;
     return n;
@@ -478,14 +554,14 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
   // per step, for the jerk limit; the samples from the end, split where needed.
   std::vector<Node> back;
   back.reserve((jerk > 0.0 ? 3 : 1) * grid_size);
-  back.push_back(sample(total_sigma_, true));
+  back.push_back(sample(total_sigma_, true, pieces_.empty() ? 0 : pieces_.size() - 1));
   back.back().rest = true;
-  back.back().x = 0.0;
+  back.back().x = back.back().v = 0.0;
   double back_prev = 0.0;
   // The step from the last sample in `back` to `to`: sets to.x, returns the braking;
   // `shaped` tells whether the jerk limit lowered it (a ramp, not a limit curve).
   bool shaped = false;
-  const auto brake = [&](Node& to) {
+  const auto brake = [&](const Node& to, double& x) {
     shaped = false;
     const Node& next = back.back();
     const double ds = next.sigma - to.sigma;
@@ -496,69 +572,72 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     double braking = (xi - next.x) / (2.0 * ds);
     if (jerk > 0.0 && braking > 0.0) {
       // Ease into the braking (seen backwards: ease out of it into the limit curve).
-      const double v_next = std::sqrt(next.x);
       const double slope = (to.right.x_max - next.right.x_max) / (2.0 * ds);
       const double unshaped = braking;
-      braking = std::min(braking, ease(jerk, v_next, ds, braking, std::sqrt(to.right.x_max) - v_next, slope));
-      braking = jerkLimited(v_next, ds, back_prev, jerk, braking);
+      braking = shapeStep(jerk, next.v, ds, braking, back_prev, std::sqrt(to.right.x_max) - next.v, slope);
       xi = std::clamp(next.x + 2.0 * ds * braking, 0.0, xi);
       braking = (xi - next.x) / (2.0 * ds);
       shaped = braking < unshaped - kSteady;
     }
-    to.x = xi;
+    x = xi;
     return braking;
   };
   // Braking only: where the speed rises the forward pass sets the acceleration, so a
   // braking ramp starts from zero (a rising step here would only hold the next one down).
   // A ramp is split up to the step after it, where the braking settles at a limit.
   bool back_ramp = false;
-  const auto pushBack = [&](const Node& n, double braking) {
+  const auto pushBack = [&](const Node& n, double x, double braking) {
     back.push_back(n);
+    back.back().x = x;
+    back.back().v = std::sqrt(x);
     const double settled = n.rest ? 0.0 : std::max(0.0, braking);
     back_ramp = shaped;
     back_prev = settled;
   };
   for (std::size_t p = pieces_.size(); p-- > 0;) {
     for (int j = intervals[p]; j-- > 0;) {
-      const Node target = sample(pieces_[p].sigma0 + pieces_[p].length * j / intervals[p], j == 0);
-      Node to = target;
-      const double braking = brake(to);
+      const Node target = sample(pieces_[p].sigma0 + pieces_[p].length * j / intervals[p], j == 0, p);
+      double x = 0.0;
+      const double braking = brake(target, x);
       const bool ramp = shaped || (back_ramp && std::abs(std::max(0.0, braking) - back_prev) > kSteady);
-      const bool split = ramp && stepTime(std::sqrt(back.back().x), braking, back.back().sigma - to.sigma) > kJerkStep;
+      const bool split = ramp && stepTime(back.back().v, braking, back.back().sigma - target.sigma) > kJerkStep;
       if (split) {
         // A long step while the braking ramps: samples about kJerkStep apart, until the
         // braking settles or the interval is done.
         for (int parts = 0; parts < kMaxSplits; ++parts) {
-          const double d = splitDistance(std::sqrt(back.back().x), back_prev, jerk);
+          const double d = splitDistance(back.back().v, back_prev, jerk);
           if (!(d > 1e-9 && d < back.back().sigma - target.sigma - 1e-9)) break;
-          Node mid = sample(back.back().sigma - d, false);
-          const double b = brake(mid);
+          const Node mid = sample(back.back().sigma - d, false, p);
+          double x_mid = 0.0;
+          const double b = brake(mid, x_mid);
           const bool settling = !shaped && back_ramp;
-          pushBack(mid, b);
+          pushBack(mid, x_mid, b);
           if (!shaped && !settling) break;
         }
-        to = target;
-        const double b_last = brake(to);
-        pushBack(to, b_last);
+        const double b_last = brake(target, x);
+        pushBack(target, x, b_last);
       } else {
-        pushBack(to, braking);
+        pushBack(target, x, braking);
       }
     }
   }
   back.back().rest = true;  // the start
 
   // Forward pass: accelerate as hard as allowed, never above the backward pass, split where
-  // a long step changes the acceleration.
+  // a long step changes the acceleration. Each step's σ̈ is stored as it is taken.
   sigma_.clear();
   speed_.clear();
+  accel_.clear();
   sigma_.reserve(back.size() + back.size() / 2);
   speed_.reserve(sigma_.capacity());
+  accel_.reserve(sigma_.capacity());
   sigma_.push_back(back.back().sigma);
-  speed_.push_back(back.back().x);
+  speed_.push_back(back.back().v);
   Node cur = back.back();
   double accel_prev = 0.0;
-  // The step from cur to `to` under the cap to.x: returns x there and the acceleration.
-  const auto accelerate = [&](const Node& to, double cap, double cap_slope, double& accel) {
+  // The step from cur to `to` under the cap (cap_v its square root): returns x there and
+  // the acceleration.
+  const auto accelerate = [&](const Node& to, double cap, double cap_v, double cap_slope, double& accel) {
     const double ds = to.sigma - cur.sigma;
     const double start_upper = cur.right.upper(cur.x);
     const double predicted = std::max(0.0, cur.x + 2.0 * ds * start_upper);
@@ -567,10 +646,8 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     accel = (next - cur.x) / (2.0 * ds);
     shaped = false;
     if (jerk > 0.0 && accel > 0.0) {
-      const double v = std::sqrt(cur.x);
       const double unshaped = accel;
-      accel = std::min(accel, ease(jerk, v, ds, accel, std::sqrt(cap) - v, cap_slope));
-      accel = jerkLimited(v, ds, accel_prev, jerk, accel);
+      accel = shapeStep(jerk, cur.v, ds, accel, accel_prev, cap_v - cur.v, cap_slope);
       next = std::clamp(cur.x + 2.0 * ds * accel, 0.0, next);
       accel = (next - cur.x) / (2.0 * ds);
       shaped = accel < unshaped - kSteady;
@@ -578,50 +655,50 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     return next;
   };
   bool accel_ramp = false;
-  const auto advance = [&](Node to, double x, double accel) {
-    to.x = x;
-    sigma_.push_back(to.sigma);
-    speed_.push_back(x);
-    const double settled = to.rest ? 0.0 : accel;
+  const auto advance = [&](const Node& to, double x, double accel) {
+    cur = to;
+    cur.x = x;
+    cur.v = std::sqrt(x);
+    sigma_.push_back(cur.sigma);
+    speed_.push_back(cur.v);
+    accel_.push_back(accel);
+    const double settled = cur.rest ? 0.0 : accel;
     accel_ramp = shaped;
     accel_prev = settled;
-    cur = to;
   };
   for (std::size_t i = back.size() - 1; i-- > 0;) {
     const Node& a = back[i + 1];
     const Node& b = back[i];
     const double cap_slope = (b.x - a.x) / (2.0 * (b.sigma - a.sigma));  // constant braking in between
     double accel = 0.0;
-    const double x_end = accelerate(b, b.x, cap_slope, accel);
+    const double x_end = accelerate(b, b.x, b.v, cap_slope, accel);
     const bool ramp = shaped || (accel_ramp && std::abs(accel - accel_prev) > kSteady);
-    const bool split = ramp && stepTime(std::sqrt(cur.x), accel, b.sigma - cur.sigma) > kJerkStep;
+    const bool split = ramp && stepTime(cur.v, accel, b.sigma - cur.sigma) > kJerkStep;
     if (!split) {
       advance(b, x_end, accel);
       continue;
     }
     for (int parts = 0; parts < kMaxSplits; ++parts) {
-      const double d = splitDistance(std::sqrt(cur.x), accel_prev, jerk);
+      const double d = splitDistance(cur.v, accel_prev, jerk);
       if (!(d > 1e-9 && d < b.sigma - cur.sigma - 1e-9)) break;
-      const Node mid = sample(cur.sigma + d, false);
+      // The interval (a, b) lies in a's piece.
+      const Node mid = sample(cur.sigma + d, false, a.piece);
       // The backward pass brakes at a constant rate over the interval: its cap in between.
-      const double cap = std::max(0.0, a.x + 2.0 * cap_slope * (mid.sigma - a.sigma));
+      const double cap = std::min(std::max(0.0, a.x + 2.0 * cap_slope * (mid.sigma - a.sigma)), mid.x);
       double a_mid = 0.0;
-      const double x_mid = accelerate(mid, std::min(cap, mid.x), cap_slope, a_mid);
+      const double x_mid = accelerate(mid, cap, std::sqrt(cap), cap_slope, a_mid);
       const bool settling = !shaped && accel_ramp;
       advance(mid, x_mid, a_mid);
       if (!shaped && !settling) break;
     }
-    const double x_last = accelerate(b, b.x, cap_slope, accel);
+    const double x_last = accelerate(b, b.x, b.v, cap_slope, accel);
     advance(b, x_last, accel);
   }
+  accel_.push_back(0.0);
 
   // Time at each sample, constant σ̈ in between.
   const std::size_t count = sigma_.size();
   time_.assign(count, 0.0);
-  accel_.assign(count, 0.0);
-  for (std::size_t i = 0; i + 1 < count; ++i)
-    accel_[i] = (speed_[i + 1] - speed_[i]) / (2.0 * (sigma_[i + 1] - sigma_[i]));
-  for (std::size_t i = 0; i < count; ++i) speed_[i] = std::sqrt(speed_[i]);
   for (std::size_t i = 0; i + 1 < count; ++i)
     time_[i + 1] = time_[i] + 2.0 * (sigma_[i + 1] - sigma_[i]) / std::max(speed_[i] + speed_[i + 1], 1e-12);
 

@@ -105,6 +105,7 @@ class PathTrajectory {
     double sigma0 = 0.0, length = 0.0;
     Eigen::Vector2d p0{0.0, 0.0};
     double theta0 = 0.0;     // direction of travel at the start (rad)
+    Eigen::Vector2d dir0{1.0, 0.0};  // its unit vector
     double curvature = 0.0;  // signed, arcs
   };
   struct Geometry {
@@ -114,6 +115,12 @@ class PathTrajectory {
   // At a piece or station boundary, from_left takes the piece and heading interval ending
   // there rather than the one starting there.
   Geometry geometryAt(double sigma, bool from_left = false) const;
+  // The heading interval geometryAt uses at σ (needs two stations or more).
+  std::size_t headingInterval(double sigma, bool from_left) const;
+  // geometryAt's σ-derivatives (no position) for σ inside the given piece and heading
+  // interval, without its searches.
+  Geometry derivativesAt(double sigma, const Piece& piece, std::size_t interval) const;
+  static void pieceDerivatives(const Piece& piece, double s, Geometry& g);
   void build(const Pose2D& start, const std::vector<PathWaypoint>& waypoints, const PathOptions& options);
   // The speed profile: a backward and a forward pass over samples of σ, with a jerk limit
   // adding samples inside long steps where the acceleration ramps.
