@@ -122,9 +122,10 @@ double stepTime(double v, double a, double ds) {
 
 // The largest a <= a_hi with a <= a_prev + jerk · (time of the step at a): the acceleration
 // may rise by at most jerk × the step's own duration. w_hi and t_hi are the speed at the
-// step's end and its duration at a_hi; t_guess a guess of the duration at the answer.
-inline double jerkLimited(double v, double ds, double a_prev, double jerk, double a_hi, double w_hi, double t_hi,
-                          double t_guess) {
+// step's end and its duration at a_hi; rate_guess a guess of 1 / the duration at the answer;
+// inv_2ds = 1 / (2 ds).
+inline double jerkLimited(double v, double ds, double inv_2ds, double a_prev, double jerk, double a_hi, double w_hi,
+                          double t_hi, double rate_guess) {
   const double u_hi = v + w_hi;
   if (u_hi <= 0.0 || a_hi <= a_prev + jerk * t_hi) return a_hi;
   // In u = v + w, w the speed at the step's end, the bound a − a_prev = jerk · 2 ds / u
@@ -135,7 +136,7 @@ inline double jerkLimited(double v, double ds, double a_prev, double jerk, doubl
   // most of the steps down from u_hi; the cap at u_hi keeps a poor one from overshooting.
   const double c1 = -2.0 * v, c2 = -2.0 * ds * a_prev, c3 = -4.0 * jerk * ds * ds;
   double u = u_hi;
-  const double u_guess = 2.0 * ds / t_guess;
+  const double u_guess = 2.0 * ds * rate_guess;
   if (u_guess < u_hi && (3.0 * u_guess + 2.0 * c1) * u_guess + c2 > 0.0) u = u_guess;
   for (int it = 0; it < 12; ++it) {
     const double f = ((u + c1) * u + c2) * u + c3;
@@ -145,7 +146,7 @@ inline double jerkLimited(double v, double ds, double a_prev, double jerk, doubl
     u = std::min(u - step, u_hi);
     if (std::abs(step) <= 1e-12 * u) break;
   }
-  const double a = u * (u - 2.0 * v) / (2.0 * ds);
+  const double a = u * (u - 2.0 * v) * inv_2ds;
   // Never above the limit, never below the previous acceleration.
   return std::clamp(a, std::min(a_prev, a_hi), a_hi);
 }
@@ -460,12 +461,17 @@ constexpr double kJerkStep = 0.01;
 constexpr int kMaxSplits = 64;
 // Changes of σ̈ below this are no change (for splitting).
 constexpr double kSteady = 1e-6;
+// What splitting an interval did last: no part fitted (or a trial showed no ramp), the last
+// part, or a part after which the ramp goes on.
+enum class Part { None, Last, More };
 
 // The acceleration a > 0 from speed v over ds as the jerk limit shapes it: no more than
 // still closes a speed gap (to a curve whose own slope is `slope`) by the interval's end,
 // a² = 2 J gap, and no more than a_prev + J × the step's duration (jerkLimited). The step's
 // end speed and duration at a serve both, and jerkLimited too when the first does not bind.
-double shapeStep(double jerk, double v, double ds, double a, double a_prev, double gap, double slope) {
+// inv_2ds = 1 / (2 ds), computed while the step's speeds are still being planned.
+double shapeStep(double jerk, double v, double ds, double inv_2ds, double a, double a_prev, double gap,
+                 double slope) {
   const double w = std::sqrt(std::max(0.0, v * v + 2.0 * a * ds));
   const double sum = v + w;
   const double t = sum > 0.0 ? 2.0 * ds / sum : kInf;
@@ -478,10 +484,10 @@ double shapeStep(double jerk, double v, double ds, double a, double a_prev, doub
     if (eased < a) {
       const double w_e = std::sqrt(std::max(0.0, v * v + 2.0 * eased * ds));
       const double t_e = v + w_e > 0.0 ? 2.0 * ds / (v + w_e) : kInf;
-      return jerkLimited(v, ds, a_prev, jerk, eased, w_e, t_e, kJerkStep);
+      return jerkLimited(v, ds, inv_2ds, a_prev, jerk, eased, w_e, t_e, 1.0 / kJerkStep);
     }
   }
-  return jerkLimited(v, ds, a_prev, jerk, a, w, t, kJerkStep);
+  return jerkLimited(v, ds, inv_2ds, a_prev, jerk, a, w, t, 1.0 / kJerkStep);
 }
 
 // Where a step from speed v should end so that it lasts about kJerkStep at the most the
@@ -565,18 +571,20 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     shaped = false;
     const Node& next = back.back();
     const double ds = next.sigma - to.sigma;
+    // Multiplying by it keeps divisions off the chain of steps, each waiting for the last.
+    const double inv_2ds = 0.5 / ds;
     const double end_lower = leftOf(next).lower(next.x);
     double xi = std::min(to.x, next.x - 2.0 * ds * std::max(end_lower, to.right.lower(next.x)));
     xi = std::min(to.x, next.x - 2.0 * ds * std::max(end_lower, to.right.lower(std::max(0.0, xi))));
     xi = std::max(0.0, xi);
-    double braking = (xi - next.x) / (2.0 * ds);
+    double braking = (xi - next.x) * inv_2ds;
     if (jerk > 0.0 && braking > 0.0) {
       // Ease into the braking (seen backwards: ease out of it into the limit curve).
-      const double slope = (to.right.x_max - next.right.x_max) / (2.0 * ds);
+      const double slope = (to.right.x_max - next.right.x_max) * inv_2ds;
       const double unshaped = braking;
-      braking = shapeStep(jerk, next.v, ds, braking, back_prev, std::sqrt(to.right.x_max) - next.v, slope);
+      braking = shapeStep(jerk, next.v, ds, inv_2ds, braking, back_prev, std::sqrt(to.right.x_max) - next.v, slope);
       xi = std::clamp(next.x + 2.0 * ds * braking, 0.0, xi);
-      braking = (xi - next.x) / (2.0 * ds);
+      braking = (xi - next.x) * inv_2ds;
       shaped = braking < unshaped - kSteady;
     }
     x = xi;
@@ -594,31 +602,42 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     back_ramp = shaped;
     back_prev = settled;
   };
+  // One part of an interval split up to `target` in piece p: whether one fitted and whether
+  // the braking still ramps after it. A trial part that shows no ramp is left out.
+  const auto backPart = [&](const Node& target, std::size_t p, bool trial) {
+    const double d = splitDistance(back.back().v, back_prev, jerk);
+    if (!(d > 1e-9 && d < back.back().sigma - target.sigma - 1e-9)) return Part::None;
+    const Node mid = sample(back.back().sigma - d, false, p);
+    double x_mid = 0.0;
+    const double b = brake(mid, x_mid);
+    if (trial && !shaped && !(back_ramp && std::abs(std::max(0.0, b) - back_prev) > kSteady)) return Part::None;
+    const bool settling = !shaped && back_ramp;
+    pushBack(mid, x_mid, b);
+    return shaped || settling ? Part::More : Part::Last;
+  };
   for (std::size_t p = pieces_.size(); p-- > 0;) {
     for (int j = intervals[p]; j-- > 0;) {
       const Node target = sample(pieces_[p].sigma0 + pieces_[p].length * j / intervals[p], j == 0, p);
       double x = 0.0;
-      const double braking = brake(target, x);
-      const bool ramp = shaped || (back_ramp && std::abs(std::max(0.0, braking) - back_prev) > kSteady);
-      const bool split = ramp && stepTime(back.back().v, braking, back.back().sigma - target.sigma) > kJerkStep;
-      if (split) {
-        // A long step while the braking ramps: samples about kJerkStep apart, until the
-        // braking settles or the interval is done.
-        for (int parts = 0; parts < kMaxSplits; ++parts) {
-          const double d = splitDistance(back.back().v, back_prev, jerk);
-          if (!(d > 1e-9 && d < back.back().sigma - target.sigma - 1e-9)) break;
-          const Node mid = sample(back.back().sigma - d, false, p);
-          double x_mid = 0.0;
-          const double b = brake(mid, x_mid);
-          const bool settling = !shaped && back_ramp;
-          pushBack(mid, x_mid, b);
-          if (!shaped && !settling) break;
+      // Inside a ramp a long interval is nearly always split, so its first part is tried
+      // before the step across it, which is then only needed where the ramp has ended.
+      Part part = jerk > 0.0 && back_ramp ? backPart(target, p, true) : Part::None;
+      int parts = part == Part::None ? 0 : 1;
+      if (part == Part::None) {
+        const double braking = brake(target, x);
+        const bool ramp = shaped || (back_ramp && std::abs(std::max(0.0, braking) - back_prev) > kSteady);
+        const bool split = ramp && stepTime(back.back().v, braking, back.back().sigma - target.sigma) > kJerkStep;
+        if (!split) {
+          pushBack(target, x, braking);
+          continue;
         }
-        const double b_last = brake(target, x);
-        pushBack(target, x, b_last);
-      } else {
-        pushBack(target, x, braking);
+        part = Part::More;
       }
+      // A long step while the braking ramps: samples about kJerkStep apart, until the
+      // braking settles or the interval is done.
+      while (part == Part::More && parts++ < kMaxSplits) part = backPart(target, p, false);
+      const double b_last = brake(target, x);
+      pushBack(target, x, b_last);
     }
   }
   back.back().rest = true;  // the start
@@ -639,17 +658,18 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
   // the acceleration.
   const auto accelerate = [&](const Node& to, double cap, double cap_v, double cap_slope, double& accel) {
     const double ds = to.sigma - cur.sigma;
+    const double inv_2ds = 0.5 / ds;
     const double start_upper = cur.right.upper(cur.x);
     const double predicted = std::max(0.0, cur.x + 2.0 * ds * start_upper);
     const double up = std::min(start_upper, leftOf(to).upper(predicted));
     double next = std::clamp(cur.x + 2.0 * ds * up, 0.0, cap);
-    accel = (next - cur.x) / (2.0 * ds);
+    accel = (next - cur.x) * inv_2ds;
     shaped = false;
     if (jerk > 0.0 && accel > 0.0) {
       const double unshaped = accel;
-      accel = shapeStep(jerk, cur.v, ds, accel, accel_prev, cap_v - cur.v, cap_slope);
+      accel = shapeStep(jerk, cur.v, ds, inv_2ds, accel, accel_prev, cap_v - cur.v, cap_slope);
       next = std::clamp(cur.x + 2.0 * ds * accel, 0.0, next);
-      accel = (next - cur.x) / (2.0 * ds);
+      accel = (next - cur.x) * inv_2ds;
       shaped = accel < unshaped - kSteady;
     }
     return next;
@@ -666,31 +686,38 @@ void PathTrajectory::timeOptimal(const PathLimits& limits, const PathOptions& op
     accel_ramp = shaped;
     accel_prev = settled;
   };
+  // One part of the interval (a, b) split from cur, as backPart. The interval lies in a's
+  // piece; the backward pass brakes at a constant rate over it: its cap in between.
+  const auto forwardPart = [&](const Node& a, const Node& b, double cap_slope, bool trial) {
+    const double d = splitDistance(cur.v, accel_prev, jerk);
+    if (!(d > 1e-9 && d < b.sigma - cur.sigma - 1e-9)) return Part::None;
+    const Node mid = sample(cur.sigma + d, false, a.piece);
+    const double cap = std::min(std::max(0.0, a.x + 2.0 * cap_slope * (mid.sigma - a.sigma)), mid.x);
+    double a_mid = 0.0;
+    const double x_mid = accelerate(mid, cap, std::sqrt(cap), cap_slope, a_mid);
+    if (trial && !shaped && !(accel_ramp && std::abs(a_mid - accel_prev) > kSteady)) return Part::None;
+    const bool settling = !shaped && accel_ramp;
+    advance(mid, x_mid, a_mid);
+    return shaped || settling ? Part::More : Part::Last;
+  };
   for (std::size_t i = back.size() - 1; i-- > 0;) {
     const Node& a = back[i + 1];
     const Node& b = back[i];
     const double cap_slope = (b.x - a.x) / (2.0 * (b.sigma - a.sigma));  // constant braking in between
     double accel = 0.0;
-    const double x_end = accelerate(b, b.x, b.v, cap_slope, accel);
-    const bool ramp = shaped || (accel_ramp && std::abs(accel - accel_prev) > kSteady);
-    const bool split = ramp && stepTime(cur.v, accel, b.sigma - cur.sigma) > kJerkStep;
-    if (!split) {
-      advance(b, x_end, accel);
-      continue;
+    Part part = jerk > 0.0 && accel_ramp ? forwardPart(a, b, cap_slope, true) : Part::None;
+    int parts = part == Part::None ? 0 : 1;
+    if (part == Part::None) {
+      const double x_end = accelerate(b, b.x, b.v, cap_slope, accel);
+      const bool ramp = shaped || (accel_ramp && std::abs(accel - accel_prev) > kSteady);
+      const bool split = ramp && stepTime(cur.v, accel, b.sigma - cur.sigma) > kJerkStep;
+      if (!split) {
+        advance(b, x_end, accel);
+        continue;
+      }
+      part = Part::More;
     }
-    for (int parts = 0; parts < kMaxSplits; ++parts) {
-      const double d = splitDistance(cur.v, accel_prev, jerk);
-      if (!(d > 1e-9 && d < b.sigma - cur.sigma - 1e-9)) break;
-      // The interval (a, b) lies in a's piece.
-      const Node mid = sample(cur.sigma + d, false, a.piece);
-      // The backward pass brakes at a constant rate over the interval: its cap in between.
-      const double cap = std::min(std::max(0.0, a.x + 2.0 * cap_slope * (mid.sigma - a.sigma)), mid.x);
-      double a_mid = 0.0;
-      const double x_mid = accelerate(mid, cap, std::sqrt(cap), cap_slope, a_mid);
-      const bool settling = !shaped && accel_ramp;
-      advance(mid, x_mid, a_mid);
-      if (!shaped && !settling) break;
-    }
+    while (part == Part::More && parts++ < kMaxSplits) part = forwardPart(a, b, cap_slope, false);
     const double x_last = accelerate(b, b.x, b.v, cap_slope, accel);
     advance(b, x_last, accel);
   }
