@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo demo-manual demo-paths test test-paths bench lint install install-test asan soak clean fuzz graph
+.PHONY: all deps build demo demo-manual demo-paths test test-paths test-obstacles bench lint install install-test asan soak clean fuzz graph
 
 all: build
 
@@ -47,6 +47,10 @@ test: build
 # Every row of issue 17's path table through the simulated camera (make test runs two).
 test-paths: build
 	tools/test_paths.sh $(BUILD_DIR)
+
+# The obstacle map against the simulator's truth over 24 seeded layouts (make test runs five).
+test-obstacles: build
+	tools/test_obstacles.sh $(BUILD_DIR)
 
 # The package graph first (tools/check_package_graph.py: no dependency upward), then catkin_lint.
 lint: deps

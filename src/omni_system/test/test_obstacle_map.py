@@ -143,16 +143,23 @@ class ObstacleMap(unittest.TestCase):
         floor = self.floor_rgb()
         robot = self.robot_at(rospy.get_time())
         layout = []
+        totals = {'obstacles': 0, 'footprint': 0, 'free': 0, 'deep': 0, 'visible': [], 'appear': [], 'vanish': []}
         for seed in seeds:
             layout = ev.random_layout(seed, robot, floor)
             t0 = self.place(layout)
             _, g = self.grid_at(t0 + APPEAR_S)
             for ob in layout:
+                totals['appear'].append(ev.footprint_not_free(g, ob))
                 self.assertGreaterEqual(ev.footprint_not_free(g, ob), 0.8, 'seed %d: %s not in the map %.1f s after '
                                         'its spawn' % (seed, ob.name, APPEAR_S))
             stamp, g = self.grid_at(t0 + SETTLE_S)
             m = ev.evaluate(g, layout, self.robot_at(stamp), self.camera)
             print('seed %d (%d obstacles): %s' % (seed, len(layout), m), flush=True)
+            totals['obstacles'] += len(layout)
+            totals['footprint'] += m['footprint_cells']
+            totals['free'] += round(m['footprint_free'] * m['footprint_cells'])
+            totals['deep'] += m['footprint_free_deep']
+            totals['visible'].append(m['visible_free'])
             self.assertLessEqual(m['footprint_free'], 0.005, 'seed %d' % seed)
             self.assertEqual(m['footprint_free_deep'], 0, 'seed %d' % seed)
             self.assertGreaterEqual(m['visible_free'], 0.97, 'seed %d' % seed)
@@ -161,8 +168,16 @@ class ObstacleMap(unittest.TestCase):
                 _, g = self.grid_at(t1 + VANISH_S)
                 for ob in layout:
                     cells = ev.footprint_not_free(g, ob)
+                    totals['vanish'].append(cells)
                     self.assertLessEqual(cells, 0.05, 'seed %d: %s still in the map %.1f s after its removal'
                                          % (seed, ob.name, VANISH_S))
+        print('total: %d layouts, %d obstacles; footprint cells %d, free %d (%.2f %%), more than a cell inside %d; '
+              'visible floor free %.2f %% at worst, %.2f %% mean; %.1f s after a spawn, footprint not free >= %.0f %%; '
+              '%.1f s after a removal, not free <= %.0f %%'
+              % (len(seeds), totals['obstacles'], totals['footprint'], totals['free'],
+                 100.0 * totals['free'] / max(1, totals['footprint']), totals['deep'], 100 * min(totals['visible']),
+                 100 * np.mean(totals['visible']), APPEAR_S, 100 * min(totals['appear']), VANISH_S,
+                 100 * max(totals['vanish'] or [0.0])), flush=True)
         # The light: no occupied cell that was not there before the change, in any of the maps of
         # the 1.5 s before it (the camera's noise flips a pixel at an edge now and then).
         t = rospy.get_time()
