@@ -2,7 +2,7 @@
 # make test-obstacles: the obstacle map against the simulator's truth over 24 seeded layouts
 # (src/omni_system/test/obstacle_map.test; make test runs five). Prints each layout's figures,
 # then `N passed, N failed`. Exits non-zero on any failure.
-#   SEEDS=0,1,2 make test-obstacles    only these layouts
+#   SEEDS=0-5 make test-obstacles    only these layouts (or SEEDS=3,7)
 build=${1:-build}
 cd "$(dirname "$0")/.."
 # shellcheck disable=SC1091
@@ -13,7 +13,7 @@ results="$PWD/$build/test_results_obstacles"
 rm -rf "$results"
 mkdir -p "$ROS_HOME" "$results"
 export ROS_TEST_RESULTS_DIR="$results"
-seeds=${SEEDS:-$(seq -s, 0 23)}
+seeds=${SEEDS:-0-23}
 rostest omni_system obstacle_map.test case:=layouts seeds:="$seeds" > "$results/layouts.log" 2>&1
 /usr/bin/python3 - "$results/omni_system/rosunit-test_obstacle_map_layouts.xml" <<'PY'
 import re, sys, xml.etree.ElementTree as ET

@@ -35,7 +35,7 @@ add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
   src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
   src/pose_fusion.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp
-  src/occupancy_grid.cpp src/grid_inflation.cpp src/grid_planner.cpp src/path_check.cpp src/robot_footprint.cpp)
+  src/occupancy_grid.cpp src/grid_inflation.cpp src/grid_planner.cpp src/path_check.cpp src/robot_footprint.cpp src/navigator.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -94,7 +94,7 @@ if(CATKIN_ENABLE_TESTING)
   # The global planner: optimality against exact shortest paths, refusals, inflation (the
   # robot's radius from the URDF), the replanning and braking decisions.
   catkin_add_gtest(test_${PROJECT_NAME}_planner
-    test/test_grid_inflation.cpp test/test_grid_planner.cpp test/test_path_check.cpp)
+    test/test_grid_inflation.cpp test/test_grid_planner.cpp test/test_path_check.cpp test/test_navigator.cpp)
   target_link_libraries(test_${PROJECT_NAME}_planner ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_planner PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 

@@ -24,7 +24,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_obstacles.test)
   # The obstacle map against the truth: five seeded layouts (make test-obstacles runs 24), the
   # launch's obstacles, and the robot driving the seed run.
-  add_rostest(test/obstacle_map.test ARGS case:=layouts seeds:=0,1,2,3,4)
+  add_rostest(test/obstacle_map.test ARGS case:=layouts seeds:=0-4)
   add_rostest(test/obstacle_map.test ARGS case:=launch)
   add_rostest(test/obstacle_map.test ARGS case:=drive)
   add_rostest(test/diagnostics_agg.test)

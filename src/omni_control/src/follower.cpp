@@ -134,16 +134,19 @@ std::string PoseFollower::check(const Pose2D& from, const PathGoal& path) const 
   return PathTrajectory::check(from, path.waypoints, pathLimits(config_, path), pathOptions(config_, path.timed));
 }
 
-void PoseFollower::start(const Pose2D& from, const PathGoal& path, double now) {
+void PoseFollower::start(const Pose2D& from, const PathGoal& path, double now, bool continuing) {
   const std::string error = requestError(path);
   if (!error.empty()) throw std::invalid_argument(error);
   // Planned before anything changes: a refused path leaves the follower as it was.
   PathTrajectory trajectory = planFrom(from, path, 0);
   path_ = path;
-  stats_ = {};
-  error_sq_sum_ = 0.0;
+  if (!continuing) {
+    stats_ = {};
+    error_sq_sum_ = 0.0;
+    started_ = now;
+  }
   abort_reason_.clear();
-  started_ = now;
+  hold_reason_.clear();
   progress_base_ = 0.0;
   progress_span_ = 1.0;
   adopt(std::move(trajectory), now, 0);
@@ -166,13 +169,17 @@ void PoseFollower::abort(const std::string& reason) {
   abort_reason_ = reason;
 }
 
-FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pose, double pose_stamp) {
+FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pose, double pose_stamp,
+                                    const std::string& hold) {
   FollowerOutput out;
   if (!busy()) return out;
   // A pose from the future (a clock ahead) is no pose: it would steer on a time not yet here.
   const bool fresh = pose && std::isfinite(pose->x) && std::isfinite(pose->y) && std::isfinite(pose->yaw) &&
                      classifyPose(config_, now, true, pose_stamp) == PoseAge::Fresh;
-  if (!fresh) {
+  if (!fresh || !hold.empty()) {
+    const std::string why = fresh ? hold : "pose stale";
+    if (state_ == FollowerState::Holding && why != hold_reason_) hold_since_ = now;  // a new cause
+    hold_reason_ = why;
     if (state_ != FollowerState::Holding) {
       state_ = FollowerState::Holding;
       hold_since_ = now;
@@ -187,9 +194,12 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
       resume_from_ = first_waypoint_ + next;
     }
     if (now - hold_since_ > config_.lost_timeout) {
-      char reason[96];
-      std::snprintf(reason, sizeof reason, "pose lost for %.1f s (pose_timeout %.2f s)", now - hold_since_,
-                    config_.pose_timeout);
+      char reason[160];
+      if (fresh)
+        std::snprintf(reason, sizeof reason, "%s for %.1f s", hold.c_str(), now - hold_since_);
+      else
+        std::snprintf(reason, sizeof reason, "pose lost for %.1f s (pose_timeout %.2f s)", now - hold_since_,
+                      config_.pose_timeout);
       abort(reason);
       return out;
     }
@@ -197,6 +207,7 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
     return out;
   }
   if (state_ == FollowerState::Holding) {
+    hold_reason_.clear();
     try {
       adopt(planFrom(*pose, path_, resume_from_), now, resume_from_);  // the old timing is void
     } catch (const std::invalid_argument& e) {

@@ -55,6 +55,19 @@ GoalLifecycle::Submission GoalLifecycle::submit(GoalId id, const PathGoal& path,
   return s;
 }
 
+GoalLifecycle::Submission GoalLifecycle::replan(const PathGoal& path, double now, const MeasuredPose& pose) {
+  Submission s;
+  const bool running = follower_.busy() || (pending_ && pending_->continuing);
+  s.reason = !running ? "no goal runs" : hardware_.faulted() ? hardware_.reason()
+                                       : checkWaypoints(path, [this](const Pose2D& p) { return area_.check(p); });
+  if (s.reason.empty() && !poseFresh(now, pose)) s.reason = "no fresh pose of the robot (camera lost or not seeing it)";
+  if (s.reason.empty()) s.reason = follower_.check(*pose.pose, path);
+  if (!s.reason.empty()) return s;
+  pending_ = Pending{active_, path, true};
+  s.accepted = true;
+  return s;
+}
+
 void GoalLifecycle::refuse(const std::string& reason) {
   ++counters_.refused;
   last_refusal_ = reason;
@@ -77,18 +90,21 @@ GoalOutcome GoalLifecycle::outcome(GoalStatus status, const std::string& text, d
   return o;
 }
 
-GoalLifecycle::Step GoalLifecycle::step(double now, const MeasuredPose& pose, bool teleop_in_control) {
+GoalLifecycle::Step GoalLifecycle::step(double now, const MeasuredPose& pose, bool teleop_in_control,
+                                        const std::string& hold) {
   Step s;
   last_now_ = now;
   last_pose_ = pose;
   startDue(now, pose, s);
   const unsigned plans_before = follower_.planCount();
   const FollowerState before = follower_.state();
-  s.output = follower_.update(now, pose.pose, pose.stamp);
+  const std::string reason_before = follower_.holdReason();
+  s.output = follower_.update(now, pose.pose, pose.stamp, hold);
+  if (follower_.state() == FollowerState::Holding && follower_.holdReason() != reason_before) s.state_changed = true;
   if (!follower_.busy() && now < braking_until_ - kStartSlack) s.output.active = true;  // an explicit zero: braking
   last_reference_velocity_ = follower_.busy() ? s.output.reference_velocity : Twist2D{};
   if (follower_.planCount() != plans_before) s.new_plan = true;  // resumed after a hold
-  s.state_changed = follower_.state() != before;
+  s.state_changed = s.state_changed || follower_.state() != before;
 
   // Teleop in control while a goal runs: the driver takes over, the goal ends.
   if (follower_.busy() && teleop_in_control) {
@@ -128,16 +144,22 @@ void GoalLifecycle::startDue(double now, const MeasuredPose& pose, Step& s) {
   // the step comes less than kLateStart after it (steps fall between), else at the step.
   const double start_time = pending_->path.start_time;
   if (!hardware_.faulted() && start_time >= 0.0 && start_time > now + kStartSlack) return;
+  const bool continuing = pending_->continuing;
   const auto refused = [&](const std::string& why) {
-    s.ended.push_back({pending_->id, GoalStatus::Aborted, why, {}});
+    s.ended.push_back(continuing ? outcome(GoalStatus::Aborted, why, now, pose)
+                                 : GoalOutcome{pending_->id, GoalStatus::Aborted, why, {}});
     last_outcome_ = "aborted: " + why;
+    if (continuing) active_ = kNoClient;
   };
   if (!hardware_.faulted() && poseFresh(now, pose) && follower_.busy()) {
-    // A newer path starts from rest: the running one ends now and the base brakes first, for
-    // as long as the trajectory's own deceleration would take from its reference velocity.
-    s.ended.push_back(outcome(GoalStatus::Preempted, "preempted by a newer goal (" + source_ + ")", now, pose));
+    // A newer path starts from rest: the running one ends now (a new plan of the same goal
+    // goes on as that goal) and the base brakes first, for as long as the trajectory's own
+    // deceleration would take from its reference velocity.
+    if (!continuing) {
+      s.ended.push_back(outcome(GoalStatus::Preempted, "preempted by a newer goal (" + source_ + ")", now, pose));
+      active_ = kNoClient;
+    }
     follower_.cancel();
-    active_ = kNoClient;
     const Twist2D& v = last_reference_velocity_;
     const TrajectoryLimits& l = config().limits;
     const double brake = std::max({std::abs(v.vx) / l.linear.max_deceleration, std::abs(v.vy) / l.linear.max_deceleration,
@@ -157,7 +179,8 @@ void GoalLifecycle::startDue(double now, const MeasuredPose& pose, Step& s) {
   } else {
     // Planned again from where the robot is now (it was checked from its pose at submission).
     try {
-      follower_.start(*pose.pose, pending_->path, start_time >= 0.0 && now - start_time < kLateStart ? start_time : now);
+      follower_.start(*pose.pose, pending_->path, start_time >= 0.0 && now - start_time < kLateStart ? start_time : now,
+                      continuing);
       s.started = pending_->path.last();
       active_ = pending_->id;
       s.new_plan = true;
@@ -187,8 +210,11 @@ void GoalLifecycle::endByFollower(double now, const MeasuredPose& pose, Step& s)
     active_ = kNoClient;
     s.notices.push_back({GoalNotice::Level::Warn, "goal aborted: " + follower_.abortReason()});
   } else if (after == FollowerState::Holding) {
-    char text[128];
-    std::snprintf(text, sizeof text, "pose stale (%.2f s old); stopped, holding the goal", now - pose.stamp);
+    char text[200];
+    if (follower_.holdReason() == "pose stale")
+      std::snprintf(text, sizeof text, "pose stale (%.2f s old); stopped, holding the goal", now - pose.stamp);
+    else
+      std::snprintf(text, sizeof text, "%s; stopped, holding the goal", follower_.holdReason().c_str());
     s.notices.push_back({GoalNotice::Level::Warn, text});
   }
 }
@@ -196,8 +222,13 @@ void GoalLifecycle::endByFollower(double now, const MeasuredPose& pose, Step& s)
 GoalLifecycle::Cancel GoalLifecycle::cancel(GoalId id) {
   if (id == kNoClient) return Cancel::NotOurs;
   if (pending_ && pending_->id == id) {
+    const bool continuing = pending_->continuing;
     pending_.reset();
-    return Cancel::Pending;
+    if (!continuing) return Cancel::Pending;
+    follower_.cancel();  // braking for its next plan: it ran
+    active_ = kNoClient;
+    last_outcome_ = "canceled";
+    return Cancel::Active;
   }
   if (active_ == id) {
     follower_.cancel();
@@ -211,7 +242,7 @@ GoalLifecycle::Cancel GoalLifecycle::cancel(GoalId id) {
 std::vector<GoalOutcome> GoalLifecycle::stop(const std::string& text, bool& was_busy) {
   std::vector<GoalOutcome> ended;
   was_busy = follower_.busy() || pending_.has_value();
-  if (pending_) ended.push_back({pending_->id, GoalStatus::Aborted, text, {}});
+  if (pending_ && !pending_->continuing) ended.push_back({pending_->id, GoalStatus::Aborted, text, {}});
   if (active_ != kNoClient) ended.push_back(outcome(GoalStatus::Aborted, text, last_now_, last_pose_));
   pending_.reset();
   active_ = kNoClient;
@@ -231,7 +262,7 @@ HardwareGate::Change GoalLifecycle::hardwareStatus(int level, const std::string&
 // Ends the running, pending and start goals with the hardware fault.
 void GoalLifecycle::abortAll(std::vector<GoalOutcome>& ended, std::vector<GoalNotice>& notices) {
   const std::string reason = hardware_.reason();
-  if (follower_.busy()) {
+  if (follower_.busy() || (pending_ && pending_->continuing)) {
     ended.push_back(outcome(GoalStatus::Aborted, reason, last_now_, last_pose_));
     follower_.abort(reason);
     active_ = kNoClient;
@@ -239,11 +270,11 @@ void GoalLifecycle::abortAll(std::vector<GoalOutcome>& ended, std::vector<GoalNo
     ++counters_.hardware_aborts;
     notices.push_back({GoalNotice::Level::Error, "goal aborted: " + reason});
   }
-  if (pending_) {
+  if (pending_ && !pending_->continuing) {
     ended.push_back({pending_->id, GoalStatus::Aborted, reason, {}});
-    pending_.reset();
     last_outcome_ = "aborted: " + reason;
   }
+  pending_.reset();
   if (start_goal_) {
     refuse(reason);
     start_goal_.reset();

@@ -354,3 +354,64 @@ TEST(GoalLifecycle, ANewerPathPreemptingAMovingOneStartsOnceTheBaseHasBraked) {
   EXPECT_NEAR(t - kDt - t_preempt, brake, kDt + 1e-9);
   EXPECT_EQ(g.activeId(), 2u);
 }
+
+TEST(GoalLifecycle, ANewPlanOfTheRunningGoalBrakesThenGoesOnAsTheSameGoal) {
+  GoalLifecycle g = makeLifecycle();
+  ASSERT_TRUE(g.submit(5, kGoal, "move_base", 0.0, at(kStart, 0.0)).accepted);
+  EXPECT_FALSE(g.replan(singleGoal(kGoal), 0.0, at(kStart, 0.0)).accepted);  // not running yet
+  double t = 0.0;
+  for (; t < 1.2; t += kDt) g.step(t, at(g.follower().busy() ? g.follower().trajectory().at(t).pose : kStart, t), false);
+  const Pose2D here = g.follower().trajectory().at(t).pose;
+  const double started = g.follower().pathStart();
+  const std::size_t samples = g.follower().stats().samples;
+  // Round an obstacle: by a corner, to the same goal.
+  PathGoal detour;
+  detour.waypoints = {{{here.x - 0.2, here.y + 0.2, 0.0}, 0.0}, {kGoal, 0.0}};
+  EXPECT_FALSE(g.replan(singleGoal({5.0, 2.0, 0.0}), t, at(here, t)).accepted);  // outside the area
+  ASSERT_TRUE(g.replan(detour, t, at(here, t)).accepted);
+  auto step = g.step(t, at(here, t), false);
+  EXPECT_TRUE(step.ended.empty());  // no outcome: the goal goes on
+  EXPECT_TRUE(step.output.active);
+  EXPECT_EQ(step.output.body.vx, 0.0);
+  EXPECT_EQ(g.activeId(), 5u);
+  for (t += kDt; !step.started && t < 3.0; t += kDt) {
+    step = g.step(t, at(here, t), false);
+    EXPECT_TRUE(step.ended.empty());
+  }
+  ASSERT_TRUE(step.started);
+  EXPECT_EQ(g.activeId(), 5u);
+  EXPECT_EQ(g.follower().path().waypoints.size(), 2u);
+  EXPECT_DOUBLE_EQ(g.follower().pathStart(), started);  // the goal's start, not the new plan's
+  EXPECT_GE(g.follower().stats().samples, samples);
+  // Canceled while braking for a new plan: it ran, so it is an active goal's cancel.
+  ASSERT_TRUE(g.replan(singleGoal(kGoal), t, at(here, t)).accepted);
+  g.step(t, at(here, t), false);
+  EXPECT_EQ(g.cancel(5), GoalLifecycle::Cancel::Active);
+  EXPECT_FALSE(g.busy());
+}
+
+TEST(GoalLifecycle, AHoldStopsTheRobotAndAbortsWithItsReasonWhenItLasts) {
+  GoalLifecycle g = makeLifecycle();
+  ASSERT_TRUE(g.submit(6, kGoal, "move_base", 0.0, at(kStart, 0.0)).accepted);
+  double t = 0.0;
+  for (; t < 0.5; t += kDt) g.step(t, at(g.follower().busy() ? g.follower().trajectory().at(t).pose : kStart, t), false);
+  const Pose2D here = g.follower().trajectory().at(t).pose;
+  auto step = g.step(t, at(here, t), false, "obstacle map stale (0.6 s old)");
+  EXPECT_TRUE(step.output.active);
+  EXPECT_EQ(step.output.body.vx, 0.0);
+  EXPECT_EQ(step.output.body.vy, 0.0);
+  EXPECT_EQ(g.follower().state(), FollowerState::Holding);
+  ASSERT_FALSE(step.notices.empty());
+  EXPECT_TRUE(contains(step.notices.back().text, "obstacle map stale"));
+  // The hold ends: the path resumes from where the robot stopped.
+  t += kDt;
+  step = g.step(t, at(here, t), false);
+  EXPECT_EQ(g.follower().state(), FollowerState::Tracking);
+  EXPECT_TRUE(step.new_plan);
+  // Held for longer than lost_timeout: aborted with the hold's reason.
+  for (double t0 = t; t < t0 + g.config().lost_timeout + 0.1 && step.ended.empty(); t += kDt)
+    step = g.step(t, at(here, t), false, "no way past the obstacles");
+  ASSERT_EQ(step.ended.size(), 1u);
+  EXPECT_EQ(step.ended[0].status, GoalStatus::Aborted);
+  EXPECT_TRUE(contains(step.ended[0].text, "no way past the obstacles for 2.")) << step.ended[0].text;
+}

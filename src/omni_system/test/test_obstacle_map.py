@@ -139,7 +139,13 @@ class ObstacleMap(unittest.TestCase):
         getattr(self, 'case_' + case)()
 
     def case_layouts(self):
-        seeds = [int(s) for s in str(rospy.get_param('~seeds')).split(',')]
+        # "A-B" (a range, both included) or "A,B,...".
+        text = str(rospy.get_param('~seeds'))
+        if '-' in text:
+            first, last = (int(v) for v in text.split('-'))
+            seeds = list(range(first, last + 1))
+        else:
+            seeds = [int(v) for v in text.split(',')]
         floor = self.floor_rgb()
         robot = self.robot_at(rospy.get_time())
         layout = []

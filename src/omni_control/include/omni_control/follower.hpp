@@ -110,7 +110,9 @@ class PoseFollower {
 
   // Plans `path` from `from`, starting at `now` (s). Throws std::invalid_argument for
   // non-finite poses or a path the trajectory generator refuses (with its reason).
-  void start(const Pose2D& from, const PathGoal& path, double now);
+  // `continuing`: a new plan of the running goal (round an obstacle): its tracking statistics
+  // and start time carry on.
+  void start(const Pose2D& from, const PathGoal& path, double now, bool continuing = false);
   void start(const Pose2D& from, const Pose2D& goal, double now) { start(from, singleGoal(goal), now); }
   // Why start() would refuse `path` from `from`, or empty.
   std::string check(const Pose2D& from, const PathGoal& path) const;
@@ -119,7 +121,12 @@ class PoseFollower {
   // Ends a running goal as Aborted with `reason` (e.g. a hardware fault); no-op when idle.
   void abort(const std::string& reason);
   // One control step at `now`: `pose` measured at `pose_stamp` (nullopt when none yet).
-  FollowerOutput update(double now, const std::optional<Pose2D>& pose, double pose_stamp);
+  // A non-empty `hold` stops the robot and holds the goal as a stale pose does (a stale
+  // obstacle map, no way past an obstacle), aborting it after lost_timeout with that reason.
+  FollowerOutput update(double now, const std::optional<Pose2D>& pose, double pose_stamp,
+                        const std::string& hold = "");
+  // Why the goal is held ("" when not holding).
+  const std::string& holdReason() const { return hold_reason_; }
 
   FollowerState state() const { return state_; }
   bool busy() const {
@@ -168,6 +175,7 @@ class PoseFollower {
   TrackingStats stats_;
   double error_sq_sum_ = 0.0;
   std::string abort_reason_;
+  std::string hold_reason_;
   unsigned plans_ = 0;
 };
 

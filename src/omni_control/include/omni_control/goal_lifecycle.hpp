@@ -94,10 +94,17 @@ class GoalLifecycle {
   Submission submit(GoalId id, const Pose2D& goal, const std::string& source, double now, const MeasuredPose& pose) {
     return submit(id, singleGoal(goal), source, now, pose);
   }
+  // A new plan of the running goal (round an obstacle that appeared on its way): checked as
+  // submit() checks, then the base brakes to rest and the new path starts, the goal, its
+  // client and its statistics unchanged. Refused when no goal runs.
+  Submission replan(const PathGoal& path, double now, const MeasuredPose& pose);
   // Counts a goal refused before it could be submitted (its frame, its values).
   void refuse(const std::string& reason);
   // One control step at `now`; `teleop_in_control`: the driver's commands outrank ours now.
-  Step step(double now, const MeasuredPose& pose, bool teleop_in_control);
+  // A non-empty `hold` stops the robot and holds the running goal, as a stale pose does.
+  Step step(double now, const MeasuredPose& pose, bool teleop_in_control, const std::string& hold = "");
+  // Whether a goal runs or is about to (pending or braking for its next plan).
+  bool busy() const { return follower_.busy() || pending_.has_value(); }
 
   enum class Cancel { NotOurs, Pending, Active };
   // The client canceled goal `id`: dropped if pending, stopped if running.
@@ -144,6 +151,7 @@ class GoalLifecycle {
   struct Pending {
     GoalId id;
     PathGoal path;
+    bool continuing = false;  // a new plan of the running goal
   };
   std::optional<Pending> pending_;
   GoalId active_ = kNoClient;
