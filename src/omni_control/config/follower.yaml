@@ -58,3 +58,17 @@ workspace_margin: 0.0       # m
 teleop_topic: /teleop/cmd_vel
 teleop_timeout: 0.5         # s
 follower_timeout: 0.1       # s (the follower commands every control step)
+
+# Navigation round the obstacles the camera maps (/omni_vision/obstacles). While the map runs,
+# move_base goals, rviz goals and /omni_control/path are planned round it, and follow_path goals
+# with plan: true. The robot's footprint radius comes from the URDF (robot_description).
+navigation:
+  map_topic: /omni_vision/obstacles   # "" = no navigation
+  safety_margin: 0.05        # m added to the footprint radius, round obstacles and unseen floor
+  unknown_traversable: false # unseen floor may hold an obstacle: blocked
+  map_timeout: 0.5           # s: an older map stops a planned goal, as a stale pose does
+  map_wait: 2.0              # s a goal from parameters waits for a first map before it runs unplanned
+  braking_deceleration: 1.14 # m/s² assumed for the stopping distance (the trajectory's, 95 %)
+  braking_margin: 0.05       # m added to it: an obstacle nearer than that on the way brakes at once
+  blocked_timeout: 10.0      # s held with no way past the obstacles before the goal is aborted
+  costmap_rate: 5.0          # Hz of /omni_control/costmap (the inflated map, for rviz)

@@ -170,7 +170,7 @@ void PoseFollower::abort(const std::string& reason) {
 }
 
 FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pose, double pose_stamp,
-                                    const std::string& hold) {
+                                    const std::string& hold, double hold_timeout) {
   FollowerOutput out;
   if (!busy()) return out;
   // A pose from the future (a clock ahead) is no pose: it would steer on a time not yet here.
@@ -193,7 +193,8 @@ FollowerOutput PoseFollower::update(double now, const std::optional<Pose2D>& pos
       progress_span_ *= 1.0 - done;
       resume_from_ = first_waypoint_ + next;
     }
-    if (now - hold_since_ > config_.lost_timeout) {
+    const double timeout = fresh && hold_timeout >= 0.0 ? hold_timeout : config_.lost_timeout;
+    if (now - hold_since_ > timeout) {
       char reason[160];
       if (fresh)
         std::snprintf(reason, sizeof reason, "%s for %.1f s", hold.c_str(), now - hold_since_);

@@ -9,6 +9,8 @@
 #include <visualization_msgs/Marker.h>
 
 #include "omni_control/limit_params.hpp"
+#include "omni_control/robot_footprint.hpp"
+#include "omni_description/urdf_geometry.hpp"
 #include "omni_description/msg_conversions.hpp"
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/ros_params.hpp"
@@ -148,6 +150,32 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   if (!error.empty()) throw ParameterError("parameter '" + pnh_.resolveName("") + "': " + error);
   goals_.area() = GoalArea(readWorkspace(pnh_));
   actual_path_.header.frame_id = world_frame_;
+
+  // Navigation: the footprint radius from the URDF, the margins and timeouts from the config.
+  NavigatorConfig nav;
+  nav.inflation.safety_margin = readRange(pnh_, "navigation/safety_margin", nav.inflation.safety_margin, 0.0, 1.0, false);
+  nav.inflation.unknown_traversable = readParam(pnh_, "navigation/unknown_traversable", false);
+  nav.map_timeout = readRange(pnh_, "navigation/map_timeout", nav.map_timeout, 0.0, 10.0);
+  nav.braking.deceleration = readRange(pnh_, "navigation/braking_deceleration", nav.braking.deceleration, 0.0, 20.0);
+  nav.braking.margin = readRange(pnh_, "navigation/braking_margin", nav.braking.margin, 0.0, 1.0, false);
+  map_wait_ = readRange(pnh_, "navigation/map_wait", map_wait_, 0.0, 60.0, false);
+  blocked_timeout_ = readRange(pnh_, "navigation/blocked_timeout", blocked_timeout_, 0.0, 600.0);
+  costmap_period_ = 1.0 / readRange(pnh_, "navigation/costmap_rate", 5.0, 0.0, 100.0);
+  const std::string map_topic = readParam<std::string>(pnh_, "navigation/map_topic", "/omni_vision/obstacles");
+  std::string urdf;
+  if (!map_topic.empty() && nh_.getParam("robot_description", urdf) && !urdf.empty()) {
+    try {
+      nav.inflation.robot_radius =
+          footprintRadius(omni_description::simModelFromUrdf(urdf, omni_description::defaultWheelJoints()));
+    } catch (const std::exception& e) {
+      throw ParameterError("parameter '" + nh_.resolveName("robot_description") + "': " + e.what());
+    }
+    navigation_ = true;
+  } else if (!map_topic.empty()) {
+    ROS_WARN("follower: no '%s': goals are not planned round obstacles", nh_.resolveName("robot_description").c_str());
+  }
+  if (const std::string e = navigator_.setConfig(nav); !e.empty())
+    throw ParameterError("parameter '" + pnh_.resolveName("navigation") + "': " + e);
   hardware_status_ = readParam<std::string>(pnh_, "hardware_status", "control_loop: hardware");
   // A goal given at start (sim.launch's goal_x, goal_y, goal_yaw), in world: both coordinates
   // or none. Half a goal is ignored rather than completed with a made-up 0.
@@ -159,7 +187,9 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
     goal.yaw = readRange(pnh_, "goal_yaw", 0.0, -10.0, 10.0, false);
     const std::string why = goals_.area().check(goal);
     if (!why.empty()) throw ParameterError("parameters '" + pnh_.resolveName("goal_x") + "', 'goal_y': " + why);
-    goals_.setStartGoal(goal);
+    // With navigation it waits for the map, to be planned round the obstacles.
+    if (navigation_) start_goal_ = goal;
+    else goals_.setStartGoal(goal);
   } else if (have_x || have_y) {
     ROS_ERROR("follower: parameter '%s' is set without '%s': no goal from parameters (allowed: both or neither)",
               pnh_.resolveName(have_x ? "goal_x" : "goal_y").c_str(), pnh_.resolveName(have_x ? "goal_y" : "goal_x").c_str());
@@ -179,6 +209,11 @@ void FollowerRos::start() {
   workspace_pub_ = nh_.advertise<visualization_msgs::Marker>("omni_control/workspace_marker", 1, true);
   goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("omni_control/goal", 1, true);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("omni_control/path_markers", 1, true);
+  global_plan_pub_ = nh_.advertise<nav_msgs::Path>("omni_control/global_plan", 1, true);
+  costmap_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("omni_control/costmap", 1, true);
+  if (navigation_)
+    map_sub_ = nh_.subscribe(readParam<std::string>(pnh_, "navigation/map_topic", "/omni_vision/obstacles"), 2,
+                             &FollowerRos::onMap, this);
   if (lockstep_) sync_.advertise(nh_, name_);
   // The pose is handled on roscpp's network thread: it only stores the pose and wakes the
   // step, which in lockstep the simulator waits for.
@@ -422,6 +457,35 @@ void FollowerRos::onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg
   publishWorkspace();
 }
 
+void FollowerRos::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  const auto& info = msg->info;
+  const auto& q = info.origin.orientation;
+  std::string why;
+  if (msg->header.frame_id != world_frame_) why = "frame '" + msg->header.frame_id + "', not '" + world_frame_ + "'";
+  else if (!(std::isfinite(info.resolution) && info.resolution > 0.0)) why = "resolution is not positive";
+  else if (msg->data.size() != static_cast<std::size_t>(info.width) * info.height) why = "data size is not width x height";
+  else if (std::abs(q.x) + std::abs(q.y) + std::abs(q.z) > 1e-6) why = "a rotated grid";
+  else if (!std::isfinite(info.origin.position.x) || !std::isfinite(info.origin.position.y)) why = "origin is not finite";
+  else if (msg->header.stamp.toSec() > ros::Time::now().toSec() + goals_.config().max_future)
+    why = "stamped in the future";
+  if (!why.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++bad_maps_;
+    ROS_WARN_THROTTLE(5.0, "follower: obstacle map refused: %s", why.c_str());
+    return;
+  }
+  GridGeometry g;
+  g.resolution = info.resolution;
+  g.origin = {info.origin.position.x, info.origin.position.y};
+  g.width = static_cast<int>(info.width);
+  g.height = static_cast<int>(info.height);
+  OccupancyGrid grid(g, std::vector<std::int8_t>(msg->data.begin(), msg->data.end()));
+  std::lock_guard<std::mutex> lock(mutex_);
+  navigator_.setMap(std::move(grid), msg->header.stamp.toSec());
+  new_map_ = true;
+  ++maps_;
+}
+
 std::optional<Pose2D> FollowerRos::toWorld(const std::string& frame, const geometry_msgs::Pose& pose,
                                            std::string& reason) {
   if (frame.empty()) {
@@ -444,10 +508,7 @@ std::optional<Pose2D> FollowerRos::toWorld(const std::string& frame, const geome
 
 bool FollowerRos::readPath(const nav_msgs::Path& msg, double max_speed, bool plan, PathGoal& path,
                            std::string& reason) {
-  if (plan) {
-    reason = "plan is true: planning round obstacles is not available (send plan false to follow the path as it is)";
-    return false;
-  }
+  (void)plan;  // planned, or not, by submitPath
   // An empty path and a bad max_speed are the follower's to refuse (GoalLifecycle::submit).
   path = PathGoal();
   path.max_speed = max_speed;
@@ -475,22 +536,54 @@ void FollowerRos::refuseInput(const std::string& reason) {
   force_diagnostics_ = true;
 }
 
-bool FollowerRos::submitPath(const PathGoal& path, const std::optional<Handle>& handle, const std::string& source,
-                             std::string& reason, std::vector<Finished>& replaced) {
+bool FollowerRos::submitPath(const PathGoal& given, const std::optional<Handle>& handle, const std::string& source,
+                             std::string& reason, std::vector<Finished>& replaced, Planning planning) {
   std::lock_guard<std::mutex> lock(mutex_);
+  const double now = ros::Time::now().toSec();
+  // Planned round the obstacles while the map runs (required: even without it).
+  std::optional<NavigationPlan> plan;
+  const bool map_runs = navigation_ && navigator_.hasMap();
+  if (planning == Planning::Required || (planning == Planning::IfMapRuns && map_runs)) {
+    std::string why;
+    if (!navigation_) why = "no navigation: no obstacle map topic or no robot_description";
+    else if (!navigator_.hasMap()) why = "no obstacle map yet";
+    else if (!navigator_.mapFresh(now)) why = "the obstacle map is stale (" + std::to_string(now - navigator_.mapStamp()) + " s old)";
+    else if (!goals_.poseFresh(now, pose_)) why = "no fresh pose of the robot (camera lost or not seeing it)";
+    if (why.empty()) {
+      plan = navigator_.plan(given, *pose_.pose, goals_.area());
+      if (!plan->ok) why = plan->reason;
+    }
+    if (!why.empty()) {
+      goals_.refuse(why);
+      force_diagnostics_ = true;
+      reason = why;
+      return false;
+    }
+  }
+  const PathGoal& path = plan ? plan->path : given;
   const GoalId id = handle ? next_id_++ : kNoClient;
-  const GoalLifecycle::Submission s = goals_.submit(id, path, source, ros::Time::now().toSec(), pose_);
+  const GoalLifecycle::Submission s = goals_.submit(id, path, source, now, pose_);
   force_diagnostics_ = true;
   if (!s.accepted) {
     reason = s.reason;
     return false;
   }
+  blocked_.clear();
+  if (plan) {
+    navigator_.follow(given, *plan);
+    plan_to_publish_ = *plan;
+  } else {
+    navigator_.forget();
+  }
   if (handle) handles_.emplace(id, *handle);
   if (s.replaced) replaced = claim({*s.replaced});
-  const Pose2D& goal = path.last();
-  ROS_INFO("follower: %s (%.3f, %.3f, %.1f deg)%s from %s",
-           path.waypoints.size() == 1 ? "goal" : (std::to_string(path.waypoints.size()) + " waypoints to").c_str(),
-           goal.x, goal.y, goal.yaw * 180.0 / M_PI, path.timed ? ", timed," : "", source.c_str());
+  const Pose2D& goal = given.last();
+  ROS_INFO("follower: %s (%.3f, %.3f, %.1f deg)%s from %s%s",
+           given.waypoints.size() == 1 ? "goal" : (std::to_string(given.waypoints.size()) + " waypoints to").c_str(),
+           goal.x, goal.y, goal.yaw * 180.0 / M_PI, given.timed ? ", timed," : "", source.c_str(),
+           plan ? (", planned round the obstacles: " + std::to_string(plan->path.waypoints.size()) + " waypoints, " +
+                   std::to_string(plan->length) + " m").c_str()
+                : "");
   return true;
 }
 
@@ -543,7 +636,8 @@ void FollowerRos::onPathGoal(PathHandle handle) {
   if (!accepted) {
     refuseInput(reason);
   } else {
-    accepted = submitPath(path, Handle(handle), "the follow_path action", reason, replaced);
+    accepted = submitPath(path, Handle(handle), "the follow_path action", reason, replaced,
+                          goal->plan ? Planning::Required : Planning::Never);
   }
   if (!accepted) {
     ROS_WARN("follower: follow_path goal refused: %s", reason.c_str());
@@ -700,10 +794,12 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++ticks_;
     const std::optional<std::size_t> in_control = mux_.active(now);
-    GoalLifecycle::Step step = goals_.step(now, pose_, in_control && *in_control == teleop_input_);
+    double hold_timeout = -1.0;
+    const std::string hold = navigate(now, hold_timeout, notices);
+    GoalLifecycle::Step step = goals_.step(now, pose_, in_control && *in_control == teleop_input_, hold, hold_timeout);
     last_output_ = step.output;
     new_plan = step.new_plan;
-    notices = std::move(step.notices);
+    notices.insert(notices.end(), step.notices.begin(), step.notices.end());
     ended = claim(step.ended);
     if (step.notable) force_diagnostics_ = true;
     waypoints_changed = step.started.has_value() || !step.ended.empty();  // the waypoints shown change
@@ -745,6 +841,24 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
       progress_shown_ = busy;
     }
     if (command) ++published_;
+    if (navigation_ && navigator_.hasMap() && now - last_costmap_ >= costmap_period_ &&
+        navigator_.inflated().geometry().cellCount() > 0) {
+      last_costmap_ = now;
+      const InflatedGrid& inflated = navigator_.inflated();
+      const GridGeometry& g = inflated.geometry();
+      nav_msgs::OccupancyGrid m;
+      m.header.frame_id = world_frame_;
+      m.header.stamp = ros::Time(navigator_.mapStamp());
+      m.info.resolution = static_cast<float>(g.resolution);
+      m.info.width = static_cast<std::uint32_t>(g.width);
+      m.info.height = static_cast<std::uint32_t>(g.height);
+      m.info.origin.position.x = g.origin.x();
+      m.info.origin.position.y = g.origin.y();
+      m.info.origin.orientation.w = 1.0;
+      const std::vector<std::int8_t> cost = inflated.costmap();
+      m.data.assign(cost.begin(), cost.end());
+      costmap_to_publish_ = std::move(m);
+    }
   }
   log(notices);
   if (command) {
@@ -758,6 +872,7 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   // paths, feedback and diagnostics.
   if (sync_until >= 0.0) sendSync(sync_until);
   if (goal_msg) goal_pub_.publish(*goal_msg);
+  publishNavigation(stamp);
   if (new_plan) publishPlannedPath();
   if (publish_actual) {
     // Copied out, published unlocked: a publish takes roscpp's topic lock, and the fusion's
@@ -783,6 +898,117 @@ void FollowerRos::tick(const ros::Time& stamp, double sync_until) {
   }
   if (force) updater_->force_update();
   else updater_->update();
+}
+
+std::string FollowerRos::navigate(double now, double& hold_timeout, std::vector<GoalNotice>& notices) {
+  hold_timeout = -1.0;
+  if (!navigation_) return "";
+  if (first_tick_ < 0.0) first_tick_ = now;
+  // The goal from parameters: planned once a map runs; with no map within map_wait, as it is.
+  if (start_goal_ && goals_.poseFresh(now, pose_) && !goals_.busy()) {
+    const bool fresh_map = navigator_.mapFresh(now);
+    if (fresh_map || (!navigator_.hasMap() && now - first_tick_ > map_wait_)) {
+      const PathGoal goal = singleGoal(*start_goal_);
+      start_goal_.reset();
+      std::optional<NavigationPlan> plan;
+      std::string why = goals_.area().check(goal.last());
+      if (why.empty() && fresh_map) {
+        plan = navigator_.plan(goal, *pose_.pose, goals_.area());
+        if (!plan->ok) why = plan->reason;
+      }
+      GoalLifecycle::Submission s;
+      if (why.empty()) {
+        s = goals_.submit(kNoClient, plan ? plan->path : goal, "parameters", now, pose_);
+        why = s.reason;
+      } else {
+        goals_.refuse(why);
+      }
+      if (!s.accepted) {
+        notices.push_back({GoalNotice::Level::Error, "goal from parameters refused: " + why});
+      } else if (plan) {
+        navigator_.follow(goal, *plan);
+        plan_to_publish_ = *plan;
+        notices.push_back({GoalNotice::Level::Info, "goal from parameters, planned round the obstacles"});
+      } else {
+        notices.push_back({GoalNotice::Level::Warn, "no obstacle map after " + std::to_string(map_wait_) +
+                                                        " s: the goal from parameters runs as it is"});
+      }
+      force_diagnostics_ = true;
+    }
+  }
+  if (!navigator_.following()) return "";
+  if (!goals_.busy()) {
+    navigator_.forget();
+    blocked_.clear();
+    return "";
+  }
+  if (goals_.pending() || !pose_.pose) return "";  // braking to start a new plan, or no pose yet
+  if (!navigator_.mapFresh(now)) {
+    char text[96];
+    std::snprintf(text, sizeof text, "obstacle map stale (%.2f s old)", now - navigator_.mapStamp());
+    return text;
+  }
+  if (!new_map_) {
+    if (!blocked_.empty()) hold_timeout = blocked_timeout_;
+    return blocked_;
+  }
+  new_map_ = false;
+  PathGoal remaining;
+  Navigator::Check c;
+  if (blocked_.empty()) {
+    const Twist2D& v = last_output_.reference_velocity;
+    c = navigator_.check(*pose_.pose, Eigen::Vector2d(v.vx, v.vy), last_output_.progress, goals_.area());
+    if (c.action == Navigator::Action::Continue) return "";
+    remaining = c.remaining;
+  } else {
+    remaining = blocked_remaining_;
+  }
+  // The way ahead is blocked (or no way was found yet): plan the goal's remaining waypoints from here.
+  NavigationPlan plan = navigator_.plan(remaining, *pose_.pose, goals_.area());
+  if (plan.ok) {
+    const GoalLifecycle::Submission s = goals_.replan(plan.path, now, pose_);
+    if (s.accepted) {
+      navigator_.follow(remaining, plan);
+      plan_to_publish_ = plan;
+      ++replans_;
+      char text[200];
+      if (blocked_.empty())
+        std::snprintf(text, sizeof text, "an obstacle on the way %.2f m ahead (%s): planned again, %.2f m", c.blockage.distance,
+                      toString(c.action), plan.length);
+      else
+        std::snprintf(text, sizeof text, "a way past the obstacles: planned again, %.2f m", plan.length);
+      notices.push_back({GoalNotice::Level::Info, text});
+      blocked_.clear();
+      force_diagnostics_ = true;
+      return "";
+    }
+    plan.reason = s.reason;
+  }
+  if (blocked_.empty()) {
+    notices.push_back({GoalNotice::Level::Warn, "no way past the obstacles (" + plan.reason + "); holding"});
+    force_diagnostics_ = true;
+  }
+  blocked_ = "no way past the obstacles (" + plan.reason + ")";
+  blocked_remaining_ = remaining;
+  hold_timeout = blocked_timeout_;
+  return blocked_;
+}
+
+void FollowerRos::publishNavigation(const ros::Time& stamp) {
+  std::optional<NavigationPlan> plan;
+  std::optional<nav_msgs::OccupancyGrid> costmap;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(plan, plan_to_publish_);
+    std::swap(costmap, costmap_to_publish_);
+  }
+  if (costmap) costmap_pub_.publish(*costmap);
+  if (!plan) return;
+  nav_msgs::Path msg;
+  msg.header.frame_id = world_frame_;
+  msg.header.stamp = stamp;
+  for (const Pose2D& p : plan->poses) msg.poses.push_back(toPoseStamped(p, world_frame_, stamp));
+  global_plan_pub_.publish(msg);
 }
 
 void FollowerRos::sendSync(double until) {
@@ -1095,7 +1321,7 @@ void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   const FollowerState state = follower.state();
   using diagnostic_msgs::DiagnosticStatus;
   if (state == FollowerState::Holding)
-    stat.summary(DiagnosticStatus::WARN, "pose stale: stopped, holding the goal");
+    stat.summary(DiagnosticStatus::WARN, follower.holdReason() + ": stopped, holding the goal");
   else if (goals_.hardware().faulted())
     stat.summary(DiagnosticStatus::WARN, goals_.hardware().reason() + ": goals refused");
   else if (state == FollowerState::Aborted)
@@ -1127,6 +1353,17 @@ void FollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
   stat.add("tracking error RMS / max (m)", std::to_string(follower.stats().rms) + " / " + std::to_string(follower.stats().max));
   stat.add("clicked waypoints", clicked_.points().size());
   stat.add("lockstep", lockstep_);
+  if (!navigation_) {
+    stat.add("navigation", "off (no map topic or no robot_description)");
+  } else {
+    stat.add("navigation", navigator_.following() ? (blocked_.empty() ? "following a plan" : blocked_)
+                                                  : std::string("no planned goal"));
+    stat.add("obstacle map age (s)", navigator_.hasMap() ? now - navigator_.mapStamp() : -1.0);
+    stat.add("obstacle maps received / refused", std::to_string(maps_) + " / " + std::to_string(bad_maps_));
+    stat.add("plans made again on the way", replans_);
+    stat.add("footprint radius + margin (m)",
+             navigator_.config().inflation.robot_radius + navigator_.config().inflation.safety_margin);
+  }
 }
 
 }  // namespace omni_control

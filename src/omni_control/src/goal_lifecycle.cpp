@@ -91,7 +91,7 @@ GoalOutcome GoalLifecycle::outcome(GoalStatus status, const std::string& text, d
 }
 
 GoalLifecycle::Step GoalLifecycle::step(double now, const MeasuredPose& pose, bool teleop_in_control,
-                                        const std::string& hold) {
+                                        const std::string& hold, double hold_timeout) {
   Step s;
   last_now_ = now;
   last_pose_ = pose;
@@ -99,7 +99,7 @@ GoalLifecycle::Step GoalLifecycle::step(double now, const MeasuredPose& pose, bo
   const unsigned plans_before = follower_.planCount();
   const FollowerState before = follower_.state();
   const std::string reason_before = follower_.holdReason();
-  s.output = follower_.update(now, pose.pose, pose.stamp, hold);
+  s.output = follower_.update(now, pose.pose, pose.stamp, hold, hold_timeout);
   if (follower_.state() == FollowerState::Holding && follower_.holdReason() != reason_before) s.state_changed = true;
   if (!follower_.busy() && now < braking_until_ - kStartSlack) s.output.active = true;  // an explicit zero: braking
   last_reference_velocity_ = follower_.busy() ? s.output.reference_velocity : Twist2D{};

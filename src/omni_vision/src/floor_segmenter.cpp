@@ -38,6 +38,21 @@ void FloorSegmenter::setConfig(const SegmenterConfig& config) {
   precompute();
 }
 
+void FloorSegmenter::addPixels(const std::vector<int>& pixels, const std::vector<cv::Vec3b>& means,
+                               const std::vector<float>& sigmas) {
+  if (pixels.size() != means.size() || pixels.size() != sigmas.size())
+    throw std::invalid_argument("segmentation: one mean and one noise per pixel added");
+  const int n = static_cast<int>(model_.mean.total());
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const int p = pixels[i];
+    if (p < 0 || p >= n) throw std::invalid_argument("segmentation: a pixel outside the image");
+    model_.mean.at<cv::Vec3b>(p / model_.mean.cols, p % model_.mean.cols) = means[i];
+    model_.sigma.at<float>(p / model_.mean.cols, p % model_.mean.cols) = sigmas[i];
+    model_.valid.at<uchar>(p / model_.mean.cols, p % model_.mean.cols) = 255;
+  }
+  if (!pixels.empty()) precompute();
+}
+
 void FloorSegmenter::precompute() {
   const cv::Size size = model_.size();
   threshold_.create(size, CV_16UC1);

@@ -1,5 +1,7 @@
 #include "omni_vision/obstacle_sensor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace omni_vision {
@@ -30,9 +32,65 @@ void ObstacleSensor::setFloorModel(FloorModel model) {
                                 std::to_string(size.width) + "x" + std::to_string(size.height));
   segmenter_ = std::make_unique<FloorSegmenter>(std::move(model), config_.segmenter);
   map_->clear();
+  late_sum_ = cv::Mat::zeros(size, CV_32FC3);
+  late_sq_ = cv::Mat::zeros(size, CV_32FC3);
+  late_count_ = cv::Mat::zeros(size, CV_16UC1);
+  late_learned_ = 0;
 }
 
-void ObstacleSensor::startLearning(int frames) { learner_ = std::make_unique<FloorLearner>(frames); }
+void ObstacleSensor::startLearning(int frames) {
+  learner_ = std::make_unique<FloorLearner>(frames);
+  late_frames_ = frames;
+}
+
+void ObstacleSensor::learnLate(const cv::Mat& bgr) {
+  const FloorModel& model = segmenter_->model();
+  const float inv_gain = static_cast<float>(1.0 / segmenter_->gain());
+  const float min_diff = static_cast<float>(config_.segmenter.min_diff);
+  std::vector<int> pixels;
+  std::vector<cv::Vec3b> means;
+  std::vector<float> sigmas;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const uchar* valid = model.valid.ptr<uchar>(y);
+    const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
+    const uchar* robot = robot_mask_.empty() ? nullptr : robot_mask_.ptr<uchar>(y);
+    cv::Vec3f* sum = late_sum_.ptr<cv::Vec3f>(y);
+    cv::Vec3f* sq = late_sq_.ptr<cv::Vec3f>(y);
+    std::uint16_t* count = late_count_.ptr<std::uint16_t>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      if (valid[x]) continue;
+      if (robot && robot[x]) {
+        count[x] = 0;
+        continue;
+      }
+      const cv::Vec3f v(p[x][0] * inv_gain, p[x][1] * inv_gain, p[x][2] * inv_gain);
+      // Something moving over it (a person, the robot's edge) restarts the run.
+      if (count[x] > 0) {
+        const cv::Vec3f mean = sum[x] / static_cast<float>(count[x]);
+        if (std::abs(v[0] - mean[0]) + std::abs(v[1] - mean[1]) + std::abs(v[2] - mean[2]) > min_diff) count[x] = 0;
+      }
+      if (count[x] == 0) {
+        sum[x] = cv::Vec3f();
+        sq[x] = cv::Vec3f();
+      }
+      sum[x] += v;
+      sq[x] += v.mul(v);
+      if (++count[x] < late_frames_) continue;
+      const float n = static_cast<float>(count[x]);
+      const cv::Vec3f mean = sum[x] / n;
+      float variance = 0.0f;
+      for (int c = 0; c < 3; ++c) variance += std::max(0.0f, sq[x][c] / n - mean[c] * mean[c]);
+      pixels.push_back(y * bgr.cols + x);
+      means.emplace_back(cv::saturate_cast<uchar>(mean[0]), cv::saturate_cast<uchar>(mean[1]),
+                         cv::saturate_cast<uchar>(mean[2]));
+      sigmas.push_back(std::sqrt(variance));
+      count[x] = 0;
+    }
+  }
+  if (pixels.empty()) return;
+  segmenter_->addPixels(pixels, means, sigmas);
+  late_learned_ += pixels.size();
+}
 
 bool ObstacleSensor::process(const cv::Mat& bgr, const std::optional<RobotPlacement>& robot, double stamp,
                              bool* learned) {
@@ -60,6 +118,7 @@ bool ObstacleSensor::process(const cv::Mat& bgr, const std::optional<RobotPlacem
   if (!segmenter_) return false;
   segmenter_->segment(bgr, robot_mask_, labels_);
   map_->update(labels_, keep_);
+  learnLate(bgr);
   return true;
 }
 

@@ -79,12 +79,39 @@ TEST(RobotSelfMask, TheRobotNeverMapsItselfAndItsHullIsFreeUnseen) {
     ASSERT_EQ(f.sensor.map().occupiedCount(), 0) << "step " << k;
     EXPECT_EQ(f.at(pose.head<2>()), ObstacleMap::kFree);
   }
-  // The floor under the robot while the floor was learned has no model: once the robot has
-  // left it, it is unknown.
+  // The floor under the robot while the floor was learned had no model: it was learned while
+  // the robot drove away from it (seen for as many frames as the floor was learned from), and
+  // is free.
+  const Eigen::Vector3d away(0.5, 2.8, 0.0);
+  f.see(&away);
+  EXPECT_GT(f.sensor.lateLearned(), 100u);
+  EXPECT_EQ(f.at(start.head<2>()), ObstacleMap::kFree);
+  EXPECT_EQ(f.sensor.map().occupiedCount(), 0);
+}
+
+TEST(RobotSelfMask, FloorTheRobotStoodOnIsUnknownUntilSeenLongEnough) {
+  const Eigen::Vector3d start(0.0, 1.6, 0.0);
+  Fixture f(start);
   const Eigen::Vector3d away(0.5, 2.8, 0.0);
   f.see(&away);
   EXPECT_EQ(f.at(start.head<2>()), ObstacleMap::kUnknown);
+  for (int k = 0; k < 28; ++k) f.see(&away);
+  EXPECT_EQ(f.at(start.head<2>()), ObstacleMap::kUnknown);
+  for (int k = 0; k < 2; ++k) f.see(&away);
+  EXPECT_EQ(f.at(start.head<2>()), ObstacleMap::kFree);
   EXPECT_EQ(f.sensor.map().occupiedCount(), 0);
+}
+
+TEST(RobotSelfMask, FloorLearnedLateKeepsAnObjectPutThereAfterIt) {
+  const Eigen::Vector3d start(0.0, 1.6, 0.0);
+  Fixture f(start);
+  const Eigen::Vector3d away(0.5, 2.8, 0.0);
+  for (int k = 0; k < 32; ++k) f.see(&away);
+  ASSERT_EQ(f.at(start.head<2>()), ObstacleMap::kFree);
+  // A box where the robot stood, after that floor was learned: an obstacle, for good.
+  const scene::Prism box = scene::box(0.0, 1.6, 0.0, 0.12, 0.12, 0.1, cv::Scalar(200, 200, 200));
+  for (int k = 0; k < 60; ++k) f.see(&away, {box});
+  EXPECT_EQ(f.at(start.head<2>()), ObstacleMap::kOccupied);
 }
 
 TEST(RobotSelfMask, FloorHiddenOnlyByTheRobotKeepsItsLastValue) {

@@ -122,9 +122,10 @@ class PoseFollower {
   void abort(const std::string& reason);
   // One control step at `now`: `pose` measured at `pose_stamp` (nullopt when none yet).
   // A non-empty `hold` stops the robot and holds the goal as a stale pose does (a stale
-  // obstacle map, no way past an obstacle), aborting it after lost_timeout with that reason.
+  // obstacle map, no way past an obstacle), aborting it with that reason after `hold_timeout`
+  // s (negative: lost_timeout).
   FollowerOutput update(double now, const std::optional<Pose2D>& pose, double pose_stamp,
-                        const std::string& hold = "");
+                        const std::string& hold = "", double hold_timeout = -1.0);
   // Why the goal is held ("" when not holding).
   const std::string& holdReason() const { return hold_reason_; }
 

@@ -2,7 +2,9 @@
 // /omni_control/path topic, goals from rviz (/move_base_simple/goal, ending the waypoints
 // clicked with "Publish Point" on /clicked_point) and the /move_base action, as paths of one
 // waypoint; all checked against the workspace cut to the camera's floor footprint
-// (/omni_vision/footprint). The pose in, the command mux (teleop over follower) out to
+// (/omni_vision/footprint). While the obstacle map (/omni_vision/obstacles) runs they are
+// planned round its obstacles (Navigator), published on /omni_control/global_plan, and planned
+// again when the map shows the way ahead blocked. The pose in, the command mux (teleop over follower) out to
 // /cmd_vel; the planned and driven paths, the running goal, the waypoint, reference and
 // allowed-area markers, the stop and clear_waypoints services, dynamic_reconfigure and
 // diagnostics. The control itself is PoseFollower's; this class only converts and schedules.
@@ -30,6 +32,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
@@ -42,6 +45,7 @@
 #include "omni_control/FollowerParamsConfig.h"
 #include "omni_control/command_mux.hpp"
 #include "omni_control/goal_lifecycle.hpp"
+#include "omni_control/navigator.hpp"
 #include "omni_control/path_goal.hpp"
 #include <omni_msgs/FollowPathAction.h>
 #include <omni_msgs/SimSync.h>
@@ -83,6 +87,7 @@ class FollowerRos {
   bool cancel(const Handle& handle);
   void onTeleop(const geometry_msgs::Twist::ConstPtr& msg);
   void onFootprint(const geometry_msgs::PolygonStamped::ConstPtr& msg);
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onClock(const rosgraph_msgs::Clock::ConstPtr& msg);
   void onSimSync(const omni_msgs::SimSync::ConstPtr& msg);  // the camera's, in lockstep
   void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
@@ -96,9 +101,16 @@ class FollowerRos {
   bool readPath(const nav_msgs::Path& msg, double max_speed, bool plan, PathGoal& path, std::string& reason);
   // Counts an input refused before it became a path in world: its frame, values or stamps.
   void refuseInput(const std::string& reason);
+  // How a goal is planned round the obstacles: when the map runs, always, or never.
+  enum class Planning { IfMapRuns, Required, Never };
   // Submits a path in world; `reason` says why it was refused (lock not held).
   bool submitPath(const PathGoal& path, const std::optional<Handle>& handle, const std::string& source,
-                  std::string& reason, std::vector<Finished>& replaced);
+                  std::string& reason, std::vector<Finished>& replaced, Planning planning = Planning::IfMapRuns);
+  // Navigation at a control step (lock held): the hold reason and its timeout for the step, a
+  // new plan submitted when the way ahead is blocked.
+  std::string navigate(double now, double& hold_timeout, std::vector<GoalNotice>& notices);
+  // The new plan (/omni_control/global_plan) and the inflated map (/omni_control/costmap) (lock not held).
+  void publishNavigation(const ros::Time& stamp);
   // The action handles of `ended` (lock held): goals nobody waits on have none.
   std::vector<Finished> claim(const std::vector<GoalOutcome>& ended);
   void log(const std::vector<GoalNotice>& notices);
@@ -150,14 +162,27 @@ class FollowerRos {
   std::uint64_t bad_poses_ = 0, future_poses_ = 0, bad_teleop_ = 0, bad_diagnostics_ = 0;
   std::uint64_t published_ = 0;
   FollowerOutput last_output_;
+  // Navigation (none without a map topic or a URDF).
+  bool navigation_ = false;
+  Navigator navigator_;
+  double map_wait_ = 2.0, blocked_timeout_ = 10.0, costmap_period_ = 0.2, last_costmap_ = -1.0;
+  bool new_map_ = false;         // a map came since the last check
+  std::string blocked_;          // no way past the obstacles: why (the goal is held)
+  PathGoal blocked_remaining_;   // the goal's waypoints still to go while blocked
+  std::optional<Pose2D> start_goal_;  // from parameters, planned once a map runs
+  double first_tick_ = -1.0;
+  std::optional<NavigationPlan> plan_to_publish_;
+  std::optional<nav_msgs::OccupancyGrid> costmap_to_publish_;
+  std::uint64_t maps_ = 0, bad_maps_ = 0, replans_ = 0;
   nav_msgs::Path actual_path_;
   unsigned ticks_ = 0;
   bool force_diagnostics_ = false;
 
   omni_description::InlineCallbackQueue inline_queue_;  // the pose's; outlives the subscribers
   ros::Subscriber pose_sub_, simple_goal_sub_, path_sub_, clicked_sub_, teleop_sub_, footprint_sub_, clock_sub_,
-      diagnostics_sub_, sim_sync_sub_;
-  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, markers_pub_;
+      diagnostics_sub_, sim_sync_sub_, map_sub_;
+  ros::Publisher cmd_pub_, planned_pub_, actual_pub_, workspace_pub_, goal_pub_, markers_pub_, global_plan_pub_,
+      costmap_pub_;
   omni_description::LockstepClient<omni_msgs::SimSync> sync_;  // its steps are the simulator's cycles
   ros::ServiceServer stop_srv_, clear_srv_;
   ros::Timer timer_;

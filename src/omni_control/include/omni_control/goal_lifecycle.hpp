@@ -101,8 +101,10 @@ class GoalLifecycle {
   // Counts a goal refused before it could be submitted (its frame, its values).
   void refuse(const std::string& reason);
   // One control step at `now`; `teleop_in_control`: the driver's commands outrank ours now.
-  // A non-empty `hold` stops the robot and holds the running goal, as a stale pose does.
-  Step step(double now, const MeasuredPose& pose, bool teleop_in_control, const std::string& hold = "");
+  // A non-empty `hold` stops the robot and holds the running goal, as a stale pose does, for
+  // at most `hold_timeout` s (negative: lost_timeout).
+  Step step(double now, const MeasuredPose& pose, bool teleop_in_control, const std::string& hold = "",
+            double hold_timeout = -1.0);
   // Whether a goal runs or is about to (pending or braking for its next plan).
   bool busy() const { return follower_.busy() || pending_.has_value(); }
 

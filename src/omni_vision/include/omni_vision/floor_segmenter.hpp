@@ -19,6 +19,8 @@
 // not even in the gain.
 #pragma once
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "omni_vision/floor_model.hpp"
@@ -50,6 +52,8 @@ class FloorSegmenter {
   const FloorModel& model() const { return model_; }
   const SegmenterConfig& config() const { return config_; }
   void setConfig(const SegmenterConfig& config);  // throws std::invalid_argument, as above
+  // Pixels the model lacked, learned since (flat indices; their mean at gain 1 and noise).
+  void addPixels(const std::vector<int>& pixels, const std::vector<cv::Vec3b>& means, const std::vector<float>& sigmas);
 
   // Labels (CV_8UC1 PixelLabel) of a BGR8 frame of the model's size; `ignore` (CV_8UC1, may be
   // empty) marks pixels that are not to be segmented. Throws std::invalid_argument for a

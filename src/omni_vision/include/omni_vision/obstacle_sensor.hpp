@@ -69,8 +69,21 @@ class ObstacleSensor {
   RobotSelfMask self_mask_;
   std::unique_ptr<FloorSegmenter> segmenter_;
   std::unique_ptr<FloorLearner> learner_;
+  // Floor the model lacks (the robot stood on it, or hid it, while it was learned) is learned
+  // once seen: after late_frames_ frames in a row of the same colour (at the frame's gain) and
+  // not under the robot. An object standing there before the floor was seen is taken for floor.
+  void learnLate(const cv::Mat& bgr);
+
   cv::Mat labels_, robot_mask_;
   std::vector<std::uint8_t> keep_;
+  int late_frames_ = 30;
+  cv::Mat late_sum_, late_sq_;  // CV_32FC3: the run of samples of each unlearned pixel
+  cv::Mat late_count_;          // CV_16UC1: its length
+  std::uint64_t late_learned_ = 0;
+
+ public:
+  // Pixels learned after the model, since it was set.
+  std::uint64_t lateLearned() const { return late_learned_; }
 };
 
 }  // namespace omni_vision
