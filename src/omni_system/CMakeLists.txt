@@ -27,6 +27,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/obstacle_map.test ARGS case:=layouts seeds:=0-4)
   add_rostest(test/obstacle_map.test ARGS case:=launch)
   add_rostest(test/obstacle_map.test ARGS case:=drive)
+  # Navigation round the mapped obstacles: refusals, a walking cylinder, a dropped box, a stale map.
+  add_rostest(test/navigation.test)
   add_rostest(test/diagnostics_agg.test)
   # A lockstep client's process killed: simulated time goes on at once.
   add_rostest(test/lockstep_client_killed.test)

@@ -944,8 +944,9 @@ std::string FollowerRos::navigate(double now, double& hold_timeout, std::vector<
   }
   if (goals_.pending() || !pose_.pose) return "";  // braking to start a new plan, or no pose yet
   if (!navigator_.mapFresh(now)) {
+    // One wording for the whole hold (its timeout runs while the reason stays the same).
     char text[96];
-    std::snprintf(text, sizeof text, "obstacle map stale (%.2f s old)", now - navigator_.mapStamp());
+    std::snprintf(text, sizeof text, "obstacle map stale (older than map_timeout %.2f s)", navigator_.config().map_timeout);
     return text;
   }
   if (!new_map_) {

@@ -152,7 +152,8 @@ void FloorSegmenter::segment(const cv::Mat& bgr, const cv::Mat& ignore, cv::Mat&
                     std::abs(normalise[p[x][2]] - m[x][2]);
       const int t = noise_scale == 256 ? thr[x] : std::max(min_diff, (noise[x] * noise_scale) >> 8);
       obstacle[x] = !skip && d > t ? 255 : 0;
-      label[x] = unlearned ? kUnlearnedPixel : skip ? kIgnoredPixel : kFloorPixel;
+      // The robot first: floor it hides is the robot's, learned or not.
+      label[x] = ign && ign[x] ? kIgnoredPixel : unlearned ? kUnlearnedPixel : kFloorPixel;
     }
   }
   if (config_.open_px > 1) cv::morphologyEx(obstacle_, obstacle_, cv::MORPH_OPEN, open_kernel_);

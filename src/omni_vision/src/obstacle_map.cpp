@@ -31,6 +31,7 @@ void ObstacleMap::clear() {
   values_.assign(static_cast<std::size_t>(projection_.grid().cells()), kUnknown);
   published_ = values_;
   run_start_.assign(values_.size(), -1.0f);
+  seen_.assign(values_.size(), 0);
   occupied_ = 0;
 }
 
@@ -57,6 +58,7 @@ void ObstacleMap::update(const cv::Mat& labels, const std::vector<std::uint8_t>&
       switch (label[pixel[i]]) {
         case kFloorPixel:
           value = kFree;
+          seen_[i] = 1;
           break;
         case kObstaclePixel: {
           const int n = nearer[i];
@@ -65,12 +67,14 @@ void ObstacleMap::update(const cv::Mat& labels, const std::vector<std::uint8_t>&
           if (s < 0.0f || r > (s + depth) * factor) s = r;  // a new run: an object's near edge
           start = s;
           value = r - s <= depth ? kOccupied : kUnknown;
+          seen_[i] = 1;
           break;
         }
         case kUnlearnedPixel:  // no floor to compare with
           value = kUnknown;
           break;
-        default:  // hidden only by the robot
+        default:  // hidden only by the robot: its last value, free if it never had one
+          if (!seen_[i]) value = kFree;
           break;
       }
     }

@@ -6,7 +6,8 @@
 // (FloorProjection), walking every ray from the camera's foot outwards (nearest cell first):
 // - floor pixel: the camera sees the floor there, so the cell is FREE;
 // - outside the image: UNKNOWN;
-// - the robot's image: the floor is hidden only by the robot, the cell keeps its last value;
+// - the robot's image: the floor is hidden only by the robot, the cell keeps its last value,
+//   and is free if it has none yet (only obstacles make hidden floor unknown);
 // - floor the model never learned (the robot stood on it while it learned): UNKNOWN;
 // - obstacle pixel: something stands on the cell, or stands nearer and hides its floor. Along
 //   the ray the obstacle cells form runs. The first cell of a run is where the object meets
@@ -82,6 +83,7 @@ class ObstacleMap {
   std::vector<std::int8_t> values_;     // each cell's own value, kept from frame to frame
   std::vector<std::int8_t> published_;  // with the edge margin
   std::vector<float> run_start_;  // per cell: the radial distance where its run began, or -1
+  std::vector<std::uint8_t> seen_;  // per cell: decided once from its own floor pixel
   int occupied_ = 0;
 };
 
