@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo demo-manual demo-paths test test-paths test-obstacles bench lint install install-test asan soak clean fuzz graph
+.PHONY: all deps build demo demo-manual demo-paths demo-obstacle test test-paths test-obstacles bench lint install install-test asan soak clean fuzz graph
 
 all: build
 
@@ -40,6 +40,10 @@ demo-manual: build
 # The manual patterns and more as camera-guided paths (follow_path); plots in output/demo_paths/.
 demo-paths: build
 	tools/demo_paths.sh $(BUILD_DIR)
+
+# The seed run with a box midway: planned round it under camera feedback (plot in output/demo_obstacle/).
+demo-obstacle: build
+	tools/demo_obstacle.sh $(BUILD_DIR)
 
 test: build
 	tools/run_tests.sh $(BUILD_DIR)

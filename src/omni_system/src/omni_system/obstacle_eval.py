@@ -227,3 +227,95 @@ def random_layout(seed, robot_xy, floor_rgb, area=((-0.6, 0.6), (1.5, 2.9)), cou
             continue
         placed.append(ob)
     return placed
+
+
+def blocked_polygon(ob, camera_centre):
+    """What an obstacle takes from the floor for the true camera: its footprint and the floor its
+    top hides (the convex hull of the footprint and of its top's corners cast onto the floor)."""
+    c, s = math.cos(ob.yaw), math.sin(ob.yaw)
+    hx, hy = 0.5 * ob.size_x, 0.5 * ob.size_y
+    if ob.shape == 'cylinder':
+        corners = [(ob.x + hx * math.cos(a), ob.y + hx * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 32, False)]
+    else:
+        corners = [(ob.x + c * dx - s * dy, ob.y + s * dx + c * dy) for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy),
+                                                                                   (-hx, hy))]
+    h = camera_centre[2]
+    k = h / (h - ob.height)
+    cast = [(camera_centre[0] + (x - camera_centre[0]) * k, camera_centre[1] + (y - camera_centre[1]) * k)
+            for x, y in corners]
+    return convex_hull(corners + cast)
+
+
+def convex_hull(points):
+    pts = sorted(set((float(x), float(y)) for x, y in points))
+    if len(pts) < 3:
+        return pts
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def grow(polygon, r, sides=48):
+    """The convex polygon grown by r: a circumscribed polygon round each vertex, hulled (at most
+    r (1 / cos(pi / sides) - 1) too large: 0.2 % at 48 sides)."""
+    rr = r / math.cos(math.pi / sides)
+    return convex_hull([(x + rr * math.cos(2 * math.pi * (k + 0.5) / sides), y + rr * math.sin(2 * math.pi * (k + 0.5) / sides))
+                        for x, y in polygon for k in range(sides)])
+
+
+def _crosses(a, b, poly, eps=1e-9):
+    """Whether segment a-b passes through the interior of convex counter-clockwise `poly`."""
+    t0, t1 = 0.0, 1.0
+    d = (b[0] - a[0], b[1] - a[1])
+    for i in range(len(poly)):
+        p, q = poly[i], poly[(i + 1) % len(poly)]
+        n = (q[1] - p[1], -(q[0] - p[0]))  # outward normal of a counter-clockwise edge
+        num = n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1])
+        den = n[0] * d[0] + n[1] * d[1]
+        if abs(den) < 1e-15:
+            if num < eps:
+                return False
+            continue
+        t = num / den
+        if den > 0:
+            t1 = min(t1, t)
+        else:
+            t0 = max(t0, t)
+        if t0 >= t1 - eps:
+            return False
+    return t1 - t0 > eps
+
+
+def shortest_path(start, goal, polygons):
+    """The exact shortest path length from start to goal round convex `polygons` (a visibility
+    graph over their vertices)."""
+    nodes = [tuple(start), tuple(goal)] + [v for p in polygons for v in p]
+    n = len(nodes)
+    dist = [math.inf] * n
+    dist[0] = 0.0
+    done = [False] * n
+    for _ in range(n):
+        u = min((i for i in range(n) if not done[i]), key=lambda i: dist[i], default=None)
+        if u is None or dist[u] == math.inf:
+            break
+        done[u] = True
+        if u == 1:
+            return dist[1]
+        for v in range(n):
+            if done[v]:
+                continue
+            a, b = nodes[u], nodes[v]
+            if any(_crosses(a, b, p) for p in polygons):
+                continue
+            dist[v] = min(dist[v], dist[u] + math.hypot(b[0] - a[0], b[1] - a[1]))
+    return dist[1]

@@ -1,0 +1,1 @@
+../src/omni_system/launch/demo_obstacle.launch
