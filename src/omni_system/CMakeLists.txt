@@ -29,6 +29,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/obstacle_map.test ARGS case:=drive)
   # Navigation round the mapped obstacles: refusals, a walking cylinder, a dropped box, a stale map.
   add_rostest(test/navigation.test)
+  # Three seeded random layouts against the truth (make nav-eval runs 50).
+  add_rostest(test/nav_eval.test ARGS seeds:=0-2)
   add_rostest(test/diagnostics_agg.test)
   # A lockstep client's process killed: simulated time goes on at once.
   add_rostest(test/lockstep_client_killed.test)

@@ -306,6 +306,7 @@ void FollowerRos::stop() {
   if (!running_.exchange(false)) return;
   timer_.stop();
   pose_sub_.shutdown();  // the inline callbacks: no more of them past this point
+  map_sub_.shutdown();
   clock_sub_.shutdown();
   sim_sync_sub_.shutdown();
   {

@@ -137,7 +137,8 @@ class FollowPath(unittest.TestCase):
                  (tilted, False, 'tilted'),
                  (too_fast, False, 'too fast'),
                  (make_path([(0.1, 1.7), (0.2, 1.8)], stamps=[2.0, 1.0]), False, 'waypoint 1 is stamped'),
-                 (make_path([(0.1, 1.7)]), True, 'plan is true')]
+                 # Planning round obstacles needs the obstacle map, which this test does not run.
+                 (make_path([(0.1, 1.7)]), True, 'no obstacle map yet')]
         for path, plan, reason in cases:
             self.client.send_goal(FollowPathGoal(path=path, max_speed=0.0, plan=plan))
             state = self.wait_state([GoalStatus.REJECTED, GoalStatus.ACTIVE, GoalStatus.SUCCEEDED], 5.0)

@@ -70,8 +70,10 @@ void ObstacleMap::update(const cv::Mat& labels, const std::vector<std::uint8_t>&
           seen_[i] = 1;
           break;
         }
-        case kUnlearnedPixel:  // no floor to compare with
-          value = kUnknown;
+        case kUnlearnedPixel:
+          // No floor to compare with. Floor only the robot ever hid (it stood there while the
+          // floor was learned) keeps its free until it is learned; anything else is unknown.
+          if (!(value == kFree && !seen_[i])) value = kUnknown;
           break;
         default:  // hidden only by the robot: its last value, free if it never had one
           if (!seen_[i]) value = kFree;

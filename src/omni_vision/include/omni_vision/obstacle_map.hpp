@@ -8,7 +8,8 @@
 // - outside the image: UNKNOWN;
 // - the robot's image: the floor is hidden only by the robot, the cell keeps its last value,
 //   and is free if it has none yet (only obstacles make hidden floor unknown);
-// - floor the model never learned (the robot stood on it while it learned): UNKNOWN;
+// - floor the model never learned: UNKNOWN, except floor only the robot ever hid (it stood
+//   there while the floor was learned), which stays free until it is learned;
 // - obstacle pixel: something stands on the cell, or stands nearer and hides its floor. Along
 //   the ray the obstacle cells form runs. The first cell of a run is where the object meets
 //   the floor: its floor point is seen, and the cell nearer to the camera is not covered (it is
