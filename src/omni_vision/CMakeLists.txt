@@ -27,7 +27,7 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 # ROS-free core of the tracker: camera model (exact pixel <-> world), marker detection.
-add_library(${PROJECT_NAME}_core src/camera_model.cpp src/marker_tracker.cpp)
+add_library(${PROJECT_NAME}_core src/ball_silhouette.cpp src/camera_model.cpp src/marker_tracker.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # Extrinsic calibration (ROS-free): camera pose in world from measured floor points.
@@ -63,7 +63,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(benchmark REQUIRED)
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
 
-  catkin_add_gtest(test_${PROJECT_NAME}_core test/test_camera_model.cpp test/test_marker_tracker.cpp)
+  catkin_add_gtest(test_${PROJECT_NAME}_core test/test_ball_silhouette.cpp test/test_camera_model.cpp
+    test/test_marker_tracker.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
 
   catkin_add_executable_with_gtest(bench_tracker test/bench_tracker.cpp EXCLUDE_FROM_ALL)

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "omni_description/box_corner.hpp"
+#include "omni_vision/ball_silhouette.hpp"
 
 namespace omni_vision {
 namespace {
@@ -314,13 +315,41 @@ bool MarkerTracker::ballShaped(int area, const cv::Rect& box) const {
 }
 
 bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
-                            const HsvRange& range, int colour, Blob& blob) const {
+                            const HsvRange& range, int colour, double plane_z, Blob& blob) const {
   const Components components = labelComponents(threshold(bgr, window, range, colour));
   const int label = componentNear(components.labels, seed - window.tl());
   if (label == 0) return false;
   const cv::Rect box = components.boxes[static_cast<std::size_t>(label)];
   if (!ballShaped(components.areas[static_cast<std::size_t>(label)], box)) return false;
-  return weightedCentroid(bgr, window, components.labels, label, box, range, blob);
+  // A ball cut by the window, or whose edge may reach past the image's border, is not whole.
+  const cv::Rect edge = cv::Rect(box.x - kSilhouetteEdgeReach, box.y - kSilhouetteEdgeReach,
+                                 box.width + 2 * kSilhouetteEdgeReach, box.height + 2 * kSilhouetteEdgeReach) +
+                        window.tl();
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  const bool cut = box.x == 0 || box.y == 0 || box.br().x == window.width || box.br().y == window.height;
+  if (cut || (edge & image) != edge) return false;
+  // The hue vote and, for the earlier method, its centroid.
+  if (!weightedCentroid(bgr, window, components.labels, label, box, range, blob)) return false;
+  if (config_.centroid == CentroidMethod::SaturationWeighted) return true;
+  const int reach = kSilhouetteReach;
+  const cv::Rect patch =
+      (cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) + window.tl()) & image;
+  cv::Mat member(patch.size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < patch.height; ++y)
+    for (int x = 0; x < patch.width; ++x) {
+      const cv::Point w = cv::Point(patch.x + x, patch.y + y) - window.tl();
+      if (w.x >= 0 && w.y >= 0 && w.x < window.width && w.y < window.height && components.labels.at<int>(w) == label)
+        member.at<std::uint8_t>(y, x) = 255;
+    }
+  Eigen::Vector3d near;
+  if (!camera_.pixelToPlane(blob.centroid, plane_z, near)) return false;
+  // Where the fit finds no ball model (too few pixels, a flat clipped disc) the weighted
+  // centroid stands: a fit never costs a detection. The area stays the weighted one, for the
+  // size check.
+  SilhouetteCentroid s;
+  if (fitSilhouette(bgr, member, patch.tl(), silhouetteShape(camera_, near, layout_.radius), blob.centroid, s))
+    blob.centroid = s.centre;
+  return true;
 }
 
 bool MarkerTracker::candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range,
@@ -330,8 +359,11 @@ bool MarkerTracker::candidateAt(const cv::Mat& bgr, const cv::Point& pixel, cons
   const double r = std::max<double>(row_radius_[static_cast<std::size_t>(row)], 1.0);
   const int reach = static_cast<int>(std::ceil(2.0 * r)) + 3;
   const cv::Rect window = cv::Rect(pixel.x - reach, pixel.y - reach, 2 * reach + 1, 2 * reach + 1) & image;
-  if (window.area() == 0 || !measure(bgr, window, pixel, range, colour, out.blob)) return false;
-  if (!camera_.pixelToPlane(out.blob.centroid, plane_z, out.world)) return false;
+  if (window.area() == 0 || !measure(bgr, window, pixel, range, colour, plane_z, out.blob)) return false;
+  const bool placed = config_.centroid == CentroidMethod::Silhouette
+                          ? sphereCentreOnPlane(camera_, out.blob.centroid, layout_.radius, plane_z, out.world)
+                          : camera_.pixelToPlane(out.blob.centroid, plane_z, out.world);
+  if (!placed) return false;
   // Noise removal by size: a ball at this place has a known image size.
   const double expected_r = camera_.sphereRadiusPx(out.world, layout_.radius);
   const double expected = std::max(1.0, M_PI * expected_r * expected_r);

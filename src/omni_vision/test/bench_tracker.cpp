@@ -1,11 +1,17 @@
 // Tracker speed on the same frames, beside two named baselines:
 // - Baseline_OpenCvPipeline: the straightforward OpenCV way, for both colours: cvtColor to
 //   HSV, inRange, a 3×3 morphological open, connectedComponentsWithStats;
-// - Baseline_CopyFrame: one copy of the frame, the memory floor.
+// - Baseline_CopyFrame: one copy of the frame, the memory floor;
+// - Baseline_SaturationWeighted*: the tracker with its earlier centroid (saturation-weighted,
+//   no silhouette fit, no perspective correction). The tracker's runs also report
+//   ratio_to_saturation_weighted: their time over that centroid's on the same frame, timed
+//   in the same run.
 // Frames: a textured floor with noise, the robot's two balls, at 320×240, 640×480 and
 // 1280×720 (the seed camera's field of view, scaled). Report the ratios within one run.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cstdint>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -68,26 +74,50 @@ void BM_Baseline_OpenCvPipeline(benchmark::State& state) {
   }
 }
 
-void BM_TrackerFullFrame(benchmark::State& state) {
-  const Scene s = makeScene(kSizes[state.range(0)][0], kSizes[state.range(0)][1]);
+TrackerConfig configFor(bool roi, CentroidMethod centroid) {
   TrackerConfig config;
-  config.use_roi = false;
-  MarkerTracker tracker(s.camera, MarkerLayout{}, config);
-  if (!tracker.process(s.frame).valid) state.SkipWithError("no detection");
-  for (auto _ : state) benchmark::DoNotOptimize(tracker.process(s.frame).x);
+  config.use_roi = roi;
+  config.centroid = centroid;
+  return config;
 }
 
-void BM_TrackerRegionOfInterest(benchmark::State& state) {
-  const Scene s = makeScene(kSizes[state.range(0)][0], kSizes[state.range(0)][1]);
-  MarkerTracker tracker(s.camera, MarkerLayout{}, TrackerConfig{});
-  tracker.process(s.frame);
-  if (!tracker.process(s.frame).used_roi) state.SkipWithError("ROI not used");
-  for (auto _ : state) benchmark::DoNotOptimize(tracker.process(s.frame).x);
+// Seconds per frame of `tracker` on `frame`, over `frames` frames.
+double secondsPerFrame(MarkerTracker& tracker, const cv::Mat& frame, std::int64_t frames) {
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t i = 0; i < frames; ++i) benchmark::DoNotOptimize(tracker.process(frame).x);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / frames;
 }
+
+void runTracker(benchmark::State& state, bool roi, CentroidMethod centroid) {
+  const Scene s = makeScene(kSizes[state.range(0)][0], kSizes[state.range(0)][1]);
+  MarkerTracker tracker(s.camera, MarkerLayout{}, configFor(roi, centroid));
+  const Detection first = tracker.process(s.frame);
+  if (!first.valid) state.SkipWithError("no detection");
+  if (roi && !tracker.process(s.frame).used_roi) state.SkipWithError("ROI not used");
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) benchmark::DoNotOptimize(tracker.process(s.frame).x);
+  if (centroid == CentroidMethod::SaturationWeighted || state.iterations() == 0) return;
+  const double own =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / state.iterations();
+  MarkerTracker baseline(s.camera, MarkerLayout{}, configFor(roi, CentroidMethod::SaturationWeighted));
+  baseline.process(s.frame);
+  state.counters["ratio_to_saturation_weighted"] = own / secondsPerFrame(baseline, s.frame, state.iterations());
+}
+
+void BM_Baseline_SaturationWeightedFullFrame(benchmark::State& state) {
+  runTracker(state, false, CentroidMethod::SaturationWeighted);
+}
+void BM_Baseline_SaturationWeightedRegionOfInterest(benchmark::State& state) {
+  runTracker(state, true, CentroidMethod::SaturationWeighted);
+}
+void BM_TrackerFullFrame(benchmark::State& state) { runTracker(state, false, CentroidMethod::Silhouette); }
+void BM_TrackerRegionOfInterest(benchmark::State& state) { runTracker(state, true, CentroidMethod::Silhouette); }
 }  // namespace
 
 BENCHMARK(BM_Baseline_CopyFrame)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Baseline_OpenCvPipeline)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Baseline_SaturationWeightedFullFrame)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Baseline_SaturationWeightedRegionOfInterest)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackerFullFrame)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackerRegionOfInterest)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

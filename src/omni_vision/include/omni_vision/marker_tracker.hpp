@@ -3,11 +3,12 @@
 //
 // Pipeline: a coarse scan over a grid finer than the smallest ball the camera can see,
 // through a colour lookup table; around each hit an exact HSV threshold, labelling, noise
-// removal (area against the ball's expected image size, fill of the bounding box) and a
-// sub-pixel centroid weighted by colour coverage (edge pixels count by how much ball they
-// hold); then the blue/green pair whose distance on its planes fits the robot; then the
-// exact pixel-to-world of CameraModel. When the pair is missing, ambiguous, or a ball is
-// partly hidden (too small for where it is), it reports nothing rather than a wrong pose.
+// removal (area against the ball's expected image size, fill of the bounding box) and the
+// centre of the ball's silhouette (ball_silhouette: each pixel weighed by the share of it the
+// ball covers); then the sphere's centre under perspective on its known plane, through the
+// exact camera model; then the blue/green pair whose distance on its planes fits the robot.
+// When the pair is missing, ambiguous, or a ball is partly hidden (too small for where it is,
+// or cut by the image's border), it reports nothing rather than a wrong pose.
 #pragma once
 
 #include <array>
@@ -34,6 +35,16 @@ std::string validate(const HsvRange& range, const std::string& name);
 // Hue (deg), saturation and value (0-255) of an 8-bit BGR pixel, as OpenCV defines them.
 void bgrToHsv(std::uint8_t b, std::uint8_t g, std::uint8_t r, double& hue, double& sat, double& val);
 
+// How a ball's image becomes its centre.
+enum class CentroidMethod {
+  // The silhouette's centre, then the sphere's centre under perspective (the default).
+  Silhouette,
+  // The earlier way, kept to compare against: a centroid weighted by saturation against the
+  // ball's core, taken as the projection of the sphere's centre. It leans toward the ball's
+  // brighter edge (ball_silhouette.hpp).
+  SaturationWeighted,
+};
+
 struct TrackerConfig {
   HsvRange blue{205.0, 250.0, 100, 255, 40, 255};
   HsvRange green{100.0, 150.0, 100, 255, 40, 255};
@@ -43,6 +54,7 @@ struct TrackerConfig {
   double pair_tolerance = 0.025;  // m: the balls' distance may differ this much from the URDF's
   double centroid_sigma = 0.15;   // px: centroid noise, for the covariance
   bool use_roi = true;            // search near the last detection first
+  CentroidMethod centroid = CentroidMethod::Silhouette;
 };
 std::string validate(const TrackerConfig& config);
 
@@ -59,8 +71,8 @@ double markerSpacing(const MarkerLayout& layout);
 std::string validate(const TrackerConfig& config, const MarkerLayout& layout);
 
 struct Blob {
-  cv::Point2d centroid;  // sub-pixel, image coordinates
-  double area = 0.0;     // px (weighted)
+  cv::Point2d centroid;  // sub-pixel, image coordinates: the silhouette's centre
+  double area = 0.0;     // px (weighted by cover)
   cv::Rect box;
 };
 
@@ -103,9 +115,9 @@ class MarkerTracker {
   void collect(const cv::Mat& bgr, const std::vector<cv::Point>& seeds, const HsvRange& range,
                int colour, double plane_z, std::vector<Candidate>& out) const;
   // The ball in `window` at or next to `seed`: exact threshold, labelling, the component
-  // near the seed, its shape, then its weighted centroid. False when there is no ball.
+  // near the seed, its shape, then its centre. False when there is no whole ball.
   bool measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
-               const HsvRange& range, int colour, Blob& blob) const;
+               const HsvRange& range, int colour, double plane_z, Blob& blob) const;
   // Mask (255 where `range` holds) of `window`, with `colour` the lookup table's bit.
   cv::Mat threshold(const cv::Mat& bgr, const cv::Rect& window, const HsvRange& range, int colour) const;
   // Area, fill of the bounding box and aspect of a component fit a ball.
