@@ -40,7 +40,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pose_fusion_no_camera.test)
   # The tracker's accuracy over the workspace on simulated frames: clean at both sizes, and
   # hard frames (light 0.6x and 1.3x, pixel noise 4, one-pixel blur, distractor balls) at 320x240.
-  add_rostest(test/vision_accuracy.test ARGS label:=clean_320)
+  # The silhouette fit measured 0.79-0.87 mm and 0.15-0.28 deg at lights 0.6, 1.0 and 1.3 (the
+  # runs are deterministic in lockstep); the bars are the tracker's targets, 1 mm and 0.3 deg.
+  add_rostest(test/vision_accuracy.test ARGS label:=clean_320 max_rms_mm:=1.0 max_yaw_rms_deg:=0.3)
+  add_rostest(test/vision_accuracy.test ARGS label:=clean_dim light:=0.6 max_rms_mm:=1.0 max_yaw_rms_deg:=0.3)
+  add_rostest(test/vision_accuracy.test ARGS label:=clean_bright light:=1.3 max_rms_mm:=1.0 max_yaw_rms_deg:=0.3)
   add_rostest(test/vision_accuracy.test ARGS label:=clean_640 size:=640 max_rms_mm:=1.0 max_error_mm:=3.0 max_yaw_rms_deg:=0.5)
   # On hard frames a marker seen right in front of a distractor is measured with part of it:
   # the worst single frame is allowed 15 mm (a pair of the wrong balls would be 100 mm off).
