@@ -12,7 +12,9 @@ namespace {
 
 constexpr int kEdgeReach = kSilhouetteEdgeReach;
 constexpr int kBackgroundReach = kSilhouetteReach;  // the ring beyond kEdgeReach is background
-constexpr int kSub = 4;  // sub-pixels per side where the edge crosses a pixel
+constexpr int kSub = 3;  // sub-pixels per side where the edge crosses a pixel
+constexpr int kIterations = 6;
+constexpr double kConverged = 0.005;  // px
 constexpr double kClipped = 254.0;  // a channel this bright may have been cut off
 
 Eigen::Vector3d colour(const cv::Vec3b& p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
@@ -137,71 +139,99 @@ bool fitSilhouette(const cv::Mat& bgr, const cv::Mat& member, const cv::Point& o
   // The model: the share of each pixel inside the ellipse (a ramp across the edge as wide as
   // the pixel is along the edge's normal) times a shading that is a plane plus a dome over the
   // ball (a Lambertian sphere lit from any side where the light reaches all of it), plus the
-  // background's own residue. Linear in the shading, solved for each centre tried.
+  // background's own residue. Linear in the shading, solved for each centre tried; the centre
+  // by Gauss-Newton on the residual with the shading held (the gradient is exact there, as the
+  // residual is orthogonal to the shading's columns).
   const Eigen::Vector2d major = shape.major_axis, minor(-major.y(), major.x());
-  Eigen::MatrixXd design(n, 5);
-  Eigen::VectorXd signal(n);
+  const Eigen::Vector2d major_a = major / shape.semi_major, minor_b = minor / shape.semi_minor;
+  const Eigen::Vector2d first(start.x, start.y);
+  // Each pixel's ramp width, from its direction seen from the first guess: held fixed so that
+  // the model is smooth in the centre.
+  std::vector<double> width(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d q = samples[static_cast<std::size_t>(i)].at - first;
+    const double len = q.norm();
+    width[static_cast<std::size_t>(i)] = len > 1e-9 ? (std::abs(q.x()) + std::abs(q.y())) / len : 1.0;
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, 5> design(n, 5);
+  Eigen::Matrix<double, Eigen::Dynamic, 8> slope(n, 8);  // d design(i, 0..3) / d centre (x, y)
+  Eigen::VectorXd signal(n), r(n);
   for (int i = 0; i < n; ++i) signal(i) = samples[static_cast<std::size_t>(i)].signal;
-  auto residual = [&](const Eigen::Vector2d& centre, Eigen::VectorXd& r, Eigen::Matrix<double, 5, 1>* coef) {
+  Eigen::Matrix<double, 5, 1> k;
+  Eigen::Matrix<double, 5, 5> normal;
+  auto evaluate = [&](const Eigen::Vector2d& centre) {
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector2d q0 = samples[static_cast<std::size_t>(i)].at - centre;
+      const double rho0 = std::hypot(q0.dot(major_a), q0.dot(minor_b));
       // Pixels the edge may cross are summed over kSub × kSub sub-pixels, each with its ramp:
       // the curvature of a ball a few pixels across changes how much of a pixel it covers.
-      const double a0 = q0.dot(major) / shape.semi_major, b0 = q0.dot(minor) / shape.semi_minor;
-      const double rho0 = std::sqrt(a0 * a0 + b0 * b0);
       const int sub = std::abs(rho0 - 1.0) * shape.semi_minor < 1.0 ? kSub : 1;
+      const double w = width[static_cast<std::size_t>(i)] / sub;
       double f[4] = {0.0, 0.0, 0.0, 0.0};
+      Eigen::Vector2d df[4] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                               Eigen::Vector2d::Zero()};
       for (int j = 0; j < sub * sub; ++j) {
         const Eigen::Vector2d q =
             q0 + (sub == 1 ? Eigen::Vector2d::Zero()
                            : Eigen::Vector2d((j % sub + 0.5) / sub - 0.5, (j / sub + 0.5) / sub - 0.5));
-        const double a = q.dot(major) / shape.semi_major, b = q.dot(minor) / shape.semi_minor;
+        const double a = q.dot(major_a), b = q.dot(minor_b);
         const double rho = std::sqrt(a * a + b * b), len = q.norm();
+        // Derivatives with respect to the centre, which moves q by minus as much.
+        const Eigen::Vector2d drho = rho > 1e-9 ? Eigen::Vector2d(-(a * major_a + b * minor_b) / rho)
+                                                : Eigen::Vector2d::Zero();
         double cover = rho < 1.0 ? 1.0 : 0.0;
-        if (len > 1e-9 && sub > 1) {
-          const double edge = len / std::max(rho, 1e-9);  // px from the centre to the edge this way
-          const double width = (std::abs(q.x()) + std::abs(q.y())) / len / sub;
-          cover = std::clamp(0.5 + (edge - len) / width, 0.0, 1.0);
+        Eigen::Vector2d dcover = Eigen::Vector2d::Zero();
+        if (sub > 1 && len > 1e-9 && rho > 1e-9) {
+          // (px from the centre to the edge this way) − len, over the ramp's width
+          const double t = 0.5 + len * (1.0 / rho - 1.0) / w;
+          cover = std::clamp(t, 0.0, 1.0);
+          if (t > 0.0 && t < 1.0) dcover = ((-q / len) * (1.0 / rho - 1.0) - len / (rho * rho) * drho) / w;
         }
+        const double dome = std::sqrt(std::max(0.0, 1.0 - rho * rho));
         f[0] += cover;
-        f[1] += cover * q.x() / shape.semi_major;
-        f[2] += cover * q.y() / shape.semi_major;
-        f[3] += cover * std::sqrt(std::max(0.0, 1.0 - rho * rho));
+        df[0] += dcover;
+        f[1] += cover * q.x();
+        df[1] += dcover * q.x() - Eigen::Vector2d(cover, 0.0);
+        f[2] += cover * q.y();
+        df[2] += dcover * q.y() - Eigen::Vector2d(0.0, cover);
+        f[3] += cover * dome;
+        // The dome's slope is unbounded at its rim: capped, it only slows the last steps there.
+        df[3] += dcover * dome - cover * rho / std::max(dome, 0.2) * drho;
       }
-      for (int c = 0; c < 4; ++c) design(i, c) = f[c] / (sub * sub);
+      const double scale = 1.0 / (sub * sub);
+      for (int c = 0; c < 4; ++c) {
+        const double s = c == 1 || c == 2 ? scale / shape.semi_major : scale;
+        design(i, c) = f[c] * s;
+        slope(i, 2 * c) = df[c].x() * s;
+        slope(i, 2 * c + 1) = df[c].y() * s;
+      }
       design(i, 4) = 1.0;
     }
-    const Eigen::Matrix<double, 5, 5> normal = design.transpose() * design;
-    const Eigen::Matrix<double, 5, 1> k = normal.ldlt().solve(design.transpose() * signal);
+    normal = design.transpose() * design;
+    k = normal.ldlt().solve(design.transpose() * signal);
     r = design * k - signal;
-    if (coef) *coef = k;
   };
 
-  Eigen::Vector2d centre(start.x, start.y);
-  Eigen::VectorXd r(n), rp(n), rm(n);
-  Eigen::MatrixXd jac(n, 2);
-  constexpr double h = 0.02;  // px
-  for (int iteration = 0; iteration < 10; ++iteration) {
-    for (int axis_i = 0; axis_i < 2; ++axis_i) {
-      Eigen::Vector2d step = Eigen::Vector2d::Zero();
-      step(axis_i) = h;
-      residual(centre + step, rp, nullptr);
-      residual(centre - step, rm, nullptr);
-      jac.col(axis_i) = (rp - rm) / (2.0 * h);
-    }
-    residual(centre, r, nullptr);
+  Eigen::Vector2d centre = first;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> jac(n, 2);
+  for (int iteration = 0; iteration < kIterations; ++iteration) {
+    evaluate(centre);
+    for (int c = 0; c < 2; ++c)
+      jac.col(c) = slope.col(c) * k(0) + slope.col(2 + c) * k(1) + slope.col(4 + c) * k(2) + slope.col(6 + c) * k(3);
+    // The part of the slope the shading could absorb is no move of the centre.
+    jac -= design * normal.ldlt().solve(design.transpose() * jac);
     const Eigen::Matrix2d jtj = jac.transpose() * jac;
     if (!(std::abs(jtj.determinant()) > 1e-12)) return false;
     Eigen::Vector2d step = -jtj.ldlt().solve(jac.transpose() * r);
     if (!step.allFinite()) return false;
     if (step.norm() > 0.5) step *= 0.5 / step.norm();
     centre += step;
-    if (step.norm() < 1e-3) break;
+    if (step.norm() < kConverged) break;
   }
-  Eigen::Matrix<double, 5, 1> k;
-  residual(centre, r, &k);
   // The fitted shading at the ball's centre must be a ball's, brighter than its background.
-  if (!centre.allFinite() || !(k(0) + k(3) > 0.0) || (centre - Eigen::Vector2d(start.x, start.y)).norm() > 1.5) return false;
+  if (!centre.allFinite() || !(k(0) + k(3) > 0.0) || (centre - first).norm() > 1.5) return false;
+  out.contrast = k(0) + k(3);
+  out.residual = std::sqrt(r.squaredNorm() / n);
   out.centre = cv::Point2d(centre.x(), centre.y());
   out.area = M_PI * shape.semi_major * shape.semi_minor;
   return true;

@@ -29,6 +29,8 @@ constexpr int kSilhouetteReach = 4;
 struct SilhouetteCentroid {
   cv::Point2d centre;  // image coordinates (pixel centres at integers)
   double area = 0.0;   // px, the fitted ellipse's area
+  double contrast = 0.0;  // the fitted shading at the centre, over the background
+  double residual = 0.0;  // RMS of the fit's residual, in the same units
 };
 
 // The ellipse a sphere of `radius` centred at `world` makes in the image (pinhole, pixels of
