@@ -21,6 +21,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/camera_loss.test ARGS path:=true)
   add_rostest(test/bad_inputs.test)
   add_rostest(test/stale_goal.test)
+  add_rostest(test/sim_obstacles.test)
+  # The obstacle map against the truth: five seeded layouts (make test-obstacles runs 24), the
+  # launch's obstacles, and the robot driving the seed run.
+  add_rostest(test/obstacle_map.test ARGS case:=layouts seeds:=0,1,2,3,4)
+  add_rostest(test/obstacle_map.test ARGS case:=launch)
+  add_rostest(test/obstacle_map.test ARGS case:=drive)
   add_rostest(test/diagnostics_agg.test)
   # A lockstep client's process killed: simulated time goes on at once.
   add_rostest(test/lockstep_client_killed.test)
@@ -83,4 +89,7 @@ if(CATKIN_ENABLE_TESTING)
   # The path analysis (omni_system.path_record) on made-up runs of known error; no master.
   catkin_run_tests_target(pyunit test_path_analysis pyunit-test_path_analysis.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_path_analysis.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_path_analysis.xml")
+  # The obstacle map's judge (omni_system.obstacle_eval) on made-up maps of known error; no master.
+  catkin_run_tests_target(pyunit test_obstacle_eval pyunit-test_obstacle_eval.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_obstacle_eval.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_obstacle_eval.xml")
 endif()
