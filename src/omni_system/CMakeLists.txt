@@ -24,7 +24,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_obstacles.test)
   # The obstacle map against the truth: five seeded layouts (make test-obstacles runs 24), the
   # launch's obstacles, and the robot driving the seed run.
-  add_rostest(test/obstacle_map.test ARGS case:=layouts seeds:=0,1,2,3,4)
+  add_rostest(test/obstacle_map.test ARGS case:=layouts)
   add_rostest(test/obstacle_map.test ARGS case:=launch)
   add_rostest(test/obstacle_map.test ARGS case:=drive)
   add_rostest(test/diagnostics_agg.test)
@@ -49,8 +49,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/pose_fusion_no_camera.test)
   # The tracker's accuracy over the workspace on simulated frames: clean at both sizes, and
   # hard frames (light 0.6x and 1.3x, pixel noise 4, one-pixel blur, distractor balls) at 320x240.
-  # The silhouette fit measured 0.79-0.87 mm and 0.15-0.28 deg at lights 0.6, 1.0 and 1.3 (the
-  # runs are deterministic in lockstep); the bars are the tracker's targets, 1 mm and 0.3 deg.
+  # The silhouette fit measured 0.83-0.88 mm and 0.15-0.26 deg at lights 0.6, 1.0 and 1.3; the
+  # bars are the tracker's targets, 1 mm and 0.3 deg. On the blurred hard frames it keeps the
+  # weighted centroid (run either with centroid_method:=saturation_weighted to compare).
   add_rostest(test/vision_accuracy.test ARGS label:=clean_320 max_rms_mm:=1.0 max_yaw_rms_deg:=0.3)
   add_rostest(test/vision_accuracy.test ARGS label:=clean_dim light:=0.6 max_rms_mm:=1.0 max_yaw_rms_deg:=0.3)
   add_rostest(test/vision_accuracy.test ARGS label:=clean_bright light:=1.3 max_rms_mm:=1.0 max_yaw_rms_deg:=0.3)
