@@ -11,6 +11,7 @@
   <arg name="manager" default="vision_manager" doc="nodelet manager the tracker loads into"/>
   <arg name="start_manager" default="true" doc="false: join a manager started elsewhere (with the camera)"/>
   <arg name="load_description" default="true" doc="load robot_description (the markers' geometry)"/>
+  <arg name="centroid_method" default="silhouette" doc="silhouette (a fit of each ball's edge) or saturation_weighted (the earlier centroid, to compare)"/>
 
   <param if="$(arg load_description)" name="robot_description"
          textfile="$(find omni_description)/urdf/omni.urdf"/>
@@ -24,6 +25,7 @@
          manager's clock, which this remapping does not touch. -->
     <remap from="/clock" to="/clock_unused"/>
     <rosparam command="load" file="$(arg markers)"/>
+    <param name="centroid_method" value="$(arg centroid_method)"/>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="obstacle_sensor" clear_params="true" output="screen"

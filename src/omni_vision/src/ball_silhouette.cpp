@@ -16,6 +16,10 @@ constexpr int kSub = 3;  // sub-pixels per side where the edge crosses a pixel
 constexpr int kIterations = 6;
 constexpr double kConverged = 0.005;  // px
 constexpr double kClipped = 254.0;  // a channel this bright may have been cut off
+// px: edge widths (a Gaussian's sigma across the edge) of a sharp image, where the pixel's own
+// area is all the blur there is, and of a blurred one. The silhouette model holds in the first.
+constexpr double kSharpEdge = 0.4;
+constexpr double kBlurredEdge = 1.0;
 
 Eigen::Vector3d colour(const cv::Vec3b& p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
 
@@ -42,6 +46,44 @@ cv::Mat distanceToMember(const cv::Mat& member) {
         if (next) d.at<std::uint8_t>(y, x) = k;
       }
   return d;
+}
+
+struct Sample {
+  Eigen::Vector2d at;
+  double signal;
+};
+
+// Sum of squared residuals of the silhouette of `shape` at `centre`, seen through a Gaussian
+// edge of `sigma` px, times the best plane-plus-dome shading, plus a constant. A blurred curved
+// edge lies inside the sharp one by sigma² × curvature / 2 (the blur spreads more of the
+// outside than of the inside over a convex edge).
+double edgeResidual(const std::vector<Sample>& samples, const Eigen::Vector2d& centre, const SilhouetteShape& shape,
+                    double sigma) {
+  const Eigen::Vector2d major = shape.major_axis, minor(-major.y(), major.x());
+  const Eigen::Vector2d major_a = major / shape.semi_major, minor_b = minor / shape.semi_minor;
+  const double a2 = shape.semi_major * shape.semi_major, b2 = shape.semi_minor * shape.semi_minor;
+  const double ab = shape.semi_major * shape.semi_minor;
+  Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const Sample& s : samples) {
+    const Eigen::Vector2d q = s.at - centre;
+    const double a = q.dot(major_a), b = q.dot(minor_b), rho2 = a * a + b * b, rho = std::sqrt(rho2);
+    const double g = (a * major_a + b * minor_b).norm();  // ρ |∇ρ|
+    double cover = 1.0;
+    if (g > 1e-12 && rho > 1e-12) {
+      const double ca = a / rho, sb = b / rho;
+      const double bend = ab / std::pow(ca * ca * b2 + sb * sb * a2, 1.5);
+      const double t = (1.0 - rho) * rho / g - 0.5 * sigma * sigma * bend;  // px inside the edge
+      cover = 0.5 * std::erfc(-t / (sigma * M_SQRT2));
+    }
+    Eigen::Matrix<double, 6, 1> row;
+    row << cover, cover * q.x() / shape.semi_major, cover * q.y() / shape.semi_major,
+        cover * std::sqrt(std::max(0.0, 1.0 - rho2)), 1.0, s.signal;
+    normal += row * row.transpose();
+  }
+  // The residual of the least-squares solution from the augmented normal matrix.
+  const Eigen::Matrix<double, 5, 5> m = normal.topLeftCorner<5, 5>();
+  const Eigen::Matrix<double, 5, 1> v = normal.topRightCorner<5, 1>();
+  return normal(5, 5) - v.dot(m.ldlt().solve(v));
 }
 
 }  // namespace
@@ -109,25 +151,37 @@ bool fitSilhouette(const cv::Mat& bgr, const cv::Mat& member, const cv::Point& o
 
   // The background's own signal where the ball is, from the ring around it, the nearest pixels
   // counting most: the floor and the chassis differ in tint, and either may be behind a side.
-  struct Sample {
-    Eigen::Vector2d at;
+  struct RingPixel {
+    int x, y;
     double signal;
   };
-  std::vector<Sample> ring;
+  std::vector<RingPixel> ring;
   for (int y = 0; y < member.rows; ++y)
     for (int x = 0; x < member.cols; ++x) {
       const int d = dist.at<std::uint8_t>(y, x);
       if (d > kEdgeReach + 1 && d <= kBackgroundReach)
-        ring.push_back({Eigen::Vector2d(x, y), colour(patch.at<cv::Vec3b>(y, x)).dot(axis)});
+        ring.push_back({x, y, colour(patch.at<cv::Vec3b>(y, x)).dot(axis)});
+    }
+  // Weights 1 / distance⁴ by whole-pixel offset, tabulated once per patch.
+  const int span_x = 2 * member.cols - 1;
+  std::vector<double> inverse_distance(static_cast<std::size_t>(span_x) * (2 * member.rows - 1));
+  for (int dy = 1 - member.rows; dy < member.rows; ++dy)
+    for (int dx = 1 - member.cols; dx < member.cols; ++dx) {
+      const double r2 = dx * dx + dy * dy;
+      inverse_distance[static_cast<std::size_t>((dy + member.rows - 1) * span_x + dx + member.cols - 1)] =
+          r2 > 0.0 ? 1.0 / (r2 * r2) : 0.0;
     }
   std::vector<Sample> samples;
   for (int y = 0; y < member.rows; ++y)
     for (int x = 0; x < member.cols; ++x) {
       const Eigen::Vector3d p = colour(patch.at<cv::Vec3b>(y, x));
       if (dist.at<std::uint8_t>(y, x) > kEdgeReach + 1 || clipped(p)) continue;
+      // The table shifted to this pixel: ring pixel (x', y') reads the entry of (x' − x, y' − y).
+      const double* from =
+          &inverse_distance[static_cast<std::size_t>((member.rows - 1 - y) * span_x + member.cols - 1 - x)];
       double sum = 0.0, weight = 0.0;
-      for (const Sample& b : ring) {
-        const double r2 = (b.at - Eigen::Vector2d(x, y)).squaredNorm(), w = 1.0 / (r2 * r2);
+      for (const RingPixel& b : ring) {
+        const double w = from[b.y * span_x + b.x];
         sum += w * b.signal;
         weight += w;
       }
@@ -135,6 +189,13 @@ bool fitSilhouette(const cv::Mat& bgr, const cv::Mat& member, const cv::Point& o
     }
   const int n = static_cast<int>(samples.size());
   if (n < 8) return false;
+  // A blurred image spreads a neighbour's edge or the chassis' rim into the fitted pixels,
+  // where the background read from the ring is no longer right; there the fit is not to be
+  // trusted and the weighted centroid stands. Blurred is where the pixels, at the starting
+  // centre, are explained better by a wide edge than by a sharp one.
+  const Eigen::Vector2d at_start(start.x, start.y);
+  if (edgeResidual(samples, at_start, shape, kBlurredEdge) < edgeResidual(samples, at_start, shape, kSharpEdge))
+    return false;
 
   // The model: the share of each pixel inside the ellipse (a ramp across the edge as wide as
   // the pixel is along the edge's normal) times a shading that is a plane plus a dome over the

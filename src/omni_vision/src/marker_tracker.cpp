@@ -316,6 +316,7 @@ bool MarkerTracker::ballShaped(int area, const cv::Rect& box) const {
 
 bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv::Point& seed,
                             const HsvRange& range, int colour, double plane_z, Blob& blob) const {
+  blob.silhouette = false;
   const Components components = labelComponents(threshold(bgr, window, range, colour));
   const int label = componentNear(components.labels, seed - window.tl());
   if (label == 0) return false;
@@ -343,12 +344,12 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv
     }
   Eigen::Vector3d near;
   if (!camera_.pixelToPlane(blob.centroid, plane_z, near)) return false;
-  // Where the fit finds no ball model (too few pixels, a flat clipped disc) the weighted
-  // centroid stands: a fit never costs a detection. The area stays the weighted one, for the
-  // size check.
+  // Where the fit finds no ball model (too few pixels, a flat clipped disc, a blurred image)
+  // the weighted centroid stands, placed as before: a fit never costs a detection. The area
+  // stays the weighted one, for the size check.
   SilhouetteCentroid s;
-  if (fitSilhouette(bgr, member, patch.tl(), silhouetteShape(camera_, near, layout_.radius), blob.centroid, s))
-    blob.centroid = s.centre;
+  blob.silhouette = fitSilhouette(bgr, member, patch.tl(), silhouetteShape(camera_, near, layout_.radius), blob.centroid, s);
+  if (blob.silhouette) blob.centroid = s.centre;
   return true;
 }
 
@@ -360,7 +361,7 @@ bool MarkerTracker::candidateAt(const cv::Mat& bgr, const cv::Point& pixel, cons
   const int reach = static_cast<int>(std::ceil(2.0 * r)) + 3;
   const cv::Rect window = cv::Rect(pixel.x - reach, pixel.y - reach, 2 * reach + 1, 2 * reach + 1) & image;
   if (window.area() == 0 || !measure(bgr, window, pixel, range, colour, plane_z, out.blob)) return false;
-  const bool placed = config_.centroid == CentroidMethod::Silhouette
+  const bool placed = out.blob.silhouette
                           ? sphereCentreOnPlane(camera_, out.blob.centroid, layout_.radius, plane_z, out.world)
                           : camera_.pixelToPlane(out.blob.centroid, plane_z, out.world);
   if (!placed) return false;

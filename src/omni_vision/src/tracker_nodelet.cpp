@@ -44,6 +44,15 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       layout_.heading = markers[1].position;
       layout_.radius = markers[0].radius;
       config_.centroid_sigma = omni_description::readRange(pnh, "centroid_sigma", config_.centroid_sigma, 0.0, 10.0);
+      // The earlier centroid stays selectable, to compare against on the same frames.
+      const std::string method = omni_description::readParam<std::string>(pnh, "centroid_method", "silhouette");
+      if (method == "silhouette")
+        config_.centroid = CentroidMethod::Silhouette;
+      else if (method == "saturation_weighted")
+        config_.centroid = CentroidMethod::SaturationWeighted;
+      else
+        throw omni_description::ParameterError("parameter '" + pnh.resolveName("centroid_method") + "' is '" + method +
+                                               "'; allowed: silhouette or saturation_weighted");
       // The floor footprint: where the centre ball can be seen, at least this far inside the
       // image border (room for the ball itself and, in most headings, the heading ball).
       footprint_inset_px_ = omni_description::readRange(pnh, "footprint_inset_px", footprint_inset_px_, 0.0, 1000.0, false);

@@ -278,3 +278,29 @@ TEST(BallSilhouette, PartialOrHiddenBallsGiveNoPose) {
                 cv::Scalar(120, 128, 140), cv::FILLED);
   EXPECT_FALSE(tracker.process(hidden).valid);
 }
+
+TEST(BallSilhouette, BlurredImageFallsBackToTheWeightedCentroid) {
+  // Under a 1 px blur the fit leaves the ball to the weighted centroid, so the tracker gives
+  // the earlier method's pose; on the sharp image it fits.
+  const CameraModel cam = seedCamera();
+  TrackerConfig fit_config, old_config;
+  fit_config.use_roi = old_config.use_roi = false;
+  old_config.centroid = CentroidMethod::SaturationWeighted;
+  MarkerTracker fit(cam, MarkerLayout{}, fit_config), old(cam, MarkerLayout{}, old_config);
+  Shaded s;
+  for (double x : {-0.4, 0.3})
+    for (double y : {1.3, 2.6}) {
+      const cv::Mat sharp = render(cam, robot(x, y, 0.7), s);
+      cv::Mat blurred;
+      cv::GaussianBlur(sharp, blurred, cv::Size(7, 7), 1.0, 1.0, cv::BORDER_REFLECT_101);
+      const Detection a = fit.process(sharp);
+      ASSERT_TRUE(a.valid) << a.reason;
+      EXPECT_TRUE(a.centre.silhouette && a.heading.silhouette) << x << " " << y;
+      const Detection b = fit.process(blurred), c = old.process(blurred);
+      ASSERT_TRUE(b.valid && c.valid) << b.reason << " / " << c.reason;
+      EXPECT_FALSE(b.centre.silhouette || b.heading.silhouette) << x << " " << y;
+      EXPECT_DOUBLE_EQ(b.x, c.x);
+      EXPECT_DOUBLE_EQ(b.y, c.y);
+      EXPECT_DOUBLE_EQ(b.yaw, c.yaw);
+    }
+}

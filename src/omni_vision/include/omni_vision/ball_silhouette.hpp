@@ -45,8 +45,9 @@ SilhouetteShape silhouetteShape(const CameraModel& camera, const Eigen::Vector3d
 // `member` (CV_8U, non-zero on the ball's thresholded pixels) is a patch of `bgr` at `origin`;
 // it should reach kSilhouetteReach px beyond the ball on every side the image allows: the
 // pixels up to kSilhouetteEdgeReach + 1 out are fitted, those beyond are the background. False
-// when there is too little of a ball, a ball of the background's colour, or no fit within
-// 1.5 px of `start`.
+// when there is too little of a ball, a ball of the background's colour, a blurred image (its
+// edge explained better by a Gaussian of 1 px than of 0.4 px: the model of the background
+// behind the edge does not hold there), or no fit within 1.5 px of `start`.
 bool fitSilhouette(const cv::Mat& bgr, const cv::Mat& member, const cv::Point& origin, const SilhouetteShape& shape,
                    const cv::Point2d& start, SilhouetteCentroid& out);
 

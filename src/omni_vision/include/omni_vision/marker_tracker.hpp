@@ -37,7 +37,8 @@ void bgrToHsv(std::uint8_t b, std::uint8_t g, std::uint8_t r, double& hue, doubl
 
 // How a ball's image becomes its centre.
 enum class CentroidMethod {
-  // The silhouette's centre, then the sphere's centre under perspective (the default).
+  // The silhouette's centre, then the sphere's centre under perspective (the default). On a
+  // blurred image, where the silhouette's model does not hold, the weighted centroid below.
   Silhouette,
   // The earlier way, kept to compare against: a centroid weighted by saturation against the
   // ball's core, taken as the projection of the sphere's centre. It leans toward the ball's
@@ -71,9 +72,10 @@ double markerSpacing(const MarkerLayout& layout);
 std::string validate(const TrackerConfig& config, const MarkerLayout& layout);
 
 struct Blob {
-  cv::Point2d centroid;  // sub-pixel, image coordinates: the silhouette's centre
+  cv::Point2d centroid;  // sub-pixel, image coordinates: the silhouette's centre, or the weighted centroid
   double area = 0.0;     // px (weighted by cover)
   cv::Rect box;
+  bool silhouette = false;  // the centroid is the fitted silhouette's centre
 };
 
 struct Detection {
