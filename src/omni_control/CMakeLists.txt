@@ -33,9 +33,9 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # occupancy grid and its path checks (the URDF is read by omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
-  src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
-  src/pose_fusion.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp
-  src/occupancy_grid.cpp src/grid_inflation.cpp src/grid_planner.cpp src/path_check.cpp src/robot_footprint.cpp src/navigator.cpp)
+  src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp
+  src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
+  src/pose_fusion.cpp src/robot_footprint.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
