@@ -6,29 +6,14 @@
 #include <opencv2/core.hpp>
 
 #include "omni_sim/sim_camera_renderer.hpp"
+#include "sim_camera_scene.hpp"
 
 namespace {
 
 using namespace omni_sim;
 
-SimCameraIntrinsics seedCamera(int scale) {
-  SimCameraIntrinsics in;
-  in.width = 320 * scale;
-  in.height = 240 * scale;
-  in.K = cv::Matx33d(343.0 * scale, 0.0, 160.0 * scale, 0.0, 343.0 * scale, 120.0 * scale, 0.0, 0.0, 1.0);
-  return in;
-}
-
-SimRobotScene omniRobot() {
-  SimRobotScene robot;
-  SimBall blue, green;
-  blue.centre = Eigen::Vector3d(0.0, 0.0, 0.20);
-  blue.rgb = Eigen::Vector3d(0.0, 0.2, 1.0);
-  green.centre = Eigen::Vector3d(0.12, 0.0, 0.20);
-  green.rgb = Eigen::Vector3d(0.0, 0.8, 0.1);
-  robot.markers = {blue, green};
-  return robot;
-}
+using omni_sim::test::omniRobot;
+using omni_sim::test::seedCamera;
 
 void BM_Baseline_CopyFrame(benchmark::State& state) {
   const int scale = static_cast<int>(state.range(0));

@@ -8,29 +8,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "omni_sim/sim_camera_renderer.hpp"
+#include "sim_camera_scene.hpp"
 
 namespace {
 
 using namespace omni_sim;
 
-SimCameraIntrinsics seedCamera() {
-  SimCameraIntrinsics in;
-  in.width = 320;
-  in.height = 240;
-  in.K = cv::Matx33d(343.0, 0.0, 160.0, 0.0, 343.0, 120.0, 0.0, 0.0, 1.0);
-  return in;
-}
-
-SimRobotScene omniRobot() {
-  SimRobotScene robot;
-  SimBall blue, green;
-  blue.centre = Eigen::Vector3d(0.0, 0.0, 0.20);
-  blue.rgb = Eigen::Vector3d(0.0, 0.2, 1.0);
-  green.centre = Eigen::Vector3d(0.12, 0.0, 0.20);
-  green.rgb = Eigen::Vector3d(0.0, 0.8, 0.1);
-  robot.markers = {blue, green};
-  return robot;
-}
+using omni_sim::test::omniRobot;
+using omni_sim::test::seedCamera;
 
 Eigen::Isometry3d robotAt(double x, double y) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

@@ -28,6 +28,7 @@
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/ObstacleParamsConfig.h"
+#include "omni_vision/camera_info_ros.hpp"
 #include "omni_vision/obstacle_sensor.hpp"
 
 namespace omni_vision {
@@ -175,25 +176,15 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
 
   // (Re)builds the sensor when the intrinsics or the frame change.
   bool ensureSensor(const sensor_msgs::CameraInfo& info) {
-    const bool same = sensor_ && info.header.frame_id == model_frame_ && info.width == model_info_.width &&
-                      info.height == model_info_.height && info.K == model_info_.K && info.D == model_info_.D;
-    if (same) return true;
-    geometry_msgs::TransformStamped tf;
-    try {
-      tf = tf_buffer_.lookupTransform(world_frame_, info.header.frame_id, ros::Time(0));
-    } catch (const tf2::TransformException& e) {
-      NODELET_WARN_THROTTLE(2.0, "no transform %s -> %s yet: %s", world_frame_.c_str(),
-                            info.header.frame_id.c_str(), e.what());
+    if (sensor_ && sameCamera(info, model_info_)) return true;
+    std::string why;
+    const std::optional<CameraModel> camera = cameraModelOf(info, tf_buffer_, world_frame_, why);
+    if (!camera) {
+      NODELET_WARN_THROTTLE(2.0, "%s", why.c_str());
       return false;
     }
-    CameraIntrinsics in;
-    in.width = static_cast<int>(info.width);
-    in.height = static_cast<int>(info.height);
-    for (int i = 0; i < 9; ++i) in.K(i / 3, i % 3) = info.K[static_cast<std::size_t>(i)];
-    in.D.assign(info.D.begin(), info.D.end());
     try {
-      sensor_ = std::make_unique<ObstacleSensor>(CameraModel(in, tf2::transformToEigen(tf)), hull_.radius,
-                                                 hull_.height, config_);
+      sensor_ = std::make_unique<ObstacleSensor>(*camera, hull_.radius, hull_.height, config_);
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "obstacle sensing refused the camera: %s", e.what());
       return false;

@@ -21,6 +21,7 @@
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/TrackerParamsConfig.h"
+#include "omni_vision/camera_info_ros.hpp"
 #include "omni_vision/marker_tracker.hpp"
 
 namespace omni_vision {
@@ -118,32 +119,22 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
 
   // (Re)builds the camera model when the intrinsics or the frame change.
   bool ensureModel(const sensor_msgs::CameraInfo& info) {
-    const bool same = tracker_ && info.header.frame_id == model_frame_ && info.width == model_info_.width &&
-                      info.height == model_info_.height && info.K == model_info_.K && info.D == model_info_.D;
-    if (same) return true;
-    geometry_msgs::TransformStamped tf;
-    try {
-      tf = tf_buffer_.lookupTransform(world_frame_, info.header.frame_id, ros::Time(0));
-    } catch (const tf2::TransformException& e) {
-      NODELET_WARN_THROTTLE(2.0, "no transform %s -> %s yet: %s", world_frame_.c_str(),
-                            info.header.frame_id.c_str(), e.what());
+    if (tracker_ && sameCamera(info, model_info_)) return true;
+    std::string why;
+    const std::optional<CameraModel> camera = cameraModelOf(info, tf_buffer_, world_frame_, why);
+    if (!camera) {
+      NODELET_WARN_THROTTLE(2.0, "%s", why.c_str());
       return false;
     }
-    CameraIntrinsics in;
-    in.width = static_cast<int>(info.width);
-    in.height = static_cast<int>(info.height);
-    for (int i = 0; i < 9; ++i) in.K(i / 3, i % 3) = info.K[static_cast<std::size_t>(i)];
-    in.D.assign(info.D.begin(), info.D.end());
     try {
-      CameraModel camera(in, tf2::transformToEigen(tf));
-      tracker_ = std::make_unique<MarkerTracker>(camera, layout_, config_);
+      tracker_ = std::make_unique<MarkerTracker>(*camera, layout_, config_);
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "camera model refused: %s", e.what());
       return false;
     }
     model_info_ = info;
     model_frame_ = info.header.frame_id;
-    publishFootprint(CameraModel(in, tf2::transformToEigen(tf)), info.header.stamp);
+    publishFootprint(*camera, info.header.stamp);
     NODELET_INFO("tracking on %ux%u images from '%s' (coarse step %d px)", info.width, info.height,
                  model_frame_.c_str(), tracker_->coarseStep());
     return true;
