@@ -73,13 +73,14 @@ NavigationPlan Navigator::plan(const PathGoal& goal, const Pose2D& robot, const 
   const InflatedGrid& map = inflate(area, robot);
   out.path.max_speed = goal.max_speed;
   out.poses.push_back(robot);
+  // The robot's own footprint counts as free for the first segment only: later segments start
+  // where it is not yet (at a waypoint the first segment found free), on one map without it.
+  std::optional<InflatedGrid> without_robot;
   Pose2D from = robot;
   for (std::size_t i = 0; i < goal.waypoints.size(); ++i) {
     const Pose2D& to = goal.waypoints[i].pose;
-    // The robot's own footprint counts as free for the first segment only: later segments
-    // start where it is not yet (at a waypoint the first segment found free).
-    const PlanResult r = i == 0 ? planner_.plan(map, from, to)
-                                : planner_.plan(InflatedGrid(*map_, area, config_.inflation), from, to);
+    if (i == 1) without_robot.emplace(*map_, area, config_.inflation);
+    const PlanResult r = planner_.plan(i == 0 ? map : *without_robot, from, to);
     if (!r.planned()) {
       out.status = r.status;
       std::ostringstream s;

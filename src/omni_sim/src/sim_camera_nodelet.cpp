@@ -88,17 +88,6 @@ struct TruthSample {
   Obstacles obstacles;  // shared by the samples between two changes
 };
 
-bool sameObstacles(const std::vector<Obstacle>& a, const std::vector<omni_msgs::SimObstacle>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const Obstacle o = fromMsg(b[i]);
-    if (o.name != a[i].name || o.shape != a[i].shape || o.x != a[i].x || o.y != a[i].y || o.yaw != a[i].yaw ||
-        o.size_x != a[i].size_x || o.size_y != a[i].size_y || o.height != a[i].height || o.rgb != a[i].rgb ||
-        o.vx != a[i].vx || o.vy != a[i].vy || o.since != a[i].since)
-      return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -301,7 +290,9 @@ class SimCameraNodelet : public nodelet::Nodelet {
         start_pose_ = s;
         start_pose_known_ = true;
       }
-      if (!obstacles_ || !sameObstacles(*obstacles_, msg->obstacles)) {
+      // Converted only when they change: the state comes at every simulator cycle a client waits at.
+      if (!obstacles_ || msg->obstacles != obstacle_msgs_) {
+        obstacle_msgs_ = msg->obstacles;
         auto list = std::make_shared<std::vector<Obstacle>>();
         try {
           for (const auto& o : msg->obstacles) list->push_back(fromMsg(o));
@@ -553,6 +544,7 @@ class SimCameraNodelet : public nodelet::Nodelet {
   double wake_at_ = -1.0;  // the simulated time the camera thread waits for
   std::deque<TruthSample> truth_;
   Obstacles obstacles_;  // the newest sample's
+  std::vector<omni_msgs::SimObstacle> obstacle_msgs_;  // as they came
   double light_ = -1.0;  // from /sim/light; negative: as launched
   std::size_t obstacles_drawn_ = 0;
   TruthSample start_pose_;

@@ -5,7 +5,7 @@
   and shown on the latched /sim/obstacles.
 - /sim/spawn_obstacle places, moves (same name) and refuses an overlap with the robot, naming
   it; /sim/remove_obstacle removes and refuses an unknown name.
-- A goal through a box: the robot's tyres (0.165 m from its centre) stop at the box's face,
+- A path (follow_path, unplanned) through a box: the robot's tyres (0.165 m from its centre) stop at the box's face,
   /sim/collisions counts one onset, and the follower gives up (ABORTED: too far behind).
 - /sim/light 0.7 dims the camera's image to 0.7 of its mean (within 2 grey levels).
 - A box between the camera and the markers: after the next frames the tracker publishes no
@@ -14,18 +14,20 @@
 import threading
 import unittest
 
+import actionlib
 import numpy as np
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
+from omni_msgs.msg import FollowPathAction, FollowPathGoal
 from omni_msgs.srv import RemoveObstacle, SpawnObstacle, SpawnObstacleRequest
 from sensor_msgs.msg import Image
 from std_msgs.msg import Float64, UInt32
 from visualization_msgs.msg import Marker, MarkerArray
 
-from omni_system.sim_client import make_goal, move_base_client
+from omni_system.sim_client import make_goal
 
 TYRE_REACH = 0.165  # m: wheel hub 0.15 m out, tyre 0.03 m wide (omni.urdf)
 
@@ -135,8 +137,14 @@ class SimObstacles(unittest.TestCase):
         x0, y0 = self.robot()
         self.assertTrue(self.spawn(request('wall', x0 + 0.45, y0, size_x=0.2, size_y=0.4)).success)
         face = x0 + 0.35
-        client = move_base_client()
-        client.send_goal(make_goal(x0 + 0.6, y0))
+        # Through the path action unplanned: a planned goal would go round the wall, or be
+        # refused once the map shows it.
+        client = actionlib.SimpleActionClient('/omni_control/follow_path', FollowPathAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30.0)))
+        path = Path()
+        path.header.frame_id = 'world'
+        path.poses = [make_goal(x0 + 0.6, y0).target_pose]
+        client.send_goal(FollowPathGoal(path=path, max_speed=0.0, plan=False))
         client.wait_for_result(rospy.Duration(20.0))
         self.assertEqual(client.get_state(), GoalStatus.ABORTED, client.get_goal_status_text())
         with self.lock:
