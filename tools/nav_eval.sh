@@ -25,4 +25,6 @@ for line in out.splitlines():
     if re.search(r'^layout|total|no result|Error', line):
         print(line)
 PY
+# What blocking the floor the camera cannot see costs, on the same layouts (truth only).
+rosrun omni_system unknown_floor_cost.py
 /usr/bin/python3 tools/test_summary.py "$results"

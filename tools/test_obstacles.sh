@@ -22,7 +22,7 @@ try:
 except (OSError, ET.ParseError) as err:
     out = 'no result: %s' % err
 for line in out.splitlines():
-    if re.search(r'^seed|total|no result|Error', line):
+    if re.search(r'^seed|^  |total|no result|Error', line):
         print(line)
 PY
 /usr/bin/python3 tools/test_summary.py "$results"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -242,8 +243,6 @@ RobotHull hullFromUrdf(const std::string& urdf_xml, const std::string& base_link
   std::vector<urdf::LinkSharedPtr> links;
   model->getLinks(links);
   RobotHull hull;
-  bool any = false;
-  constexpr int kDirections = 72;  // horizontal directions sampled: 5 deg, under 0.4 % short
   for (const auto& link : links) {
     // The link's frame in base_link, through its joint at angle zero if it moves.
     const Eigen::Isometry3d link_pose =
@@ -260,22 +259,45 @@ RobotHull hullFromUrdf(const std::string& urdf_xml, const std::string& base_link
       shapes.emplace_back(link->visual->geometry.get(), link->visual->origin);
     if (link->collision_array.empty() && link->collision && link->collision->geometry)
       shapes.emplace_back(link->collision->geometry.get(), link->collision->origin);
+    if (shapes.empty()) continue;
+    HullPart part;
+    part.link = link->name;
+    part.support.assign(HullPart::kDirections, -std::numeric_limits<double>::infinity());
     for (const auto& [geometry, origin] : shapes) {
       const Eigen::Isometry3d pose = link_pose * toEigen(origin);
       const Eigen::Vector3d& c = pose.translation();
-      hull.height = std::max(hull.height, c.z() + reach(*geometry, pose.linear(), Eigen::Vector3d::UnitZ()));
-      for (int k = 0; k < kDirections; ++k) {
-        const double a = 2.0 * M_PI * k / kDirections;
+      part.height = std::max(part.height, c.z() + reach(*geometry, pose.linear(), Eigen::Vector3d::UnitZ()));
+      for (int k = 0; k < HullPart::kDirections; ++k) {
+        const double a = 2.0 * M_PI * k / HullPart::kDirections;
         const Eigen::Vector3d e(std::cos(a), std::sin(a), 0.0);
-        hull.radius = std::max(hull.radius, c.dot(e) + reach(*geometry, pose.linear(), e));
+        double& s = part.support[static_cast<std::size_t>(k)];
+        s = std::max(s, c.dot(e) + reach(*geometry, pose.linear(), e));
       }
-      any = true;
     }
+    hull.height = std::max(hull.height, part.height);
+    for (const double s : part.support) hull.radius = std::max(hull.radius, s);
+    hull.parts.push_back(std::move(part));
   }
-  if (!any) throw std::runtime_error("robot hull: the URDF has no shape");
+  if (hull.parts.empty()) throw std::runtime_error("robot hull: the URDF has no shape");
   // The sampled directions miss a shape's farthest point by at most 1 - cos(2.5 deg).
-  hull.radius /= std::cos(M_PI / kDirections);
+  hull.radius /= std::cos(M_PI / HullPart::kDirections);
   return hull;
+}
+
+std::vector<Eigen::Vector2d> outline(const HullPart& part, double grow) {
+  // Each vertex is where two neighbouring support lines meet.
+  const int n = static_cast<int>(part.support.size());
+  std::vector<Eigen::Vector2d> vertices;
+  vertices.reserve(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double a0 = 2.0 * M_PI * k / n, a1 = 2.0 * M_PI * (k + 1) / n;
+    Eigen::Matrix2d lines;
+    lines << std::cos(a0), std::sin(a0), std::cos(a1), std::sin(a1);
+    const Eigen::Vector2d offsets(part.support[static_cast<std::size_t>(k)] + grow,
+                                  part.support[static_cast<std::size_t>((k + 1) % n)] + grow);
+    vertices.push_back(lines.inverse() * offsets);
+  }
+  return vertices;
 }
 
 }  // namespace omni_description

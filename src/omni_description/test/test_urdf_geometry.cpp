@@ -1,3 +1,5 @@
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -129,6 +131,34 @@ TEST(UrdfGeometry, HullHoldsWheelsAndMarkers) {
   EXPECT_GE(hull.radius, 0.165);
   EXPECT_LT(hull.radius, 0.175);
   EXPECT_NEAR(hull.height, 0.22, 1e-9);
+  // Link by link: the chassis drum up to 0.11 m, each wheel's tyre, each ball on its mast.
+  std::map<std::string, HullPart> parts;
+  for (const HullPart& part : hull.parts) parts[part.link] = part;
+  ASSERT_EQ(parts.count("chassis_link"), 1u);
+  const auto support = [&](const std::string& link, double deg) {
+    return parts[link].support[static_cast<std::size_t>(std::lround(deg / 5.0)) % 72];
+  };
+  EXPECT_NEAR(support("chassis_link", 0), 0.13, 1e-9);
+  EXPECT_NEAR(support("chassis_link", 135), 0.13, 1e-9);
+  EXPECT_NEAR(parts["chassis_link"].height, 0.11, 1e-9);
+  // wheel_0 at (0, -0.15), its axle along y: the tyre 0.1 m long in x, 0.03 m wide in y.
+  ASSERT_EQ(parts.count("wheel_0_link"), 1u);
+  EXPECT_NEAR(support("wheel_0_link", 270), 0.165, 1e-8);
+  EXPECT_NEAR(support("wheel_0_link", 90), -0.135, 1e-8);
+  EXPECT_NEAR(support("wheel_0_link", 0), 0.05, 1e-9);
+  EXPECT_NEAR(parts["wheel_0_link"].height, 0.10, 1e-3);  // a roller's top at angle zero
+  ASSERT_EQ(parts.count("marker_heading_link"), 1u);
+  EXPECT_NEAR(support("marker_heading_link", 0), 0.14, 1e-9);
+  EXPECT_NEAR(support("marker_heading_link", 180), -0.10, 1e-9);
+  EXPECT_NEAR(parts["marker_heading_link"].height, 0.22, 1e-9);
+  for (const HullPart& part : hull.parts) {
+    EXPECT_LE(part.height, hull.height + 1e-9) << part.link;
+    for (const Eigen::Vector2d& v : outline(part)) EXPECT_LE(v.norm(), hull.radius + 1e-9) << part.link;
+    // Grown, every vertex moves out by at least the growth.
+    const std::vector<Eigen::Vector2d> a = outline(part), b = outline(part, 0.02);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_GE((b[i] - a[i]).norm(), 0.02 - 1e-12) << part.link;
+  }
   EXPECT_THROW(hullFromUrdf("<robot name='r'><link name='base_link'/></robot>"), std::runtime_error);
   const RobotHull box = hullFromUrdf(
       "<robot name='r'><link name='base_link'><visual><origin xyz='0.1 0 0.5' rpy='0 0 0'/>"

@@ -4,7 +4,7 @@
 Each layout: 2-6 boxes and cylinders (sides 0.08-0.35 m, heights 0.05-0.6 m) clear of the
 robot, spawned where the robot stands. "Reachable" and "shortest" come from the truth: blocked
 are the true footprints and the floor they hide from the true camera, grown by the footprint
-radius and the safety margin (omni_system.obstacle_eval.blocked_polygon, grow); the goal is drawn
+radius and the safety margin (omni_system.obstacle_eval.nav_layout); the goal is drawn
 uniformly over the workspace's free floor reachable from the robot, at least 0.3 m away (the
 exact visibility-graph distance is finite); a layout where less than 25 % of the workspace is
 reachable is drawn again. Judged: the goal reached (SUCCEEDED, within 5 mm and 1 deg of it),
@@ -13,7 +13,6 @@ obstacle >= 0.02 m, and the length driven <= 1.10 x the shortest. Prints one lin
 the totals.
 """
 import math
-import random
 import threading
 import unittest
 
@@ -30,50 +29,8 @@ from visualization_msgs.msg import MarkerArray
 from omni_system import obstacle_eval as ev
 from omni_system.sim_client import make_goal, move_base_client, yaw_of
 
-FOOTPRINT, MARGIN = 0.1724, 0.05
-WORKSPACE = ((-0.7, 0.7), (1.0, 3.0))
+FOOTPRINT = ev.FOOTPRINT_RADIUS
 STOP_WINDOW = 0.4
-
-
-RES = 0.02
-CELLS = (int(round((WORKSPACE[0][1] - WORKSPACE[0][0]) / RES)), int(round((WORKSPACE[1][1] - WORKSPACE[1][0]) / RES)))
-
-
-def reachable_cells(robot, grown):
-    """Cell centres of the workspace (2 cm) the robot's centre reaches from `robot` round `grown`."""
-    nx, ny = CELLS
-    xs = WORKSPACE[0][0] + (np.arange(nx) + 0.5) * RES
-    ys = WORKSPACE[1][0] + (np.arange(ny) + 0.5) * RES
-    free = np.ones((nx, ny), bool)
-    for g in grown:
-        for i, x in enumerate(xs):
-            col = [inside(g, (x, y)) for y in ys]
-            free[i] &= ~np.array(col)
-    start = (min(nx - 1, max(0, int((robot[0] - WORKSPACE[0][0]) / RES))),
-             min(ny - 1, max(0, int((robot[1] - WORKSPACE[1][0]) / RES))))
-    seen = np.zeros_like(free)
-    stack = [start]
-    seen[start] = True
-    out = []
-    while stack:
-        i, j = stack.pop()
-        if free[i, j]:
-            out.append((float(xs[i]), float(ys[j])))
-        for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-            a, b = i + di, j + dj
-            if 0 <= a < nx and 0 <= b < ny and not seen[a, b] and free[a, b]:
-                seen[a, b] = True
-                stack.append((a, b))
-    return out
-
-
-def inside(poly, p):
-    n = len(poly)
-    for i in range(n):
-        a, b = poly[i], poly[(i + 1) % n]
-        if (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) < 0:
-            return False
-    return True
 
 
 def clearance(x, y, ob):
@@ -145,27 +102,12 @@ class NavEval(unittest.TestCase):
             self.fail('timed out waiting for ' + what)
 
         wait(lambda: state['truth'] is not None and state['maps'] > 5, 60.0, 'the first maps')
-        camera = (0.0, 0.0, 1.83)
         rows, failures = [], []
         for seed in seeds:
             with lock:
                 p = state['truth'].pose.pose.position
             robot = (p.x, p.y)
-            rng = random.Random(1000 + seed)
-            for attempt in range(50):
-                layout = ev.random_layout(seed * 100 + attempt, robot, (0.5, 0.45, 0.4), count=rng.randint(2, 6))
-                grown = [ev.grow(ev.blocked_polygon(o, camera), FOOTPRINT + MARGIN, sides=24) for o in layout]
-                reachable = reachable_cells(robot, grown)
-                share = len(reachable) / float(CELLS[0] * CELLS[1])
-                if share < 0.25:
-                    continue
-                cells = [c for c in reachable if math.hypot(c[0] - robot[0], c[1] - robot[1]) >= 0.3]
-                if not cells:
-                    continue
-                goal = rng.choice(cells)
-                shortest = ev.shortest_path(robot, goal, grown)
-                if shortest < math.inf:
-                    break
+            layout, grown, share, goal, shortest = ev.nav_layout(seed, robot)
             for o in layout:
                 res = spawn(SpawnObstacleRequest(**o.request()))
                 self.assertTrue(res.success, res.message)

@@ -8,10 +8,13 @@ stopping time (0.4 s).
    a goal behind a wall across the workspace is REJECTED with "no path".
 2. A cylinder walking across the way at 0.2 m/s: the goal is reached with no contact while the
    robot moves.
-3. A box dropped on the way, its near edge 0.5 m or more ahead of the robot's footprint: a new
+3. A cylinder walking head-on at the robot at 0.2 m/s while it drives: no contact while the
+   robot moves, and the robot never moves towards it once it is within 0.05 m of the footprint;
+   the goal is reached after it has passed.
+4. A box dropped on the way, its near edge 0.5 m or more ahead of the robot's footprint: a new
    plan within 0.2 s of simulated time of the drop (/omni_control/global_plan), the goal
    reached within 5 mm, no contact.
-4. The map stops (the obstacle sensing unloaded): the robot stops within map_timeout (0.5 s)
+5. The map stops (the obstacle sensing unloaded): the robot stops within map_timeout (0.5 s)
    plus its braking, and the goal is aborted naming the stale map.
 """
 import math
@@ -45,6 +48,7 @@ class Navigation(unittest.TestCase):
         rospy.init_node('test_navigation')
         cls.lock = threading.RLock()
         cls.truth = None
+        cls.track = None
         cls.collisions = None
         cls.contacts_moving = 0
         cls.last_moving = -1.0
@@ -66,6 +70,13 @@ class Navigation(unittest.TestCase):
     def on_truth(cls, msg):
         with cls.lock:
             cls.truth = msg
+            if cls.track is not None:
+                p, v = msg.pose.pose, msg.twist.twist.linear
+                yaw = 2.0 * math.atan2(p.orientation.z, p.orientation.w)
+                # The twist is in base_link; the track in world.
+                c, s = math.cos(yaw), math.sin(yaw)
+                cls.track.append((msg.header.stamp.to_sec(), p.position.x, p.position.y, c * v.x - s * v.y,
+                                  s * v.x + c * v.y))
 
     @classmethod
     def on_collisions(cls, msg):
@@ -182,7 +193,47 @@ class Navigation(unittest.TestCase):
         self.clear('walker')
         self.settle_map(1.5)
 
-    def test_3_a_box_dropped_on_the_way(self):
+    def test_3_a_cylinder_walking_at_the_robot(self):
+        self.reach(0.0, 2.7)
+        with self.lock:
+            before = self.contacts_moving
+            type(self).track = []
+        radius, speed = 0.1, 0.2
+        self.client.send_goal(make_goal(0.0, 1.5))
+        self.wait(lambda: self.robot()[1] < 2.6, 20.0, 'the robot under way')
+        # Head-on: it walks up the robot's line towards it, 0.9 m away when it appears.
+        y_spawn = self.robot()[1] - 0.9
+        t_spawn = self.place(request('oncoming', 0.0, y_spawn, 2 * radius, 2 * radius, 0.3, shape='cylinder',
+                                     vy=speed))
+        self.client.wait_for_result(rospy.Duration(60.0))
+        state, text = self.client.get_state(), self.client.get_goal_status_text()
+        with self.lock:
+            contacts = self.contacts_moving - before
+            track, type(self).track = type(self).track, None
+        # The robot's velocity towards the cylinder whenever its footprint is within 0.05 m of it.
+        towards, closest = [], math.inf
+        for t, x, y, vx, vy in track:
+            if t < t_spawn:
+                continue
+            cx, cy = 0.0, y_spawn + speed * (t - t_spawn)
+            d = math.hypot(cx - x, cy - y)
+            gap = d - radius - FOOTPRINT
+            closest = min(closest, gap)
+            if gap < 0.05 and d > 1e-6:
+                towards.append((vx * (cx - x) + vy * (cy - y)) / d)
+        print('[navigation] oncoming cylinder: %s "%s"; closest gap %.1f mm; towards it within 5 cm at most %.3f m/s '
+              '(%d samples); contacts while moving %d'
+              % (GoalStatus.to_string(state) if hasattr(GoalStatus, 'to_string') else state, text, 1e3 * closest,
+                 max(towards, default=0.0), len(towards), contacts), flush=True)
+        self.assertEqual(contacts, 0)
+        # Pushed by it the robot may move away at up to its speed; towards it, no faster than the
+        # integration's noise (1 cm/s).
+        self.assertLessEqual(max(towards, default=0.0), 0.01)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, text)
+        self.clear('oncoming')
+        self.settle_map(1.5)
+
+    def test_4_a_box_dropped_on_the_way(self):
         x0, y0 = self.robot()
         self.reach(0.0, 1.3)
         with self.lock:
@@ -209,7 +260,7 @@ class Navigation(unittest.TestCase):
         self.clear('drop')
         self.settle_map(1.5)
 
-    def test_4_a_stale_map_stops_the_robot(self):
+    def test_5_a_stale_map_stops_the_robot(self):
         self.reach(0.0, 1.3)
         self.client.send_goal(make_goal(0.3, 2.6))
         self.wait(lambda: self.robot()[1] > 1.5, 20.0, 'the robot under way')

@@ -117,6 +117,44 @@ class ObstacleEval(unittest.TestCase):
         self.assertAlmostEqual(ev.delta_e((0.5, 0.5, 0.5), (0.5, 0.5, 0.5)), 0.0)
 
 
+    def test_reachability_round_blocked_floor(self):
+        cells, total = ev.reachable_cells(self.robot, [])
+        self.assertEqual(total, 70 * 100)  # the 1.4 x 2.0 m workspace at 2 cm
+        self.assertEqual(len(cells), total)
+        # A wall across the whole workspace at y = 2.0 leaves the robot the cells below it.
+        wall = [(-1.0, 1.95), (1.0, 1.95), (1.0, 2.05), (-1.0, 2.05)]
+        cells, _ = ev.reachable_cells(self.robot, [wall])
+        self.assertEqual(len(cells), 70 * 47)
+        self.assertTrue(all(y < 1.95 for _, y in cells))
+
+    def test_unknown_floor_cost(self):
+        self.assertEqual(ev.unknown_floor_cost([], self.robot), 0.0)
+        # A box 1 mm high hides next to nothing.
+        flat = ev.Obstacle('flat', 'box', 0.2, 2.0, 0.3, 0.3, 0.2, 0.001, (0.8, 0.1, 0.1))
+        self.assertLess(ev.unknown_floor_cost([flat], self.robot), 0.002)
+        # A 0.4 m box standing alone costs exactly the floor its inflated shadow adds to its
+        # inflated footprint: nothing beyond it is cut off.
+        r = ev.FOOTPRINT_RADIUS + ev.SAFETY_MARGIN
+        xs, ys = ev.workspace_cells()
+        shadow = ev.inside_polygon(ev.grow(ev.blocked_polygon(self.box, ev.SEED_CAMERA), r, sides=24), xs, ys) & \
+            ~ev.inside_polygon(ev.grow(ev.footprint_polygon(self.box), r, sides=24), xs, ys)
+        truly, _ = ev.reachable_cells(self.robot, [ev.grow(ev.footprint_polygon(self.box), r, sides=24)])
+        self.assertGreater(shadow.sum(), 300)
+        self.assertAlmostEqual(ev.unknown_floor_cost([self.box], self.robot), shadow.sum() / float(len(truly)))
+        # In the navigation layout 2 the shadows close gaps the robot could drive through, and cut
+        # off more floor than they cover.
+        layout = ev.nav_layout(2, self.robot)[0]
+        blocked = np.zeros(xs.shape, bool)
+        for g in ev.navigation_blocked(layout):
+            blocked |= ev.inside_polygon(g, xs, ys)
+        for o in layout:
+            blocked &= ~ev.inside_polygon(ev.grow(ev.footprint_polygon(o), r, sides=24), xs, ys)
+        truly, _ = ev.reachable_cells(self.robot, [ev.grow(ev.footprint_polygon(o), r, sides=24) for o in layout])
+        seen, _ = ev.reachable_cells(self.robot, ev.navigation_blocked(layout))
+        self.assertGreater(len(truly) - len(seen), 1.2 * blocked.sum())
+        self.assertAlmostEqual(ev.unknown_floor_cost(layout, self.robot), 1.0 - len(seen) / float(len(truly)))
+
+
 if __name__ == '__main__':
     if any(arg.startswith('--gtest_output=xml:') for arg in sys.argv):
         import rosunit

@@ -167,6 +167,17 @@ class ObstacleMap(unittest.TestCase):
             totals['free'] += round(m['footprint_free'] * m['footprint_cells'])
             totals['deep'] += m['footprint_free_deep']
             totals['visible'].append(m['visible_free'])
+            free = ev.free_footprint_cells(g, layout)
+            if free:
+                obs = {o.name: o for o in layout}
+                print('  free footprint cells: ' + ', '.join(
+                    '%s (%.2f, %.2f)%s' % (n, x, y, ' deep' if d else '') for n, x, y, d in free), flush=True)
+                for name in sorted(set(n for n, _, _, _ in free)):
+                    o = obs[name]
+                    print('  %s: %s at (%.3f, %.3f) yaw %.2f, %.3f x %.3f x %.3f m, rgb (%.2f, %.2f, %.2f), '
+                          'Delta E %.1f from the floor' % (name, o.shape, o.x, o.y, o.yaw, o.size_x, o.size_y,
+                                                            o.height, o.rgb[0], o.rgb[1], o.rgb[2],
+                                                            ev.delta_e(o.rgb, floor)), flush=True)
             self.assertEqual(m['footprint_free_deep'], 0, 'seed %d' % seed)
             self.assertGreaterEqual(m['visible_free'], 0.97, 'seed %d' % seed)
             if seed != seeds[-1]:

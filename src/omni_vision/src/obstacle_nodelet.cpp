@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -25,6 +26,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "omni_description/inline_callback_queue.hpp"
+#include "omni_description/msg_conversions.hpp"
 #include "omni_description/ros_params.hpp"
 #include "omni_description/urdf_geometry.hpp"
 #include "omni_vision/ObstacleParamsConfig.h"
@@ -131,7 +133,8 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
 
   void onPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
     const auto& p = msg->pose.pose.position;
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(msg->header.stamp.toSec())) {
+    const double yaw = omni_description::yawOf(msg->pose.pose.orientation);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(yaw) || !std::isfinite(msg->header.stamp.toSec())) {
       NODELET_WARN_THROTTLE(2.0, "robot pose refused: not finite");
       ++refused_;
       return;
@@ -143,12 +146,13 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
       return;
     }
     std::lock_guard<std::mutex> lock(pose_mutex_);
-    poses_.push_back({msg->header.stamp, Eigen::Vector2d(p.x, p.y)});
+    poses_.push_back({msg->header.stamp, Eigen::Vector2d(p.x, p.y), yaw});
     while (poses_.size() > 8) poses_.pop_front();
   }
 
   // Where the robot is for a frame stamped `stamp`: the pose of that stamp or the nearest one
-  // before it, its margin grown by the speed over the time between them. A stale pose (older
+  // before it, its margin grown by the speed over the time between them and its parts by the
+  // turn at the latest turn rate (masked whole, heading unknown, when that is over 90 deg). A stale pose (older
   // than pose_timeout) still masks where the robot was last seen, grown by lost_margin: a robot
   // that the tracker lost is most likely hidden or out of view, and it must not be mapped.
   std::optional<RobotPlacement> placement(const ros::Time& stamp) {
@@ -164,14 +168,19 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
       return RobotPlacement{poses_.back().position, lost_margin_};
     }
     pose_stale_ = false;
-    double speed = 0.0;
+    double speed = 0.0, turn_rate = 0.0;
     if (poses_.size() >= 2) {
       const StampedPosition& a = poses_[poses_.size() - 2];
       const StampedPosition& b = poses_.back();
       const double dt = (b.stamp - a.stamp).toSec();
-      if (dt > 1e-3) speed = std::min(2.0, (b.position - a.position).norm() / dt);
+      if (dt > 1e-3) {
+        speed = std::min(2.0, (b.position - a.position).norm() / dt);
+        turn_rate = std::min(10.0, std::abs(std::remainder(b.yaw - a.yaw, 2.0 * M_PI)) / dt);
+      }
     }
-    return RobotPlacement{p.position, speed * age};
+    const double turn = turn_rate * age;
+    const double yaw = turn < 0.5 * M_PI ? p.yaw : std::numeric_limits<double>::quiet_NaN();
+    return RobotPlacement{p.position, speed * age, yaw, turn};
   }
 
   // (Re)builds the sensor when the intrinsics or the frame change.
@@ -184,7 +193,7 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
       return false;
     }
     try {
-      sensor_ = std::make_unique<ObstacleSensor>(*camera, hull_.radius, hull_.height, config_);
+      sensor_ = std::make_unique<ObstacleSensor>(*camera, hull_, config_);
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "obstacle sensing refused the camera: %s", e.what());
       return false;
@@ -388,6 +397,7 @@ class ObstacleSensorNodelet : public nodelet::Nodelet {
   struct StampedPosition {
     ros::Time stamp;
     Eigen::Vector2d position;
+    double yaw;
   };
 
   std::string world_frame_, floor_model_path_;

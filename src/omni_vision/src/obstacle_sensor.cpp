@@ -6,9 +6,9 @@
 
 namespace omni_vision {
 
-ObstacleSensor::ObstacleSensor(CameraModel camera, double hull_radius, double hull_height,
+ObstacleSensor::ObstacleSensor(CameraModel camera, const omni_description::RobotHull& hull,
                                const ObstacleSensorConfig& config)
-    : camera_(std::move(camera)), config_(config), self_mask_(camera_, hull_radius, hull_height) {
+    : camera_(std::move(camera)), config_(config), self_mask_(camera_, hull) {
   if (const std::string e = validate(config.segmenter); !e.empty()) throw std::invalid_argument("segmentation: " + e);
   if (!(config.robot_margin >= 0.0 && config.robot_margin <= 1.0))
     throw std::invalid_argument("robot_margin must be in [0, 1] m");
@@ -101,7 +101,7 @@ bool ObstacleSensor::process(const cv::Mat& bgr, const std::optional<RobotPlacem
     robot_mask_.create(bgr.size(), CV_8UC1);
     robot_mask_.setTo(0);
     const double margin = config_.robot_margin + robot->extra_margin;
-    self_mask_.drawImage(robot->position, margin, robot_mask_);
+    self_mask_.drawImage(robot->position, robot->yaw, margin, robot->turn, robot_mask_);
     self_mask_.markCells(projection_->grid(), robot->position, margin, keep_);
   } else {
     robot_mask_.release();

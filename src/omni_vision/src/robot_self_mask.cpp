@@ -1,5 +1,6 @@
 #include "omni_vision/robot_self_mask.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,21 @@
 
 namespace omni_vision {
 
+RobotSelfMask::RobotSelfMask(const CameraModel& camera, const omni_description::RobotHull& hull)
+    : RobotSelfMask(camera, hull.radius, hull.height) {
+  for (const omni_description::HullPart& part : hull.parts) {
+    bool finite = part.support.size() >= 3;
+    for (const double s : part.support) finite = finite && std::isfinite(s);
+    if (!finite || !(part.height > 0.0) || !std::isfinite(part.height))
+      throw std::invalid_argument("robot hull part '" + part.link + "': " + std::to_string(part.support.size()) +
+                                  " support values, height " + std::to_string(part.height) +
+                                  " m; allowed: at least three finite values and a positive height");
+    Part p{part, 0.0};
+    for (const Eigen::Vector2d& v : omni_description::outline(part)) p.reach = std::max(p.reach, v.norm());
+    parts_.push_back(std::move(p));
+  }
+}
+
 RobotSelfMask::RobotSelfMask(const CameraModel& camera, double hull_radius, double hull_height)
     : camera_(camera), radius_(hull_radius), height_(hull_height) {
   if (!(hull_radius > 0.0) || !(hull_height > 0.0) || !std::isfinite(hull_radius) || !std::isfinite(hull_height))
@@ -17,20 +33,39 @@ RobotSelfMask::RobotSelfMask(const CameraModel& camera, double hull_radius, doub
                                 " m must be positive");
 }
 
-void RobotSelfMask::drawImage(const Eigen::Vector2d& position, double margin, cv::Mat& mask) const {
+void RobotSelfMask::drawImage(const Eigen::Vector2d& position, double yaw, double margin, double turn,
+                              cv::Mat& mask) const {
   const cv::Size size(camera_.intrinsics().width, camera_.intrinsics().height);
   if (mask.size() != size || mask.type() != CV_8UC1) mask = cv::Mat::zeros(size, CV_8UC1);
-  // Rings at the floor, the top and half-way (the silhouette of a cylinder cut by the near
-  // clipping plane is then still covered), a polygon of 24 sides outside the circle.
-  constexpr int kSides = 24;
-  const double r = (radius_ + margin) / std::cos(M_PI / kSides), top = height_ + margin;
+  if (!std::isfinite(yaw) || parts_.empty()) {
+    // A polygon of 24 sides outside the circle.
+    constexpr int kSides = 24;
+    const double r = (radius_ + margin) / std::cos(M_PI / kSides);
+    std::vector<Eigen::Vector2d> ring;
+    for (int k = 0; k < kSides; ++k)
+      ring.push_back(position + r * Eigen::Vector2d(std::cos(2.0 * M_PI * k / kSides), std::sin(2.0 * M_PI * k / kSides)));
+    drawPrism(ring, height_ + margin, mask);
+    return;
+  }
+  const Eigen::Rotation2Dd rotation(yaw);
+  std::vector<Eigen::Vector2d> world;
+  for (const Part& part : parts_) {
+    // Turning by up to `turn` moves a point of the part by at most that arc of its circle.
+    const double grow = margin + std::abs(turn) * part.reach;
+    world.clear();
+    for (const Eigen::Vector2d& v : omni_description::outline(part.hull, grow)) world.push_back(position + rotation * v);
+    drawPrism(world, part.hull.height + margin, mask);
+  }
+}
+
+void RobotSelfMask::drawPrism(const std::vector<Eigen::Vector2d>& outline, double top, cv::Mat& mask) const {
+  // Rings at the floor, the top and half-way (the silhouette of a prism cut by the near clipping
+  // plane is then still covered).
   const Eigen::Isometry3d optical_from_world = camera_.worldFromOptical().inverse();
   std::vector<cv::Point3d> in;
   for (const double z : {0.0, 0.5 * top, top})
-    for (int k = 0; k < kSides; ++k) {
-      const double a = 2.0 * M_PI * k / kSides;
-      const Eigen::Vector3d p =
-          optical_from_world * Eigen::Vector3d(position.x() + r * std::cos(a), position.y() + r * std::sin(a), z);
+    for (const Eigen::Vector2d& v : outline) {
+      const Eigen::Vector3d p = optical_from_world * Eigen::Vector3d(v.x(), v.y(), z);
       if (p.z() > 0.05) in.emplace_back(p.x(), p.y(), p.z());  // behind or at the camera: no pixel
     }
   if (in.size() < 3) return;
@@ -40,6 +75,7 @@ void RobotSelfMask::drawImage(const Eigen::Vector2d& position, double margin, cv
                     out);
   std::vector<cv::Point> points;
   points.reserve(out.size());
+  const cv::Size size = mask.size();
   const double limit = 4.0 * (size.width + size.height);  // keeps far projections in int range
   for (const cv::Point2d& p : out)
     points.emplace_back(static_cast<int>(std::lround(std::clamp(p.x, -limit, limit))),

@@ -3,10 +3,13 @@
 //   and a 5×5 closing, and cv::warpPerspective of the mask onto the floor grid (the floor
 //   homography at the map's resolution);
 // - ObstacleSensor: the whole pipeline (gain estimate, gain-normalised colour distance against
-//   per-pixel thresholds, the same morphology, the self-mask of the robot at its pose, the map
-//   through the cells' floor-pixel table).
+//   per-pixel thresholds, the same morphology, the self-mask of the robot at its pose (its
+//   URDF's parts), the map through the cells' floor-pixel table).
 // Frames: the seed camera at 320×240 and 640×480 (the same field of view), a carpet, four
 // obstacles and the robot, noise of 2 grey levels. Report the ratio within one run.
+#include <fstream>
+#include <sstream>
+
 #include <benchmark/benchmark.h>
 
 #include <opencv2/calib3d.hpp>
@@ -74,9 +77,12 @@ void BM_Baseline_OpenCvPipeline(benchmark::State& state) {
 
 void BM_ObstacleSensor(benchmark::State& state) {
   const Scene s = makeScene(static_cast<int>(state.range(0)));
-  ObstacleSensor sensor(s.camera, 0.173, 0.22, ObstacleSensorConfig{});
+  std::ifstream in(OMNI_URDF_PATH);
+  std::stringstream urdf;
+  urdf << in.rdbuf();
+  ObstacleSensor sensor(s.camera, omni_description::hullFromUrdf(urdf.str()), ObstacleSensorConfig{});
   sensor.setFloorModel(s.model);
-  const RobotPlacement robot{kRobot.head<2>(), 0.0};
+  const RobotPlacement robot{kRobot.head<2>(), 0.0, kRobot.z(), 0.0};
   if (!sensor.process(s.frame, robot, 0.0) || sensor.map().occupiedCount() == 0) state.SkipWithError("no map");
   for (auto _ : state) benchmark::DoNotOptimize(sensor.process(s.frame, robot, 0.0));
   state.counters["occupied"] = sensor.map().occupiedCount();

@@ -1,3 +1,6 @@
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "obstacle_scene.hpp"
@@ -51,6 +54,57 @@ TEST(RobotSelfMask, ImageCoversTheDrawnRobot) {
     EXPECT_EQ(cv::countNonZero(robot_pixels & ~covered), 0) << pose.transpose();
   }
   EXPECT_THROW(RobotSelfMask(camera, 0.0, 0.2), std::invalid_argument);
+}
+
+omni_description::RobotHull urdfHull() {
+  std::ifstream in(OMNI_URDF_PATH);
+  std::stringstream text;
+  text << in.rdbuf();
+  return omni_description::hullFromUrdf(text.str());
+}
+
+TEST(RobotSelfMask, PartsCoverTheDrawnRobotAtAnyHeadingAndLessFloor) {
+  const CameraModel camera = scene::seedCamera();
+  const omni_description::RobotHull hull = urdfHull();
+  const RobotSelfMask parts(camera, hull), whole(camera, hull.radius, hull.height);
+  for (const Eigen::Vector3d& pose : {Eigen::Vector3d(0, 1.2, 0), Eigen::Vector3d(0.6, 1.1, 2.0),
+                                      Eigen::Vector3d(-0.7, 3.0, -1.0), Eigen::Vector3d(0.2, 2.2, M_PI)}) {
+    cv::Mat drawn = cv::Mat::zeros(240, 320, CV_8UC3);
+    scene::drawRobot(drawn, camera, pose);
+    cv::Mat robot_pixels, by_parts, by_whole;
+    cv::cvtColor(drawn, robot_pixels, cv::COLOR_BGR2GRAY);
+    robot_pixels = robot_pixels > 0;
+    parts.drawImage(pose.head<2>(), pose.z(), 0.01, 0.0, by_parts);
+    whole.drawImage(pose.head<2>(), 0.01, by_whole);
+    EXPECT_EQ(cv::countNonZero(robot_pixels & ~by_parts), 0) << pose.transpose();
+    // Inside the whole hull's image, to a pixel of rasterisation.
+    cv::Mat whole_grown;
+    cv::dilate(by_whole, whole_grown, cv::Mat::ones(3, 3, CV_8UC1));
+    EXPECT_EQ(cv::countNonZero(by_parts & ~whole_grown), 0) << pose.transpose();
+    // The balls on their masts are not a drum 0.22 m high: a fifth of the image or more is floor
+    // seen past them.
+    EXPECT_LT(cv::countNonZero(by_parts), 0.8 * cv::countNonZero(by_whole)) << pose.transpose();
+    // Turned by up to 0.3 rad since the pose, the mask still covers the robot.
+    for (const double dyaw : {-0.3, 0.3}) {
+      cv::Mat turned = cv::Mat::zeros(240, 320, CV_8UC3), covered;
+      scene::drawRobot(turned, camera, {pose.x(), pose.y(), pose.z() + dyaw});
+      cv::cvtColor(turned, robot_pixels, cv::COLOR_BGR2GRAY);
+      robot_pixels = robot_pixels > 0;
+      parts.drawImage(pose.head<2>(), pose.z(), 0.01, 0.3, covered);
+      EXPECT_EQ(cv::countNonZero(robot_pixels & ~covered), 0) << pose.transpose() << " turned " << dyaw;
+    }
+  }
+  // The floor 0.37 m beyond the robot, seen over its chassis, is not the robot's.
+  cv::Mat by_parts, by_whole;
+  parts.drawImage({0.0, 1.2}, 0.0, 0.03, 0.0, by_parts);
+  whole.drawImage({0.0, 1.2}, 0.03, by_whole);
+  const cv::Point2d behind = camera.worldToPixel({-0.07, 1.57, 0.0});
+  const cv::Point px(static_cast<int>(std::lround(behind.x)), static_cast<int>(std::lround(behind.y)));
+  EXPECT_EQ(by_parts.at<std::uint8_t>(px), 0);
+  EXPECT_EQ(by_whole.at<std::uint8_t>(px), 255);
+  omni_description::RobotHull bad = hull;
+  bad.parts.front().height = 0.0;
+  EXPECT_THROW(RobotSelfMask(camera, bad), std::invalid_argument);
 }
 
 TEST(RobotSelfMask, CellsUnderTheHull) {

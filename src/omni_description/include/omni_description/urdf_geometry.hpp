@@ -47,9 +47,25 @@ std::vector<MarkerGeometry> markersFromUrdf(
 // the highest one. Links below moving joints are taken at joint angle zero: a wheel and its
 // rollers turn inside the wheel's own cylinder. What an overhead camera sees of the robot lies
 // inside it. Throws std::runtime_error for a URDF with no shape, or with a mesh (no bound known).
+//
+// The same, link by link: each link's shapes bounded by a vertical prism on a convex outline,
+// the intersection of its support half-planes in 72 horizontal directions. Their union is much
+// tighter than the whole hull (the marker balls on their masts are not a 0.17 m wide drum).
+// Each prism stands on the floor: from above nothing under a part is seen as floor either. A
+// turning wheel stays inside its outline: its rollers lie inside its tyre.
+struct HullPart {
+  static constexpr int kDirections = 72;
+  std::string link;
+  std::vector<double> support;  // m: in base_link direction 2 pi k / kDirections, how far the link reaches
+  double height = 0.0;          // m, the top above the floor
+};
+// The outline of a part, grown by `grow` (m), as a counter-clockwise polygon in base_link.
+std::vector<Eigen::Vector2d> outline(const HullPart& part, double grow = 0.0);
+
 struct RobotHull {
   double radius = 0.0;  // m, from the z axis of base_link
   double height = 0.0;  // m, above the floor (z = 0 of base_link)
+  std::vector<HullPart> parts;  // one per link with a shape
 };
 RobotHull hullFromUrdf(const std::string& urdf_xml, const std::string& base_link = "base_link");
 

@@ -17,6 +17,12 @@ Metrics of one map:
 Layouts: seeded random obstacles (sides 0.08-0.35 m, heights 0.05-0.6 m) that keep clear of the
 robot and of one another, in colours whose mean differs from the floor's by at least 15 in
 CIELAB Delta E (greys and colours near the markers' included).
+
+Navigation truth: what an obstacle blocks for a planner that treats hidden floor as an obstacle
+(blocked_polygon: the footprint and the floor its top hides from the true camera), grown by the
+robot's footprint radius and the safety margin; the robot's centre reaches the workspace cells
+(2 cm) connected to its own round what is blocked (reachable_cells). unknown_floor_cost compares
+that with footprints alone.
 """
 import math
 import random
@@ -25,6 +31,9 @@ import cv2
 import numpy as np
 
 ROBOT_RADIUS = 0.165  # m: the tyres' reach (omni.urdf)
+FOOTPRINT_RADIUS, SAFETY_MARGIN = 0.1724, 0.05  # m: the planner's inflation (robot_footprint, follower.yaml)
+WORKSPACE = ((-0.7, 0.7), (1.0, 3.0))  # m: x and y ranges of the goal workspace in world
+SEED_CAMERA = (0.0, 0.0, 1.83)  # m: the true camera's centre in world
 ROBOT_HEIGHT = 0.22   # m: the marker balls' tops
 MIN_DELTA_E = 15.0
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
@@ -155,6 +164,19 @@ def evaluate(grid, obstacles, robot_xy, camera):
     }
 
 
+def free_footprint_cells(grid, obstacles):
+    """The free cells obstacles stand on, as (name, x, y, deep): for telling where a map fails."""
+    info = grid.info
+    values = np.asarray(grid.data, np.int16).reshape(info.height, info.width)
+    xs, ys = cell_centres(info)
+    out = []
+    for ob in obstacles:
+        foot = ob.covers(xs, ys)
+        inner = cv2.erode(foot.astype(np.uint8), np.ones((3, 3), np.uint8), borderValue=0).astype(bool)
+        for i, j in np.argwhere(foot & (values == FREE)):
+            out.append((ob.name, float(xs[i, j]), float(ys[i, j]), bool(inner[i, j])))
+    return out
+
 def footprint_not_free(grid, obstacle):
     """The share of one obstacle's footprint cells that are not free (it 'appears' at >= 0.8)."""
     info = grid.info
@@ -232,13 +254,7 @@ def random_layout(seed, robot_xy, floor_rgb, area=((-0.6, 0.6), (1.5, 2.9)), cou
 def blocked_polygon(ob, camera_centre):
     """What an obstacle takes from the floor for the true camera: its footprint and the floor its
     top hides (the convex hull of the footprint and of its top's corners cast onto the floor)."""
-    c, s = math.cos(ob.yaw), math.sin(ob.yaw)
-    hx, hy = 0.5 * ob.size_x, 0.5 * ob.size_y
-    if ob.shape == 'cylinder':
-        corners = [(ob.x + hx * math.cos(a), ob.y + hx * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 32, False)]
-    else:
-        corners = [(ob.x + c * dx - s * dy, ob.y + s * dx + c * dy) for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy),
-                                                                                   (-hx, hy))]
+    corners = footprint_polygon(ob)
     h = camera_centre[2]
     k = h / (h - ob.height)
     cast = [(camera_centre[0] + (x - camera_centre[0]) * k, camera_centre[1] + (y - camera_centre[1]) * k)
@@ -319,3 +335,92 @@ def shortest_path(start, goal, polygons):
                 continue
             dist[v] = min(dist[v], dist[u] + math.hypot(b[0] - a[0], b[1] - a[1]))
     return dist[1]
+
+
+def footprint_polygon(ob, sides=32):
+    """An obstacle's footprint as a counter-clockwise convex polygon."""
+    c, s = math.cos(ob.yaw), math.sin(ob.yaw)
+    hx, hy = 0.5 * ob.size_x, 0.5 * ob.size_y
+    if ob.shape == 'cylinder':
+        return [(ob.x + hx * math.cos(a), ob.y + hx * math.sin(a)) for a in np.linspace(0, 2 * math.pi, sides, False)]
+    return [(ob.x + c * dx - s * dy, ob.y + s * dx + c * dy) for dx, dy in ((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy))]
+
+
+def inside_polygon(poly, xs, ys):
+    """Whether points (arrays xs, ys) lie inside the counter-clockwise convex `poly`."""
+    ok = np.ones(np.broadcast(xs, ys).shape, bool)
+    for i in range(len(poly)):
+        a, b = poly[i], poly[(i + 1) % len(poly)]
+        ok &= (b[0] - a[0]) * (ys - a[1]) - (b[1] - a[1]) * (xs - a[0]) >= 0
+    return ok
+
+
+def workspace_cells(res=0.02, workspace=WORKSPACE):
+    """The centres of the workspace's cells: arrays xs, ys of shape (nx, ny)."""
+    nx = int(round((workspace[0][1] - workspace[0][0]) / res))
+    ny = int(round((workspace[1][1] - workspace[1][0]) / res))
+    xs = workspace[0][0] + (np.arange(nx) + 0.5) * res
+    ys = workspace[1][0] + (np.arange(ny) + 0.5) * res
+    return np.meshgrid(xs, ys, indexing='ij')
+
+
+def reachable_cells(robot, grown, res=0.02, workspace=WORKSPACE):
+    """The workspace cells (centres, as a list of (x, y)) the robot's centre reaches from `robot`
+    (4-connected) round the convex polygons `grown`, and the count of all workspace cells."""
+    xs, ys = workspace_cells(res, workspace)
+    free = np.ones(xs.shape, bool)
+    for g in grown:
+        free &= ~inside_polygon(g, xs, ys)
+    nx, ny = free.shape
+    start = (min(nx - 1, max(0, int((robot[0] - workspace[0][0]) / res))),
+             min(ny - 1, max(0, int((robot[1] - workspace[1][0]) / res))))
+    # Depth-first from the robot's cell, in the order cells are taken (a seeded goal draw
+    # depends on it).
+    seen = np.zeros_like(free)
+    stack = [start]
+    seen[start] = True
+    out = []
+    while stack:
+        i, j = stack.pop()
+        if free[i, j]:
+            out.append((float(xs[i, j]), float(ys[i, j])))
+        for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+            if 0 <= a < nx and 0 <= b < ny and not seen[a, b] and free[a, b]:
+                seen[a, b] = True
+                stack.append((a, b))
+    return out, free.size
+
+
+def navigation_blocked(layout, camera_centre=SEED_CAMERA, inflation=FOOTPRINT_RADIUS + SAFETY_MARGIN, sides=24):
+    """What each obstacle blocks for the planner, grown by the inflation."""
+    return [grow(blocked_polygon(o, camera_centre), inflation, sides=sides) for o in layout]
+
+
+def unknown_floor_cost(layout, robot, camera_centre=SEED_CAMERA, inflation=FOOTPRINT_RADIUS + SAFETY_MARGIN):
+    """The share of the floor the robot could reach if only the footprints blocked it (grown
+    alike) that it cannot reach because the floor hidden from the camera is blocked too."""
+    truly, _ = reachable_cells(robot, [grow(footprint_polygon(o), inflation, sides=24) for o in layout])
+    seen, _ = reachable_cells(robot, navigation_blocked(layout, camera_centre, inflation))
+    return 1.0 - len(seen) / float(len(truly)) if truly else 0.0
+
+
+def nav_layout(seed, robot, floor_rgb=(0.5, 0.45, 0.4), min_share=0.25, min_goal_distance=0.3):
+    """The navigation evaluation's layout `seed`: 2-6 obstacles with at least `min_share` of the
+    workspace reachable from `robot`, and a goal drawn uniformly over the reachable cells at least
+    `min_goal_distance` from it. Returns (layout, grown, share, goal, shortest)."""
+    rng = random.Random(1000 + seed)
+    for attempt in range(50):
+        layout = random_layout(seed * 100 + attempt, robot, floor_rgb, count=rng.randint(2, 6))
+        grown = navigation_blocked(layout)
+        reachable, total = reachable_cells(robot, grown)
+        share = len(reachable) / float(total)
+        if share < min_share:
+            continue
+        cells = [c for c in reachable if math.hypot(c[0] - robot[0], c[1] - robot[1]) >= min_goal_distance]
+        if not cells:
+            continue
+        goal = rng.choice(cells)
+        shortest = shortest_path(robot, goal, grown)
+        if shortest < math.inf:
+            break
+    return layout, grown, share, goal, shortest

@@ -2,6 +2,7 @@
 // against the floor model with the robot's image masked out, and the obstacle map.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -26,16 +27,21 @@ struct ObstacleSensorConfig {
 };
 
 // Where the robot is for this frame: its position in world and the margin for how far it may
-// be from there (grown when the pose is old).
+// be from there (grown when the pose is old); its heading (NaN: unknown, the whole hull is
+// masked) and how far it may have turned since (rad).
 struct RobotPlacement {
   Eigen::Vector2d position{0.0, 0.0};
   double extra_margin = 0.0;
+  double yaw = std::numeric_limits<double>::quiet_NaN();
+  double turn = 0.0;
 };
 
 class ObstacleSensor {
  public:
   // Throws std::invalid_argument for a bad configuration or hull.
-  ObstacleSensor(CameraModel camera, double hull_radius, double hull_height, const ObstacleSensorConfig& config);
+  ObstacleSensor(CameraModel camera, const omni_description::RobotHull& hull, const ObstacleSensorConfig& config);
+  ObstacleSensor(CameraModel camera, double hull_radius, double hull_height, const ObstacleSensorConfig& config)
+      : ObstacleSensor(std::move(camera), omni_description::RobotHull{hull_radius, hull_height, {}}, config) {}
 
   // Thresholds (segmentation and map); the grid stays. Throws std::invalid_argument.
   void setConfig(const SegmenterConfig& segmenter, const MapConfig& map);
