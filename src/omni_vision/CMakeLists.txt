@@ -33,11 +33,12 @@ target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 # ROS-free obstacle sensing: floor model, segmentation, floor grid geometry, self-mask, map.
 add_library(${PROJECT_NAME}_obstacles src/floor_grid.cpp src/floor_model.cpp src/floor_segmenter.cpp
   src/obstacle_map.cpp src/obstacle_sensor.cpp src/robot_self_mask.cpp)
-target_link_libraries(${PROJECT_NAME}_obstacles ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
+# omni_description: the URDF hull outlines (ROS-free).
+target_link_libraries(${PROJECT_NAME}_obstacles ${PROJECT_NAME}_core ${omni_description_LIBRARIES} ${OpenCV_LIBRARIES})
 
 # Extrinsic calibration (ROS-free): camera pose in world from measured floor points.
-add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp)
-target_link_libraries(${PROJECT_NAME}_calibration ${OpenCV_LIBRARIES})
+add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp src/extrinsic_check.cpp)
+target_link_libraries(${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # calibrate_extrinsics --camera-info CAMERA.yaml --points POINTS.yaml --output EXTRINSICS.yaml
 add_executable(calibrate_extrinsics src/calibrate_extrinsics.cpp)
@@ -81,13 +82,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_obstacles test/test_floor_model.cpp test/test_floor_segmenter.cpp
     test/test_floor_grid.cpp test/test_obstacle_map.cpp test/test_robot_self_mask.cpp)
   target_link_libraries(test_${PROJECT_NAME}_obstacles ${PROJECT_NAME}_obstacles gtest_main)
+  target_compile_definitions(test_${PROJECT_NAME}_obstacles PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
   catkin_add_executable_with_gtest(bench_obstacles test/bench_obstacles.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_obstacles ${PROJECT_NAME}_obstacles benchmark::benchmark)
+  target_compile_definitions(bench_obstacles PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
   add_dependencies(tests bench_obstacles)
 
   catkin_add_gtest(test_${PROJECT_NAME}_calibration test/test_extrinsic_calibration.cpp
-    test/test_calibrate_extrinsics_cli.cpp)
+    test/test_extrinsic_check.cpp test/test_calibrate_extrinsics_cli.cpp)
   target_link_libraries(test_${PROJECT_NAME}_calibration ${PROJECT_NAME}_calibration
     ${PROJECT_NAME}_core gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_calibration PRIVATE
