@@ -87,6 +87,9 @@ if(CATKIN_ENABLE_TESTING)
   # here, a curve and stopped corners; `make test-paths` (tools/test_paths.sh) runs them all.
   add_rostest(test/path_table.test ARGS pattern:=circle)
   add_rostest(test/path_table.test ARGS pattern:=square)
+  # The verify mode of calibrate_extrinsics: a right camera passes, one tilted 1 deg more is caught.
+  add_rostest(test/extrinsics_check.test ARGS tilt_offset_deg:=0.0)
+  add_rostest(test/extrinsics_check.test ARGS tilt_offset_deg:=1.0)
   # tools/check_package_graph.py (make lint) on the real package.xml files and on copies that
   # break the layering. A plain unittest, no master: JUnit through rosunit.
   catkin_run_tests_target(pyunit test_package_graph pyunit-test_package_graph.xml

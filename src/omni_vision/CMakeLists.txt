@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
+  actionlib camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
   geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs pluginlib roscpp
   rosgraph_msgs sensor_msgs std_srvs tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
@@ -41,7 +41,7 @@ add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp src/extrin
 target_link_libraries(${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # calibrate_extrinsics --camera-info CAMERA.yaml --points POINTS.yaml --output EXTRINSICS.yaml
-add_executable(calibrate_extrinsics src/calibrate_extrinsics.cpp)
+add_executable(calibrate_extrinsics src/calibrate_extrinsics.cpp src/extrinsic_verify.cpp)
 target_link_libraries(calibrate_extrinsics ${PROJECT_NAME}_calibration ${catkin_LIBRARIES})
 add_dependencies(calibrate_extrinsics ${catkin_EXPORTED_TARGETS})
 install(TARGETS calibrate_extrinsics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -12,6 +12,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>actionlib</depend>
   <depend>camera_calibration_parsers</depend>
   <depend>camera_info_manager</depend>
   <depend>cv_bridge</depend>

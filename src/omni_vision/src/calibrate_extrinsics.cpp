@@ -1,6 +1,7 @@
 // calibrate_extrinsics: the camera pose in world from measured floor points.
 //
 //   calibrate_extrinsics --camera-info CAMERA.yaml --points POINTS.yaml --output EXTRINSICS.yaml
+//   calibrate_extrinsics --verify [...]   (on the running system: extrinsic_verify_ros.hpp)
 //
 // CAMERA.yaml is a standard ROS camera_info YAML (as camera_calibration writes it); POINTS.yaml
 // lists floor points with their measured world (x, y) and picked pixel (u, v):
@@ -20,11 +21,13 @@
 #include <sensor_msgs/CameraInfo.h>
 
 #include "omni_vision/extrinsic_calibration.hpp"
+#include "omni_vision/extrinsic_verify_ros.hpp"
 
 namespace {
 
 const char* kUsage =
     "usage: calibrate_extrinsics --camera-info CAMERA.yaml --points POINTS.yaml --output EXTRINSICS.yaml\n"
+    "       calibrate_extrinsics --verify [--side M] [--speed M_PER_S] [--centre X,Y] [--tolerance-deg DEG]\n"
     "\n"
     "Estimates the pose of the fixed camera from N >= 4 floor points whose world coordinates\n"
     "(x right, y away from the camera, origin below the focal point, metres) were measured and\n"
@@ -83,6 +86,7 @@ std::string stripFileUrl(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "--verify") == 0) return omni_vision::runExtrinsicsVerify(argc - 2, argv + 2);
   Options opt;
   bool help = false;
   std::string error;
