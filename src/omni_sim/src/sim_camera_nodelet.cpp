@@ -23,6 +23,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -77,6 +78,37 @@ std::string cameraNameOf(const std::string& url) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });
   return ok ? stem : "camera";
+}
+
+// A list parameter of `count` numbers, each checked by `ok`; `fallback` when it is not set
+// or is an empty list. The error names the parameter, its value and `allowed`.
+std::vector<double> readNumbers(const ros::NodeHandle& nh, const std::string& name, std::size_t count,
+                                const std::function<bool(double)>& ok, const std::string& allowed,
+                                const std::vector<double>& fallback) {
+  XmlRpc::XmlRpcValue raw;
+  if (!nh.getParam(name, raw)) return fallback;
+  std::vector<double> values;
+  bool good = raw.getType() == XmlRpc::XmlRpcValue::TypeArray;
+  for (int i = 0; good && i < raw.size(); ++i) {
+    if (raw[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) values.push_back(static_cast<double>(raw[i]));
+    else if (raw[i].getType() == XmlRpc::XmlRpcValue::TypeInt) values.push_back(static_cast<int>(raw[i]));
+    else good = false;
+  }
+  if (good && values.empty()) return fallback;
+  good = good && values.size() == count && std::all_of(values.begin(), values.end(), ok);
+  if (good) return values;
+  std::ostringstream s;
+  s << quoted(nh, name) << " is ";
+  if (raw.getType() == XmlRpc::XmlRpcValue::TypeString) s << "'" << static_cast<std::string>(raw) << "'";
+  else if (good || raw.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+    s << "[";
+    for (int i = 0; i < raw.size(); ++i) s << (i ? ", " : "") << raw[i];
+    s << "]";
+  } else {
+    s << raw;
+  }
+  s << "; allowed: " << allowed;
+  throw ParameterError(s.str());
 }
 
 using Obstacles = std::shared_ptr<const std::vector<Obstacle>>;
@@ -138,11 +170,12 @@ class SimCameraNodelet : public nodelet::Nodelet {
     updater_->setHardwareID("sim_camera");
     updater_->add("sim_camera", this, &SimCameraNodelet::diagnose);
     NODELET_INFO("sim camera: %dx%d at %.1f fps (latency %.3f s, clock offset %+.3f s), true camera h = %.3f m, "
-                 "tilt %.2f deg, %zu markers%s; lockstep client '%s'",
+                 "tilt %.2f deg, %zu markers%s%s; lockstep client '%s'",
                  intrinsics_.width, intrinsics_.height, schedule_->config().fps, schedule_->config().latency,
                  schedule_->config().clock_offset, pose_.height,
                  pose_.tilt * 180.0 / M_PI, scene_.markers.size(),
-                 settings_.distractors ? ", distractors" : "", getName().c_str());
+                 settings_.distractors ? ", distractors" : "", settings_.extra_balls.empty() ? "" : ", a decoy marker pair",
+                 getName().c_str());
     // An exception here ends the process: with no frames the fusion's pose stops and with it
     // the follower, so nothing is left to do but exit non-zero.
     thread_ = omni_description::guardedThread(getName() + "/render", [this] { run(); }, nullptr);
@@ -224,6 +257,31 @@ class SimCameraNodelet : public nodelet::Nodelet {
       scene_.chassis_centre_z = model.body_z;
     } catch (const std::runtime_error& e) {
       throw ParameterError(quoted(nh, "robot_description") + ": " + e.what());
+    }
+
+    // The balls' true colours, when they differ from the URDF's (centre first, as the URDF's
+    // markers come): what the tracker's thresholds are calibrated against.
+    const auto unit = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; };
+    const char* rgb_names[] = {"marker_center_rgb", "marker_heading_rgb"};
+    for (std::size_t i = 0; i < 2 && i < scene_.markers.size(); ++i) {
+      Eigen::Vector3d& rgb = scene_.markers[i].rgb;
+      const std::vector<double> v = readNumbers(pnh, rgb_names[i], 3, unit, "[r, g, b], three numbers in [0, 1]; empty: the URDF's colour",
+                                                {rgb.x(), rgb.y(), rgb.z()});
+      rgb = Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+    // A copy of the two marker balls with no robot under them, standing at a world pose: a
+    // scene with two candidate pairs.
+    const auto finite = [](double v) { return std::isfinite(v); };
+    const std::vector<double> decoy =
+        readNumbers(pnh, "decoy_markers", 3, finite, "[x, y, yaw] (m, m, rad) in world; empty: none", {});
+    if (!decoy.empty()) {
+      const Eigen::Isometry3d at = Eigen::Translation3d(decoy[0], decoy[1], 0.0) *
+                                   Eigen::AngleAxisd(decoy[2], Eigen::Vector3d::UnitZ());
+      for (const SimBall& m : scene_.markers) {
+        SimBall b = m;
+        b.centre = at * m.centre;
+        settings_.extra_balls.push_back(b);
+      }
     }
 
     try {

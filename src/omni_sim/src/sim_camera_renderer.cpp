@@ -141,6 +141,13 @@ void SimCameraRenderer::validate(const SimCameraIntrinsics& in, const SimCameraP
   if (!(std::isfinite(s.light) && s.light >= 0.0 && s.light <= 10.0))
     fail("light level " + formatNumber(s.light) + " is not in [0, 10]");
   if (!s.robot_start.allFinite()) fail("robot start is not finite");
+  for (std::size_t i = 0; i < s.extra_balls.size(); ++i) {
+    const SimBall& b = s.extra_balls[i];
+    const std::string name = "extra ball " + std::to_string(i);
+    if (!b.centre.allFinite()) fail(name + " centre is not finite");
+    if (!(std::isfinite(b.radius) && b.radius > 0.0)) fail(name + " radius " + formatNumber(b.radius) + " m is not positive");
+    checkRgb(b.rgb, name);
+  }
 }
 
 SimCameraRenderer::SimCameraRenderer(const SimCameraIntrinsics& intrinsics, const SimCameraPose& pose,
@@ -299,7 +306,9 @@ void SimCameraRenderer::placeDistractors() {
 }
 
 void SimCameraRenderer::addDistractorObjects(std::vector<Object>& objects) const {
-  for (const SimBall& b : distractors_) {
+  std::vector<SimBall> balls = distractors_;
+  balls.insert(balls.end(), settings_.extra_balls.begin(), settings_.extra_balls.end());
+  for (const SimBall& b : balls) {
     Object o;
     o.shape = Object::Shape::Sphere;
     o.small = true;
@@ -421,7 +430,7 @@ void SimCameraRenderer::setLight(double light) {
 
 void SimCameraRenderer::buildBackground() {
   floor_.convertTo(background_sharp_, CV_8UC3);  // rounds and saturates
-  if (!distractors_.empty() || !standing_.empty()) {
+  if (!distractors_.empty() || !settings_.extra_balls.empty() || !standing_.empty()) {
     std::vector<Object> objects;
     addDistractorObjects(objects);
     std::vector<cv::Point3d> corners;

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""rostest: a bad parameter of the simulated base or of the CUnet driver simulator stops the
-node with a message that names the parameter, its value and what is allowed."""
+"""rostest: a bad parameter of the simulated base, the simulated camera or the CUnet driver
+simulator stops the node with a message that names the parameter, its value and what is allowed."""
 import subprocess
 import unittest
 
@@ -11,6 +11,7 @@ import yaml
 
 CONTROL_LOOP = roslib.packages.find_node('omni_control', 'control_loop_node')[0]
 DRIVER_SIM = roslib.packages.find_node('omni_sim', 'cunet_driver_sim')[0]
+NODELET = roslib.packages.find_node('nodelet', 'nodelet')[0]
 
 
 def run_with(node, name, *args):
@@ -43,6 +44,20 @@ class SimBadParameters(unittest.TestCase):
         code, out = run_with(CONTROL_LOOP, 'bullet_clock', '_hardware:=bullet', '_clock_rate:=2000.0')
         self.assertNotEqual(code, 0)
         self.assertIn('clock_rate', out)
+
+    def test_sim_camera_bad_colours_light_and_decoy(self):
+        for i, (name, value, shown, allowed) in enumerate((
+                ('marker_center_rgb', '[2.0, 0.0, 0.5]', '[2, 0, 0.5]', 'three numbers in [0, 1]'),
+                ('marker_heading_rgb', 'green', "'green'", 'three numbers in [0, 1]'),
+                ('marker_heading_rgb', '[0.1, 0.2]', '[0.1, 0.2]', 'three numbers in [0, 1]'),
+                ('decoy_markers', '[0.5, .inf, 0.0]', '[0.5, inf, 0]', '[x, y, yaw]'),
+                ('light', '-0.5', '-0.5', '[0, 10]'))):
+            node = 'bad_camera_%d' % i
+            rospy.set_param('/%s/%s' % (node, name), yaml.safe_load(value))  # as sim.launch's rosparam
+            code, out = run_with(NODELET, node, 'standalone', 'omni_sim/SimCamera')
+            self.assertNotEqual(code, 0, out)
+            self.assertIn("parameter '/%s/%s' is %s" % (node, name, shown), out)
+            self.assertIn(allowed, out)
 
     def test_driver_sim_bad_fraction(self):
         load_bus('/ds_bad')

@@ -437,6 +437,40 @@ TEST(SimCameraRenderer, BadInputsAreRefusedNamingTheValue) {
   SimRobotScene robot = omniRobot();
   robot.markers[0].radius = 0.0;
   EXPECT_THROW(SimCameraRenderer(in, good, robot), std::invalid_argument);
+  s = SimRenderSettings();
+  s.extra_balls.push_back(omniRobot().markers[0]);
+  s.extra_balls[0].rgb = Eigen::Vector3d(0.0, 1.5, 0.0);
+  EXPECT_THROW(SimCameraRenderer(in, good, omniRobot(), s), std::invalid_argument);
+  s.extra_balls[0].rgb = Eigen::Vector3d(0.0, 0.5, 0.0);
+  s.extra_balls[0].radius = -0.01;
+  EXPECT_THROW(SimCameraRenderer(in, good, omniRobot(), s), std::invalid_argument);
+}
+
+TEST(SimCameraRenderer, ExtraBallsStandInTheWorld) {
+  // A second pair of marker balls, at marker height with no robot under them: drawn into the
+  // background where the camera sees them, blue where the blue one is.
+  const SimCameraIntrinsics in = seedCamera(1);
+  SimRenderSettings s;
+  s.noise = 0.0;
+  const SimRobotScene robot = omniRobot();
+  for (const SimBall& m : robot.markers) {
+    SimBall b = m;
+    b.centre += Eigen::Vector3d(-0.4, 1.6, 0.0);
+    s.extra_balls.push_back(b);
+  }
+  SimCameraRenderer renderer(in, SimCameraPose{}, robot, s);
+  const cv::Mat image = renderer.render(robotAt(0.3, 2.2, 0.0), 0);
+  for (const SimBall& b : s.extra_balls) {
+    const cv::Point2d p = projectHere(in, b.centre);
+    int n = 0;
+    const bool blue = b.rgb.z() > b.rgb.y();
+    const cv::Point2d c = centroidNear(hueMask(renderer.background(), blue ? kBlueHue[0] : kGreenHue[0],
+                                               blue ? kBlueHue[1] : kGreenHue[1]),
+                                       p, 6.0, &n);
+    EXPECT_GT(n, 10);
+    EXPECT_LT(std::hypot(c.x - p.x, c.y - p.y), 0.5);
+    EXPECT_EQ(image.at<cv::Vec3b>(cvRound(p.y), cvRound(p.x)), renderer.background().at<cv::Vec3b>(cvRound(p.y), cvRound(p.x)));
+  }
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
   <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's"/>
   <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the extrinsics YAML's"/>
   <arg name="floor_model" default="" doc="the obstacle sensing's saved floor model (/omni_vision/learn_floor writes it); empty or missing: the floor is learned at start"/>
+  <arg name="markers" default="" doc="the tracker's colour YAML (calibrate_colours writes one); empty: omni_vision's config/markers.yaml"/>
   <arg name="joy" default="true"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
@@ -65,6 +66,7 @@
       <arg name="camera_height" value="$(arg camera_height)"/>
       <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
       <arg name="floor_model" value="$(arg floor_model)"/>
+      <arg name="markers" value="$(arg markers)"/>
     </include>
     </group>
   </group>

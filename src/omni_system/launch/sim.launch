@@ -18,6 +18,11 @@
   <arg name="true_camera_tilt_deg" default="$(arg camera_tilt_deg)"/>
   <arg name="camera_noise" default="1.0" doc="pixel noise, grey levels (1: the clean default)"/>
   <arg name="distractors" default="false"/>
+  <arg name="light" default="1.0" doc="the simulated room's light factor at start (/sim/light changes it)"/>
+  <arg name="marker_center_rgb" default="" doc="the centre ball's true colour: a YAML list of three values 0-1, e.g. &quot;[0.1, 0.4, 0.9]&quot;; empty: the URDF's"/>
+  <arg name="marker_heading_rgb" default="" doc="the heading ball's true colour, as marker_center_rgb"/>
+  <arg name="decoy_markers" default="" doc="a second pair of marker balls with no robot under them, at world &quot;[x, y, yaw]&quot;; empty: none"/>
+  <arg name="markers" default="" doc="the tracker's colour YAML (calibrate_colours writes one); empty: omni_vision's config/markers.yaml"/>
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="bullet" doc="fake hardware: bullet (physics) or loopback (ideal wheels)"/>
@@ -73,6 +78,10 @@
     <param name="true_camera_tilt_deg" value="$(arg true_camera_tilt_deg)"/>
     <param name="noise" value="$(arg camera_noise)"/>
     <param name="distractors" value="$(arg distractors)"/>
+    <param name="light" value="$(arg light)"/>
+    <rosparam if="$(eval marker_center_rgb != '')" param="marker_center_rgb" subst_value="true">$(arg marker_center_rgb)</rosparam>
+    <rosparam if="$(eval marker_heading_rgb != '')" param="marker_heading_rgb" subst_value="true">$(arg marker_heading_rgb)</rosparam>
+    <rosparam if="$(eval decoy_markers != '')" param="decoy_markers" subst_value="true">$(arg decoy_markers)</rosparam>
     <param name="camera_clock_offset" value="$(arg camera_clock_offset)"/>
     <!-- The loader needs no clock; the camera itself takes /clock past this remap. -->
     <remap from="/clock" to="/clock_unused"/>
@@ -84,6 +93,7 @@
     <arg name="camera_height" value="$(arg camera_height)"/>
     <arg name="camera_tilt_deg" value="$(arg camera_tilt_deg)"/>
     <arg name="floor_model" value="$(arg floor_model)"/>
+    <arg name="markers" value="$(arg markers)"/>
   </include>
   </group>
 

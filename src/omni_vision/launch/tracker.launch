@@ -5,7 +5,7 @@
   <arg name="camera_height" default="" doc="m; empty: the extrinsics YAML's value"/>
   <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the YAML's"/>
   <arg name="extrinsics" default="$(find omni_vision)/config/extrinsics_seed.yaml"/>
-  <arg name="markers" default="$(find omni_vision)/config/markers.yaml"/>
+  <arg name="markers" default="" doc="the colour YAML (calibrate_colours writes one); empty: config/markers.yaml"/>
   <arg name="floor_model" default="" doc="the obstacle sensing's saved floor model (learn_floor writes it); empty or missing: the floor is learned at start"/>
   <arg name="obstacles_config" default="$(find omni_vision)/config/obstacles.yaml"/>
   <arg name="manager" default="vision_manager" doc="nodelet manager the tracker loads into"/>
@@ -24,7 +24,7 @@
          timers): in simulation, spare it the /clock traffic. The tracker itself runs on the
          manager's clock, which this remapping does not touch. -->
     <remap from="/clock" to="/clock_unused"/>
-    <rosparam command="load" file="$(arg markers)"/>
+    <rosparam command="load" file="$(eval markers if markers else find('omni_vision') + '/config/markers.yaml')"/>
     <param name="centroid_method" value="$(arg centroid_method)"/>
   </node>
 

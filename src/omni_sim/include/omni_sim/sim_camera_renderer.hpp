@@ -68,6 +68,9 @@ struct SimRenderSettings {
   double blur = 0.0;         // Gaussian optical blur σ, pixels (0 = none)
   double light = 1.0;        // multiplies the whole image before the noise (setLight changes it)
   bool distractors = false;  // extra balls on the floor (see distractors())
+  // Balls standing still in the world besides the distractors (world centres), e.g. a second
+  // pair of marker balls with no robot under them, to make a scene ambiguous.
+  std::vector<SimBall> extra_balls;
   std::uint64_t seed = 1;    // floor texture, distractor positions and noise
   // Where the robot starts (world x, y): distractors keep 0.35 m away from it.
   Eigen::Vector2d robot_start{0.0, 2.0};
