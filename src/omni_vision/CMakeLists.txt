@@ -8,7 +8,7 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
   geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs pluginlib roscpp
-  rosgraph_msgs sensor_msgs std_srvs tf2 tf2_eigen tf2_ros)
+  rosgraph_msgs roslib sensor_msgs std_srvs tf2 tf2_eigen tf2_ros)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d videoio imgcodecs)
 
@@ -16,10 +16,10 @@ generate_dynamic_reconfigure_options(cfg/TrackerParams.cfg cfg/ObstacleParams.cf
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles
+  LIBRARIES ${PROJECT_NAME}_colours ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles
   CATKIN_DEPENDS camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater
     dynamic_reconfigure geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs
-    pluginlib roscpp rosgraph_msgs sensor_msgs std_srvs tf2 tf2_eigen tf2_ros
+    pluginlib roscpp rosgraph_msgs roslib sensor_msgs std_srvs tf2 tf2_eigen tf2_ros
   DEPENDS EIGEN3 OpenCV
 )
 
@@ -45,6 +45,18 @@ target_link_libraries(calibrate_extrinsics ${PROJECT_NAME}_calibration ${catkin_
 add_dependencies(calibrate_extrinsics ${catkin_EXPORTED_TARGETS})
 install(TARGETS calibrate_extrinsics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# Colour calibration (ROS-free): saturated blobs, the marker pair among them, HSV ranges fitted
+# to the balls' pixels, checked with the tracker; the markers YAML.
+add_library(${PROJECT_NAME}_colours src/colour_blobs.cpp src/colour_calibration.cpp src/hsv_range_fit.cpp
+  src/marker_pair_search.cpp src/markers_yaml.cpp)
+target_link_libraries(${PROJECT_NAME}_colours ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
+
+# calibrate_colours [--frames N] [--out FILE] [--base FILE]: on the running camera.
+add_executable(calibrate_colours src/calibrate_colours.cpp)
+target_link_libraries(calibrate_colours ${PROJECT_NAME}_colours ${catkin_LIBRARIES})
+add_dependencies(calibrate_colours ${catkin_EXPORTED_TARGETS})
+install(TARGETS calibrate_colours RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Thin ROS layer: every nodelet of the package (camera capture, tracker, obstacle sensing), in
 # one plugin library.
 add_library(${PROJECT_NAME}_nodelets src/capture_nodelet.cpp src/obstacle_nodelet.cpp src/tracker_nodelet.cpp)
@@ -55,7 +67,7 @@ add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_gencfg ${catkin_EXPORT
 add_executable(camera_tf_publisher src/camera_tf_publisher.cpp)
 target_link_libraries(camera_tf_publisher ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_obstacles
+install(TARGETS ${PROJECT_NAME}_calibration ${PROJECT_NAME}_colours ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_obstacles
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -72,6 +84,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_core test/test_ball_silhouette.cpp test/test_camera_model.cpp
     test/test_marker_tracker.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core gtest_main)
+
+  # Colour calibration on synthetic frames, exact and noisy, and its refusals.
+  catkin_add_gtest(test_${PROJECT_NAME}_colours test/test_colour_blobs.cpp test/test_colour_calibration.cpp
+    test/test_hsv_range_fit.cpp test/test_marker_pair_search.cpp test/test_markers_yaml.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_colours ${PROJECT_NAME}_colours gtest_main)
+  target_compile_definitions(test_${PROJECT_NAME}_colours PRIVATE
+    MARKERS_YAML_PATH="${CMAKE_CURRENT_SOURCE_DIR}/config/markers.yaml")
 
   catkin_add_executable_with_gtest(bench_tracker test/bench_tracker.cpp EXCLUDE_FROM_ALL)
   target_link_libraries(bench_tracker ${PROJECT_NAME}_core benchmark::benchmark)

@@ -29,6 +29,7 @@
   <depend>pluginlib</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>sensor_msgs</depend>
   <depend>std_srvs</depend>
   <depend>tf2</depend>
@@ -45,7 +46,6 @@
   <test_depend>python3-opencv</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph</test_depend>
-  <test_depend>roslib</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-rospkg</test_depend>
 
