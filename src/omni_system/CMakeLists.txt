@@ -66,6 +66,9 @@ if(CATKIN_ENABLE_TESTING)
     distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
   add_rostest(test/vision_accuracy.test ARGS label:=hard_bright light:=1.3 noise:=4.0 blur:=1.0
     distractors:=true max_rms_mm:=3.0 max_error_mm:=15.0 max_yaw_rms_deg:=1.5)
+  # calibrate_colours: shifted colours the defaults miss, calibrated back; a second pair refused.
+  add_rostest(test/calibrate_colours.test ARGS case:=shifted)
+  add_rostest(test/calibrate_colours.test ARGS case:=ambiguous)
   # The simulated camera nodelet in lockstep with the simulator.
   add_rostest(test/sim_camera.test)
   add_rostest(test/sim_camera.test ARGS case:=late latency:=0.1)

@@ -41,6 +41,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
+  <test_depend>dynamic_reconfigure</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>visualization_msgs</test_depend>
   <test_depend>python3-opencv</test_depend>
