@@ -35,8 +35,9 @@ add_library(${PROJECT_NAME}_obstacles src/floor_grid.cpp src/floor_model.cpp src
   src/obstacle_map.cpp src/obstacle_sensor.cpp src/robot_self_mask.cpp)
 target_link_libraries(${PROJECT_NAME}_obstacles ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
-# Extrinsic calibration (ROS-free): camera pose in world from measured floor points.
-add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp)
+# Extrinsic calibration (ROS-free): camera pose in world from measured floor points; the
+# calibration tools' YAML files.
+add_library(${PROJECT_NAME}_calibration src/extrinsic_calibration.cpp src/yaml_file.cpp)
 target_link_libraries(${PROJECT_NAME}_calibration ${OpenCV_LIBRARIES})
 
 # calibrate_extrinsics --camera-info CAMERA.yaml --points POINTS.yaml --output EXTRINSICS.yaml
@@ -49,7 +50,7 @@ install(TARGETS calibrate_extrinsics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DE
 # to the balls' pixels, checked with the tracker; the markers YAML.
 add_library(${PROJECT_NAME}_colours src/colour_blobs.cpp src/colour_calibration.cpp src/hsv_range_fit.cpp
   src/marker_pair_search.cpp src/markers_yaml.cpp)
-target_link_libraries(${PROJECT_NAME}_colours ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_colours ${PROJECT_NAME}_calibration ${PROJECT_NAME}_core ${OpenCV_LIBRARIES})
 
 # calibrate_colours [--frames N] [--out FILE] [--base FILE]: on the running camera.
 add_executable(calibrate_colours src/calibrate_colours.cpp)

@@ -53,6 +53,12 @@ void checkRgb(const Eigen::Vector3d& rgb, const std::string& what) {
            ") is not RGB in [0, 1]");
 }
 
+void checkBall(const SimBall& b, const std::string& name) {
+  if (!b.centre.allFinite()) fail(name + " centre is not finite");
+  if (!(std::isfinite(b.radius) && b.radius > 0.0)) fail(name + " radius " + formatNumber(b.radius) + " m is not positive");
+  checkRgb(b.rgb, name);
+}
+
 Eigen::Vector3d hsvToRgb(double hue_deg, double s, double v) {
   const double h = std::fmod(hue_deg, 360.0) / 60.0;
   const double c = v * s, xx = c * (1.0 - std::abs(std::fmod(h, 2.0) - 1.0)), m = v - c;
@@ -116,13 +122,7 @@ void SimCameraRenderer::validate(const SimCameraIntrinsics& in, const SimCameraP
     fail("camera height h = " + formatNumber(pose.height) + " m is not positive");
   if (!(std::isfinite(pose.tilt) && pose.tilt > 0.0 && pose.tilt < 0.5 * kPi))
     fail("camera tilt θ = " + formatNumber(pose.tilt * 180.0 / kPi) + " deg is outside (0, 90) deg");
-  for (std::size_t i = 0; i < robot.markers.size(); ++i) {
-    const SimBall& m = robot.markers[i];
-    const std::string name = "marker " + std::to_string(i);
-    if (!m.centre.allFinite()) fail(name + " centre is not finite");
-    if (!(std::isfinite(m.radius) && m.radius > 0.0)) fail(name + " radius " + formatNumber(m.radius) + " m is not positive");
-    checkRgb(m.rgb, name);
-  }
+  for (std::size_t i = 0; i < robot.markers.size(); ++i) checkBall(robot.markers[i], "marker " + std::to_string(i));
   if (!(std::isfinite(robot.chassis_radius) && robot.chassis_radius > 0.0))
     fail("chassis radius " + formatNumber(robot.chassis_radius) + " m is not positive");
   if (!(std::isfinite(robot.chassis_height) && robot.chassis_height > 0.0))
@@ -141,13 +141,7 @@ void SimCameraRenderer::validate(const SimCameraIntrinsics& in, const SimCameraP
   if (!(std::isfinite(s.light) && s.light >= 0.0 && s.light <= 10.0))
     fail("light level " + formatNumber(s.light) + " is not in [0, 10]");
   if (!s.robot_start.allFinite()) fail("robot start is not finite");
-  for (std::size_t i = 0; i < s.extra_balls.size(); ++i) {
-    const SimBall& b = s.extra_balls[i];
-    const std::string name = "extra ball " + std::to_string(i);
-    if (!b.centre.allFinite()) fail(name + " centre is not finite");
-    if (!(std::isfinite(b.radius) && b.radius > 0.0)) fail(name + " radius " + formatNumber(b.radius) + " m is not positive");
-    checkRgb(b.rgb, name);
-  }
+  for (std::size_t i = 0; i < s.extra_balls.size(); ++i) checkBall(s.extra_balls[i], "extra ball " + std::to_string(i));
 }
 
 SimCameraRenderer::SimCameraRenderer(const SimCameraIntrinsics& intrinsics, const SimCameraPose& pose,

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
+
+#include "omni_vision/yaml_file.hpp"
 
 namespace omni_vision {
 
@@ -299,11 +300,7 @@ std::string extrinsicsYaml(const ExtrinsicEstimate& e, const std::string& commen
 
 void writeExtrinsicsYaml(const std::string& path, const ExtrinsicEstimate& e,
                          const std::string& comment) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
-  out << extrinsicsYaml(e, comment);
-  out.close();
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  writeTextFile(path, extrinsicsYaml(e, comment));
 }
 
 std::string describeExtrinsics(const ExtrinsicEstimate& e) {
@@ -322,22 +319,7 @@ std::string describeExtrinsics(const ExtrinsicEstimate& e) {
   return s.str();
 }
 
-cv::FileStorage openYaml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open '" + path + "' for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string content = text.str();
-  if (content.rfind("%YAML", 0) != 0) content = "%YAML:1.0\n" + content;
-  cv::FileStorage fs;
-  try {
-    fs.open(content, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("'" + path + "' is not valid YAML: " + e.err);
-  }
-  if (!fs.isOpened()) throw std::runtime_error("'" + path + "' is not valid YAML");
-  return fs;
-}
+cv::FileStorage openYaml(const std::string& path) { return openYamlText(readTextFile(path), path); }
 
 namespace {
 

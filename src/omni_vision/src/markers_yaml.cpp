@@ -1,7 +1,6 @@
 #include "omni_vision/markers_yaml.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -9,6 +8,8 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "omni_vision/yaml_file.hpp"
 
 namespace omni_vision {
 namespace {
@@ -48,14 +49,7 @@ TrackerConfig trackerConfigFromYaml(const std::string& text, const std::string& 
   // OpenCV's YAML reader wants its header, and reads true/false as strings.
   std::string content = std::regex_replace(text, std::regex(R"(:\s*true\b)"), ": 1");
   content = std::regex_replace(content, std::regex(R"(:\s*false\b)"), ": 0");
-  if (content.rfind("%YAML", 0) != 0) content = "%YAML:1.0\n" + content;
-  cv::FileStorage fs;
-  try {
-    fs.open(content, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("'" + where + "' is not valid YAML: " + e.err);
-  }
-  if (!fs.isOpened()) throw std::runtime_error("'" + where + "' is not valid YAML");
+  const cv::FileStorage fs = openYamlText(content, where);
   const cv::FileNode root = fs.root();
   TrackerConfig c = defaults;
   for (const auto& [name, r] : {std::pair<std::string, HsvRange*>{"blue", &c.blue}, {"green", &c.green}}) {
@@ -100,22 +94,6 @@ std::string withColourRanges(const std::string& base, const TrackerConfig& confi
   for (std::size_t i = 0; i < values.size(); ++i)
     if (!done[i]) out << values[i].first << ": " << values[i].second << "\n";
   return out.str();
-}
-
-std::string readTextFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open '" + path + "' for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write '" + path + "'");
 }
 
 }  // namespace omni_vision

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "omni_vision/marker_tracker.hpp"
+#include "omni_vision/yaml_file.hpp"
 
 namespace omni_vision {
 
@@ -19,9 +20,5 @@ TrackerConfig trackerConfigFromYaml(const std::string& text, const std::string& 
 // kept; keys missing are added at the end) and `comment` at the top, each line marked
 // '# calibrate_colours: ' (an earlier calibration's marked lines are dropped).
 std::string withColourRanges(const std::string& base, const TrackerConfig& config, const std::string& comment);
-
-// The whole file; throws std::runtime_error naming it when it cannot be read or written.
-std::string readTextFile(const std::string& path);
-void writeTextFile(const std::string& path, const std::string& text);
 
 }  // namespace omni_vision
