@@ -26,23 +26,29 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0, do
   return buf;
 }
 
-// The mean hue of each ball among `sightings` (where, hue) over frames: sightings within
-// `radius` px of a ball's first are that ball.
-std::vector<double> otherBalls(const std::vector<std::pair<cv::Point2d, double>>& sightings, double radius) {
+// The mean hue of each ball among `sightings` (where, hue) over `frames` frames: sightings
+// within `radius` px of a ball's first are that ball, and a ball seen in fewer than half the
+// frames is noise (in a dim, noisy image specks of any hue come and go).
+std::vector<double> otherBalls(const std::vector<std::pair<cv::Point2d, double>>& sightings, double radius,
+                               std::size_t frames) {
   std::vector<cv::Point2d> where;
   std::vector<Eigen::Vector2d> hue_sum;
+  std::vector<std::size_t> seen;
   for (const auto& [p, hue] : sightings) {
     std::size_t i = 0;
     while (i < where.size() && cv::norm(where[i] - p) > radius) ++i;
     if (i == where.size()) {
       where.push_back(p);
       hue_sum.emplace_back(0.0, 0.0);
+      seen.push_back(0);
     }
     hue_sum[i] += Eigen::Vector2d(std::cos(hue * M_PI / 180.0), std::sin(hue * M_PI / 180.0));
+    ++seen[i];
   }
   std::vector<double> hues;
-  for (const Eigen::Vector2d& h : hue_sum) {
-    const double deg = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
+  for (std::size_t i = 0; i < hue_sum.size(); ++i) {
+    if (2 * seen[i] < frames) continue;
+    const double deg = std::atan2(hue_sum[i].y(), hue_sum[i].x()) * 180.0 / M_PI;
     hues.push_back(deg < 0.0 ? deg + 360.0 : deg);
   }
   return hues;
@@ -165,7 +171,7 @@ const ColourFit& ColourCalibration::fit() {
     spacings.push_back(f.spacing);
   }
   fit.spacing = median(spacings);
-  const std::vector<double> other_hues = otherBalls(others, options_.same_place_px);
+  const std::vector<double> other_hues = otherBalls(others, options_.same_place_px, fit.frames_with_pair);
   fit.other_balls = static_cast<int>(other_hues.size());
   const std::size_t n = frames_.size();
   if (fit.frames_with_pair < options_.min_found_fraction * n) {

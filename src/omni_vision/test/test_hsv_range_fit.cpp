@@ -55,9 +55,9 @@ TEST(HsvRangeFit, TheRangeHoldsTheBallWithMargins) {
   const std::vector<HsvPixel> px = ballPixels(200.0, 4.0, 230.0, 90.0);
   const RangeFit f = fitHsvRange(ballColourStats(px), {}, floorOf(35.0, 60.0));
   ASSERT_TRUE(f.ok) << f.reason;
-  // 4 deg extent + max(3 sigma = 6.9, 5) deg.
-  EXPECT_NEAR(f.range.hue_min, 200.0 - 4.0 - 3 * 4.0 / std::sqrt(3.0), 0.5);
-  EXPECT_NEAR(f.range.hue_max, 200.0 + 4.0 + 3 * 4.0 / std::sqrt(3.0), 0.5);
+  // 4 deg extent + max(3 sigma = 6.9, 10) deg.
+  EXPECT_NEAR(f.range.hue_min, 200.0 - 4.0 - 10.0, 0.5);
+  EXPECT_NEAR(f.range.hue_max, 200.0 + 4.0 + 10.0, 0.5);
   EXPECT_NEAR(f.range.sat_min, 220 - 0.3 * 220, 1.0);  // the fraction is more than 3 sigma (17)
   EXPECT_EQ(f.range.val_min, 45);                      // half the darkest
   EXPECT_EQ(f.range.sat_max, 255);
@@ -71,7 +71,7 @@ TEST(HsvRangeFit, AnotherBallsHueStopsTheRangeHalfWay) {
   const BallColourStats s = ballColourStats(ballPixels(200.0, 4.0, 230.0, 90.0));
   const RangeFit f = fitHsvRange(s, {216.0, 100.0}, FloorColours{});
   ASSERT_TRUE(f.ok) << f.reason;
-  // 10.9 deg each side alone; 8 with a ball at 16 deg.
+  // 14 deg each side alone; 8 with a ball at 16 deg.
   EXPECT_NEAR(f.range.hue_max, 200.0 + 8.0, 0.3);
   EXPECT_NEAR(f.range.hue_min, 200.0 - 8.0, 0.3);
   EXPECT_NEAR(f.hue_gap, 8.0, 0.3);
@@ -81,7 +81,7 @@ TEST(HsvRangeFit, AnotherBallsHueStopsTheRangeHalfWay) {
   const RangeFit near = fitHsvRange(s, {209.0}, FloorColours{});
   ASSERT_TRUE(near.ok);
   EXPECT_EQ(near.same_hue_balls, 1);
-  EXPECT_NEAR(near.range.hue_max, 200.0 + 4.0 + 3 * 4.0 / std::sqrt(3.0), 0.5);
+  EXPECT_NEAR(near.range.hue_max, 200.0 + 4.0 + 10.0, 0.5);
   EXPECT_DOUBLE_EQ(near.hue_gap, 360.0);
 }
 

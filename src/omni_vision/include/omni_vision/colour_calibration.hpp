@@ -40,7 +40,7 @@ struct ColourFit {
   double spacing = 0.0;              // m, median
   std::size_t frames = 0, frames_with_pair = 0;
   int blobs = 0, ball_like = 0;      // a frame (median)
-  int other_balls = 0;               // ball-like blobs besides the markers, each counted once
+  int other_balls = 0;               // ball-like blobs besides the markers in most frames, each once
 };
 
 struct ColourCheck {

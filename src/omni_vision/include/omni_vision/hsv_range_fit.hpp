@@ -48,7 +48,7 @@ class FloorColours {
 
 struct FitMargins {
   double hue_sigmas = 3.0;
-  double hue_margin = 5.0;            // deg, at least this beyond the 99.5 % deviation
+  double hue_margin = 10.0;           // deg, at least this beyond the 99.5 % deviation
   double max_hue_half_width = 30.0;   // deg
   double sat_sigmas = 3.0;
   double sat_fraction = 0.3;          // of the 0.5 % quantile
