@@ -137,10 +137,11 @@ int main(int argc, char** argv) {
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
   try {
-    ros::NodeHandle nh, pnh("~");
     if (opt.base.empty()) opt.base = ros::package::getPath("omni_vision") + "/config/markers.yaml";
     const std::string base_text = omni_vision::readTextFile(opt.base);
     const omni_vision::TrackerConfig base = omni_vision::trackerConfigFromYaml(base_text, opt.base);
+    if (!ros::master::check()) throw std::runtime_error("no ROS master at " + ros::master::getURI());
+    ros::NodeHandle nh, pnh("~");
     const std::string world_frame = omni_description::readParam<std::string>(pnh, "world_frame", "world");
     std::string urdf;
     if (!nh.getParam("robot_description", urdf))
