@@ -188,6 +188,10 @@ const ColourFit& ColourCalibration::fit() {
     fit.reason = s.str();
     return fit_ = fit;
   }
+  if (centre_core.empty() || heading_core.empty()) {
+    fit.reason = "no pixel of a ball's own colour (the balls are too small in the image)";
+    return fit_ = fit;
+  }
   fit.centre_stats = ballColourStats(centre_core);
   fit.heading_stats = ballColourStats(heading_core);
   // Each other ball once, at its mean hue over the frames, and each marker for the other.
