@@ -35,7 +35,8 @@ add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
   src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp
   src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
-  src/pose_fusion.cpp src/robot_footprint.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
+  src/latency_matcher.cpp src/pose_fusion.cpp src/robot_footprint.cpp src/safety_clock.cpp src/teleop.cpp
+  src/trajectory.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -63,6 +64,11 @@ target_link_libraries(teleop_node ${catkin_LIBRARIES})
 add_dependencies(pose_fusion_node ${PROJECT_NAME}_nodelets)
 add_dependencies(teleop_node ${PROJECT_NAME}_nodelets)
 
+# The camera -> /cmd_vel latency of the running system.
+add_executable(latency_probe src/latency_probe.cpp)
+target_link_libraries(latency_probe ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+install(TARGETS latency_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Joystick driver (/joy as the joy package's joy_node); teleop_node is above.
 add_executable(joy_node src/joy_driver.cpp src/joy_node.cpp)
 target_link_libraries(joy_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
@@ -87,7 +93,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
-    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp)
+    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp
+    test/test_latency_matcher.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 

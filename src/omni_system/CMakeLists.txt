@@ -8,7 +8,7 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/latency_probe.py scripts/check_goal.py
+catkin_install_python(PROGRAMS scripts/seed_demo.py scripts/check_goal.py
   scripts/demo_paths.py scripts/obstacle_demo.py scripts/unknown_floor_cost.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The system's launch files (the repository's launch/ links to them).
