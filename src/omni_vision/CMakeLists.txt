@@ -17,7 +17,7 @@ generate_dynamic_reconfigure_options(cfg/TrackerParams.cfg cfg/ObstacleParams.cf
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_colours ${PROJECT_NAME}_core ${PROJECT_NAME}_obstacles
-  CATKIN_DEPENDS camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater
+  CATKIN_DEPENDS actionlib camera_calibration_parsers camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater
     dynamic_reconfigure geometry_msgs image_transport nav_msgs nodelet omni_description omni_msgs
     pluginlib roscpp rosgraph_msgs roslib sensor_msgs std_srvs tf2 tf2_eigen tf2_ros
   DEPENDS EIGEN3 OpenCV
