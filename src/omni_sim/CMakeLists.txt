@@ -29,7 +29,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${BULLE
 
 # ROS-free core: the motor driver's PI loop on the motor, and the motor-driver stations on
 # CUnet (the driver simulator's).
-add_library(${PROJECT_NAME}_drivers src/driver_station.cpp src/motor_driver.cpp)
+add_library(${PROJECT_NAME}_drivers src/driver_station.cpp src/motor_driver.cpp src/station_wiring.cpp src/unit_faults.cpp)
 target_link_libraries(${PROJECT_NAME}_drivers ${omni_hw_LIBRARIES})
 
 # ROS-free core: the Bullet world with the base in it and the RobotHW over it, and the
@@ -84,8 +84,14 @@ if(CATKIN_ENABLE_TESTING)
     test/test_lockstep_barrier.cpp)
   target_link_libraries(test_${PROJECT_NAME}_world ${PROJECT_NAME}_world gtest_main)
   # The motor driver, and the CUnet hardware interface against the simulated driver stations.
-  catkin_add_gtest(test_${PROJECT_NAME}_drivers test/test_motor_driver.cpp test/test_cunet_robot_hw.cpp)
+  catkin_add_gtest(test_${PROJECT_NAME}_drivers test/test_motor_driver.cpp test/test_unit_faults.cpp
+    test/test_cunet_robot_hw.cpp)
   target_link_libraries(test_${PROJECT_NAME}_drivers ${PROJECT_NAME}_drivers gtest_main)
+  # The control loop's runaway stop against both simulated plants of a lifted wheel.
+  find_package(omni_control REQUIRED)
+  catkin_add_gtest(test_runaway_stop test/test_runaway_stop.cpp)
+  target_include_directories(test_runaway_stop SYSTEM PRIVATE ${omni_control_INCLUDE_DIRS})
+  target_link_libraries(test_runaway_stop ${PROJECT_NAME}_world ${omni_control_LIBRARIES} gtest_main)
 
   # The renderer against cv::projectPoints, the frame schedule. The tests of the camera in lockstep with the
   # simulator and the tracker's accuracy on its frames are omni_system's.

@@ -30,3 +30,19 @@ inconsistency_warn: 0.05  # m/s of wheel-consistency residual before /diagnostic
 
 pose_covariance_diagonal: [0.0001, 0.0001, 1000000.0, 1000000.0, 1000000.0, 0.001]
 twist_covariance_diagonal: [0.0001, 0.0001, 1000000.0, 1000000.0, 1000000.0, 0.001]
+
+# Runaway stop: a wheel turning against its command, or beyond it, and getting worse for
+# `cycles` control cycles in a row cuts every drive (a motor or an encoder reversed on its own
+# makes the driver's speed loop positive feedback: a zero command does not stop it).
+runaway:
+  min_command: 0.3        # rad/s: a smaller command counts as holding the wheel
+  against_speed: 0.3      # rad/s against the command (a reversal's lag stays below, and shrinks)
+  over_speed: 2.0         # rad/s beyond the command (a push or a stop's lag does not keep growing)
+  cycles: 2               # 4 ms at 500 Hz
+# The single-wheel test (/omni_control/test_wheel) of the wiring check, on a lifted robot.
+wheel_test:
+  max_speed: 1.0          # rad/s
+  max_angle: 3.14159265   # rad: half a turn
+  max_timeout: 10.0       # s
+  settle: 0.3             # s at zero after turning, before the result
+  moving_fraction: 0.2    # of the angle: less is not moving; less than 1 - this is slow

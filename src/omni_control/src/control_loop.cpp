@@ -55,6 +55,31 @@ BaseControllerConfig readControllerConfig(const ros::NodeHandle& pnh) {
   return c;
 }
 
+RunawayParams readRunawayParams(const ros::NodeHandle& pnh) {
+  const RunawayParams d;
+  RunawayParams p;
+  p.min_command = readRange(pnh, "runaway/min_command", d.min_command, 0.0, 10.0, false);
+  p.against_speed = readRange(pnh, "runaway/against_speed", d.against_speed, 0.0, 10.0);
+  p.over_speed = readRange(pnh, "runaway/over_speed", d.over_speed, 0.0, 100.0);
+  p.cycles = readParam(pnh, "runaway/cycles", d.cycles);
+  if (const std::string e = validate(p); !e.empty()) throw ParameterError(e);
+  return p;
+}
+
+WheelTestLimits readWheelTestLimits(const ros::NodeHandle& pnh) {
+  const WheelTestLimits d;
+  WheelTestLimits l;
+  l.max_speed = readRange(pnh, "wheel_test/max_speed", d.max_speed, 0.0, 1.0);
+  l.max_angle = readRange(pnh, "wheel_test/max_angle", d.max_angle, 0.0, M_PI);
+  l.max_timeout = readRange(pnh, "wheel_test/max_timeout", d.max_timeout, 0.0, 10.0);
+  l.settle = readRange(pnh, "wheel_test/settle", d.settle, 0.0, 5.0, false);
+  l.moving_fraction = readRange(pnh, "wheel_test/moving_fraction", d.moving_fraction, 0.0, 1.0);
+  return l;
+}
+
+// A wheel standing still enough to re-arm the drives after a runaway stop (rad/s).
+constexpr double kStillSpeed = 0.1;
+
 const char* levelName(omni_hw::HardwareHealth::Level level) {
   switch (level) {
     case omni_hw::HardwareHealth::Level::Ok: return "ok";
@@ -110,6 +135,10 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw ParameterError(e);
   safety_ = std::make_unique<SafetyClock>(simulated, &omni_hw::monotonicNow);
   for (const auto& name : joint_names) joints_.push_back(hw_->velocityHandle(name));
+  runaway_ = std::make_unique<RunawayDetector>(joint_names.size(), readRunawayParams(pnh_));
+  wheel_test_ = std::make_unique<WheelTest>(joint_names.size(), readWheelTestLimits(pnh_));
+  last_positions_.assign(joint_names.size(), 0.0);
+  last_speeds_.assign(joint_names.size(), 0.0);
 
   diagnostics_.setHardwareID("omni_base/" + hardware);
   diagnostics_.add("control_loop", this, &ControlLoop::diagnoseLoop);
@@ -119,6 +148,9 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   cmd_sub_ = omni_description::subscribeInline(nh_, "cmd_vel", 10, &ControlLoop::onCommand, this, inline_queue_);
+  test_srv_ = nh_.advertiseService("omni_control/test_wheel", &ControlLoop::onTestWheel, this);
+  for (const auto& action : readParam<std::vector<std::string>>(pnh_, "goal_actions", {"omni_control/follow_path", "move_base"}))
+    goal_status_subs_.push_back(nh_.subscribe(action + "/status", 5, &ControlLoop::onGoalStatus, this));
   ROS_INFO("control loop: %zu wheels on '%s' hardware at %.0f Hz", joint_names.size(),
            hardware.c_str(), loop_rate_);
 }
@@ -219,10 +251,28 @@ void ControlLoop::cycle(const ros::Time& now, double safety_time, double period)
 
   const omni_hw::HardwareHealth health = hw_->health();
   Eigen::VectorXd commands;
+  bool fresh = false;
   {
     std::lock_guard<std::mutex> lock(controller_mutex_);
-    if (health.level == omni_hw::HardwareHealth::Level::Error) controller_->halt();
+    if (health.level == omni_hw::HardwareHealth::Level::Error || runaway_->tripped()) controller_->halt();
     commands = controller_->update(t, period);
+    fresh = controller_->commandFresh(t);
+  }
+  {
+    std::vector<double> pos(n), vel(n), sent(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      pos[i] = positions(i);
+      vel[i] = velocities(i);
+      sent[i] = joints_[i].command();
+    }
+    if (fresh) {
+      std::lock_guard<std::mutex> lock(wheels_mutex_);
+      if (wheel_test_->running()) {
+        wheel_test_->abort(t, "aborted: a cmd_vel arrived");
+        test_done_.notify_all();
+      }
+    }
+    watchWheels(t, health, pos, vel, sent, commands);
   }
   if (health.level != last_health_) {
     if (health.level == omni_hw::HardwareHealth::Level::Error)
@@ -246,6 +296,97 @@ void ControlLoop::cycle(const ros::Time& now, double safety_time, double period)
     diagnostics_.force_update();
   else
     diagnostics_.update();
+}
+
+void ControlLoop::watchWheels(double t, const omni_hw::HardwareHealth& health, const std::vector<double>& positions,
+                              const std::vector<double>& speeds, const std::vector<double>& sent,
+                              Eigen::VectorXd& commands) {
+  std::lock_guard<std::mutex> lock(wheels_mutex_);
+  last_positions_ = positions;
+  last_speeds_ = speeds;
+  hardware_error_ = health.level == omni_hw::HardwareHealth::Level::Error ? health.message : "";
+  // Against the commands the wheels were last sent: a loop turned positive runs away even at
+  // zero, so the drives are cut, not commanded to zero.
+  if (runaway_->update(sent, speeds)) {
+    const std::string& joint = joints_[runaway_->wheel()].name();
+    runaway_message_ = joint + " ran away: " + std::to_string(runaway_->speed()) + " rad/s against a command of " +
+                       std::to_string(runaway_->command()) +
+                       " rad/s (a motor or an encoder reversed on its own); every drive cut";
+    ROS_ERROR("control loop: %s", runaway_message_.c_str());
+    force_diagnostics_ = true;
+  }
+  if (wheel_test_->running()) {
+    const unsigned before = wheel_test_->finished();
+    const std::vector<double> test = wheel_test_->update(t, positions, speeds, runaway_->tripped());
+    for (std::size_t i = 0; i < test.size(); ++i) commands(static_cast<Eigen::Index>(i)) = test[i];
+    if (wheel_test_->finished() != before) test_done_.notify_all();
+  }
+  hw_->setBenchCurrent(wheel_test_->running());
+  hw_->setDrivesEnabled(!runaway_->tripped());
+  if (runaway_->tripped()) commands.setZero();
+}
+
+void ControlLoop::onGoalStatus(const actionlib_msgs::GoalStatusArray::ConstPtr& msg) {
+  for (const auto& s : msg->status_list)
+    if (s.status == actionlib_msgs::GoalStatus::ACTIVE || s.status == actionlib_msgs::GoalStatus::PREEMPTING ||
+        s.status == actionlib_msgs::GoalStatus::PENDING)
+      goal_active_until_ = ros::Time::now().toSec() + 1.0;  // the status comes at 5 Hz or faster
+}
+
+bool ControlLoop::onTestWheel(omni_msgs::TestWheel::Request& req, omni_msgs::TestWheel::Response& res) {
+  res.success = false;
+  res.outcome = "refused";
+  const auto it = std::find_if(joints_.begin(), joints_.end(), [&](const auto& j) { return j.name() == req.joint; });
+  if (it == joints_.end()) {
+    res.message = "no joint '" + req.joint + "'";
+    return true;
+  }
+  WheelTestRequest r;
+  r.wheel = static_cast<std::size_t>(it - joints_.begin());
+  r.speed = req.speed;
+  r.angle = req.angle;
+  r.timeout = req.timeout;
+  bool fresh;
+  {
+    std::lock_guard<std::mutex> lock(controller_mutex_);
+    fresh = controller_->commandFresh(safety_->now());
+  }
+  const bool goal = ros::Time::now().toSec() < goal_active_until_.load();
+  std::unique_lock<std::mutex> lock(wheels_mutex_);
+  if (runaway_->tripped()) {
+    // Re-armed only with every wheel standing still: the stop has done its work.
+    for (double v : last_speeds_)
+      if (!(std::fabs(v) < kStillSpeed)) {
+        res.message = "a runaway stop is on and a wheel still turns (" + std::to_string(v) + " rad/s)";
+        return true;
+      }
+    runaway_->rearm();  // the drives come back on at the next cycle
+    runaway_message_.clear();
+    force_diagnostics_ = true;
+  }
+  res.message = wheel_test_->start(r, safety_->now(), fresh, goal, last_positions_);
+  if (!res.message.empty()) return true;
+  const unsigned before = wheel_test_->finished();
+  ROS_INFO("control loop: testing %s at %.2f rad/s over %.2f rad", req.joint.c_str(), r.speed, r.angle);
+  // The loop ends every test within its timeout and settle time (on its own clock); the wall
+  // limit only guards against a loop that stopped cycling.
+  const auto wall_limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(10.0 * (r.timeout + 10.0));
+  while (wheel_test_->finished() == before && ros::ok())
+    if (test_done_.wait_until(lock, wall_limit) == std::cv_status::timeout) {
+      wheel_test_->abort(safety_->now(), "aborted: the control loop stopped cycling");
+      break;
+    }
+  const WheelTestResult& result = wheel_test_->result();
+  res.outcome = toString(result.outcome);
+  res.success = result.outcome != WheelTestResult::Outcome::Aborted;
+  res.turned = result.turned;
+  res.peak_speed = result.peak_speed;
+  res.duration = result.duration;
+  res.message = result.outcome == WheelTestResult::Outcome::Runaway ? runaway_message_ : result.message;
+  // A hardware fault holds the wheels at zero (a stalled motor, a lost driver): say which.
+  if (!hardware_error_.empty()) res.message += "; hardware: " + hardware_error_;
+  ROS_INFO("control loop: %s test: %s (%s)", req.joint.c_str(), res.outcome.c_str(), res.message.c_str());
+  return true;
 }
 
 void ControlLoop::publishJointStates(const ros::Time& now) {
@@ -336,8 +477,20 @@ void ControlLoop::diagnoseHardware(diagnostic_updater::DiagnosticStatusWrapper& 
   const auto level = health.level == omni_hw::HardwareHealth::Level::Ok     ? diagnostic_msgs::DiagnosticStatus::OK
                      : health.level == omni_hw::HardwareHealth::Level::Warn ? diagnostic_msgs::DiagnosticStatus::WARN
                                                                             : diagnostic_msgs::DiagnosticStatus::ERROR;
-  stat.summary(level, health.message);
-  stat.add("level", levelName(health.level));
+  std::string runaway;
+  bool testing;
+  {
+    std::lock_guard<std::mutex> lock(wheels_mutex_);
+    runaway = runaway_message_;
+    testing = wheel_test_->running();
+  }
+  if (!runaway.empty())
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "runaway stop: " + runaway);
+  else
+    stat.summary(level, health.message);
+  stat.add("level", levelName(runaway.empty() ? health.level : omni_hw::HardwareHealth::Level::Error));
+  stat.add("drives enabled", runaway.empty());
+  stat.add("wheel test running", testing);
   for (const auto& [key, value] : hw_->diagnosticValues()) stat.add(key, value);
 }
 

@@ -15,3 +15,5 @@ driver:
   ki: 40.0                  # V per rad
   encoder_cpr: 4096.0       # counts per motor revolution
   speed_filter: 0.005       # s
+  bench_current_limit: 0.3  # A while a lifted wheel is tested alone (0.15 N m at the wheel): a wheel whose
+                            # loop runs away gains under 200 rad/s^2 on blocks, and is stopped below 3 rad/s

@@ -42,7 +42,7 @@ double voltageFromFixed(std::int16_t fixed) { return fixed * kVoltageLsb; }
 cunet::Block encodeCommand(const Command& command) {
   cunet::Block b{};
   putU32(&b[0], static_cast<std::uint32_t>(speedToFixed(command.wheel_speed)));
-  b[4] = command.enable ? kFlagEnable : 0;
+  b[4] = static_cast<std::uint8_t>((command.enable ? kFlagEnable : 0) | (command.bench_current ? kFlagBenchCurrent : 0));
   b[5] = command.heartbeat;
   putU16(&b[6], crc16(b.data(), 6));
   return b;
@@ -55,6 +55,7 @@ bool decodeCommand(const cunet::Block& block, Command& out) {
   if (std::abs(speedFromFixed(fixed)) > kMaxSpeed) return false;
   out.wheel_speed = speedFromFixed(fixed);
   out.enable = (block[4] & kFlagEnable) != 0;
+  out.bench_current = (block[4] & kFlagBenchCurrent) != 0;
   out.heartbeat = block[5];
   return true;
 }

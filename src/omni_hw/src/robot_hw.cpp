@@ -52,7 +52,8 @@ void LoopbackRobotHW::read(double /*time*/, double period) {
 void LoopbackRobotHW::write(double /*time*/, double /*period*/) {
   sent_.resize(size());
   // Even ideal hardware refuses a non-finite command.
-  for (std::size_t i = 0; i < size(); ++i) sent_[i] = std::isfinite(command_[i]) ? command_[i] : 0.0;
+  for (std::size_t i = 0; i < size(); ++i)
+    sent_[i] = drives_enabled_ && std::isfinite(command_[i]) ? command_[i] : 0.0;
 }
 
 }  // namespace omni_hw

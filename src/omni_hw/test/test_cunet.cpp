@@ -379,6 +379,13 @@ TEST(MotorProtocol, CommandAndStatusRoundTrip) {
   EXPECT_NEAR(d.wheel_speed, c.wheel_speed, kSpeedLsb / 2);
   EXPECT_TRUE(d.enable);
   EXPECT_EQ(d.heartbeat, 201);
+  EXPECT_FALSE(d.bench_current);
+  // The bench current flag (bit 1) travels on its own, beside enable.
+  const Command bench{0.5, false, 3, true};
+  ASSERT_TRUE(decodeCommand(encodeCommand(bench), d));
+  EXPECT_TRUE(d.bench_current);
+  EXPECT_FALSE(d.enable);
+  EXPECT_EQ(encodeCommand(bench)[4], kFlagBenchCurrent);
 
   Status s;
   s.encoder_count = -2147483000;

@@ -9,6 +9,7 @@
   <arg name="sim_speed" default="1.0" doc="1 = real time, 0 = as fast as the CPU allows"/>
   <arg name="obstacles" default="" doc="a YAML list of obstacles to place (config/obstacles_example.yaml)"/>
   <arg name="obstacles_at" default="0.0" doc="s of simulated time at which they are placed"/>
+  <arg name="on_blocks" default="false" doc="true: the chassis is held 5 cm above the floor, the wheels turn in the air (the wheel check)"/>
 
   <include file="$(find omni_control)/launch/base.launch">
     <arg name="hardware" value="$(arg hardware)"/>
@@ -22,5 +23,6 @@
     <param name="sim_speed" value="$(arg sim_speed)"/>
     <rosparam if="$(eval obstacles != '')" command="load" file="$(arg obstacles)" param="obstacles"/>
     <param name="obstacles_at" value="$(arg obstacles_at)"/>
+    <param name="on_blocks" value="$(arg on_blocks)"/>
   </group>
 </launch>

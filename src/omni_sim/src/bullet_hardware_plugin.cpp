@@ -47,6 +47,12 @@ class BulletHardware : public omni_hw::HardwarePlugin {
     auto world = std::make_unique<OmniPhysics>(setup.model, floor, physics, omni_hw::readMotorParams(pnh),
                                                readDriverParams(pnh));
     world->reset(start_x, start_y, start_yaw);
+    // On blocks: the chassis held in the air, for the wheel check.
+    if (readParam(pnh, "on_blocks", false)) {
+      const double lift = readRange(pnh, "lift_height", 0.05, physics.suspension_travel, 1.0);
+      world->holdLifted(lift);
+      ROS_INFO("Bullet fake hardware: on blocks, the chassis held %.3f m above the floor", lift);
+    }
     ros::NodeHandle nh = setup.nh;
     const std::size_t n_obstacles = obstacles.size();
     auto robot = std::make_unique<GroundTruthRobotHW>(setup.joints, std::move(world), nh, gt_rate,

@@ -22,6 +22,7 @@
 #include "omni_hw/loop_timing.hpp"
 #include "omni_sim/driver_params_ros.hpp"
 #include "omni_sim/driver_station.hpp"
+#include "omni_sim/unit_faults.hpp"
 
 using omni_description::ParameterError;
 using omni_description::readParam;
@@ -114,10 +115,12 @@ class DriverSimNode {
                           st.driver().target(), st.lastCommand().wheel_speed,
                           st.pcHeartbeatStale()};
           if (publish) {
-            // The simulated motor's truth, at the wheel, in the driver's own direction.
-            joint_state_.position[i] = st.wheelAngle();
-            joint_state_.velocity[i] = st.wheelSpeed();
-            joint_state_.effort[i] = motorWheelTorque(st.driver().motor(), st.driver().voltage(), st.wheelSpeed());
+            // The simulated wheel's truth, under the joint where the wheel is (its station may
+            // be cabled to another joint's).
+            const std::size_t u = sim_->wiring().unitOf(i);
+            joint_state_.position[u] = st.wheelAngle();
+            joint_state_.velocity[u] = st.wheelSpeed();
+            joint_state_.effort[u] = st.driver().wheelTorque(st.driver().voltage(), st.wheelSpeed());
           }
           if (st.faults() != last_faults[i]) changed = true;
           last_faults[i] = st.faults();
@@ -147,13 +150,16 @@ class DriverSimNode {
     for (const auto& f : pending_) {
       if (!f.joint.empty()) {
         const std::size_t i = indexOf(f.joint);
+        // The station's own faults, then its wheel unit's (wherever that is cabled).
         sim_->setDropped(i, f.dropped);
         sim_->setDeaf(i, f.deaf);
-        sim_->station(i).driver().setStalled(f.stalled);
-        if (f.encoder_glitch != 0) sim_->station(i).driver().injectEncoderGlitch(f.encoder_glitch);
-        ROS_WARN("driver_sim: %s%s%s%s%s", bus_.describe(i).c_str(), f.dropped ? " dropped" : " on the bus",
-                 f.deaf ? ", deaf to the PC" : "", f.stalled ? ", stalled" : "",
-                 f.encoder_glitch ? ", encoder glitch" : "");
+        MotorDriver& unit = sim_->stationOfUnit(i).driver();
+        apply(unitFaultsOf(f), unit);
+        sim_->swapUnits(i, f.swap_with.empty() ? i : indexOf(f.swap_with));
+        const std::size_t u = sim_->wiring().unitOf(i);
+        ROS_WARN("driver_sim: %s%s%s, its wheel %s%s%s%s", bus_.describe(i).c_str(), f.dropped ? " dropped" : " on the bus",
+                 f.deaf ? ", deaf to the PC" : "", describe(unit).c_str(), f.encoder_glitch ? ", encoder glitch" : "",
+                 u == i ? "" : ", cabled to the wheel of ", u == i ? "" : bus_.drivers[u].joint.c_str());
       }
       if (f.drop_fraction >= 0.0) sim_->faults().setDropFraction(f.drop_fraction);
       if (f.corrupt_fraction >= 0.0) sim_->faults().setCorruptFraction(f.corrupt_fraction);
@@ -172,8 +178,13 @@ class DriverSimNode {
     if (!req.joint.empty()) {
       try {
         indexOf(req.joint);
+        if (!req.swap_with.empty()) indexOf(req.swap_with);
       } catch (const std::out_of_range& e) {
         res.message = e.what();
+        return true;
+      }
+      if (const std::string e = validate(unitFaultsOf(req)); !e.empty()) {
+        res.message = e;
         return true;
       }
     }

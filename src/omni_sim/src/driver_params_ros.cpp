@@ -13,6 +13,7 @@ DriverParams readDriverParams(const ros::NodeHandle& nh) {
   p.ki = readRange(nh, "driver/ki", p.ki, 0.0, 100000.0, false);
   p.encoder_cpr = readRange(nh, "driver/encoder_cpr", p.encoder_cpr, 0.0, 1e7);
   p.speed_filter = readRange(nh, "driver/speed_filter", p.speed_filter, 0.0, 1.0, false);
+  p.bench_current_limit = readRange(nh, "driver/bench_current_limit", p.bench_current_limit, 0.0, 100.0);
   return p;
 }
 

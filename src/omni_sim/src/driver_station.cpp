@@ -60,6 +60,7 @@ motor_protocol::Status DriverStation::step(double now, double dt, const CommandI
 
   // The watchdog brakes actively to zero; disable and stall protection cut the output.
   driver_.setEnabled(command_.enable && !stall_latched_);
+  driver_.setBenchCurrent(command_.bench_current);
   driver_.setTarget(tripped ? 0.0 : command_.wheel_speed);
 
   const double h = dt / params_.substeps;
@@ -69,7 +70,7 @@ motor_protocol::Status DriverStation::step(double now, double dt, const CommandI
       speed_ = 0.0;
       continue;
     }
-    const double torque = motorWheelTorque(driver_.motor(), voltage, speed_);
+    const double torque = driver_.wheelTorque(voltage, speed_);
     speed_ += h * torque / inertia_;
     angle_ += h * speed_;
   }
@@ -85,13 +86,21 @@ motor_protocol::Status DriverStation::step(double now, double dt, const CommandI
   return s;
 }
 
+void DriverStation::exchangeUnit(DriverStation& other) {
+  std::swap(driver_, other.driver_);
+  std::swap(inertia_, other.inertia_);
+  std::swap(speed_, other.speed_);
+  std::swap(angle_, other.angle_);
+}
+
 DriverSimulator::DriverSimulator(const CunetBusConfig& bus, MotorParams motor, DriverParams driver,
                                  DriverStationParams params, std::unique_ptr<cunet::Link> link,
                                  std::shared_ptr<const cunet::Key> key, std::uint32_t seed,
                                  cunet::SecureSession::Options auth)
     : bus_(bus),
       faulty_(new cunet::FaultyLink(std::move(link), seed)),
-      endpoint_(bus.driverEndpoint(), std::unique_ptr<cunet::Link>(faulty_)) {
+      endpoint_(bus.driverEndpoint(), std::unique_ptr<cunet::Link>(faulty_)),
+      wiring_(bus.drivers.size()) {
   if (const std::string e = validate(bus); !e.empty()) throw std::invalid_argument(e);
   for (std::size_t i = 0; i < bus.drivers.size(); ++i)
     stations_.emplace_back(motor, driver, params, bus.heartbeat_timeout,
@@ -102,6 +111,10 @@ DriverSimulator::DriverSimulator(const CunetBusConfig& bus, MotorParams motor, D
   pc_nonce_.resize(bus.drivers.size());
   checked_pc_.resize(bus.drivers.size());
   owned_.resize(CunetBusConfig::driverBlocks() * cunet::kBlockSize);
+}
+
+void DriverSimulator::swapUnits(std::size_t i, std::size_t j) {
+  for (const auto& [a, b] : wiring_.swap(i, j)) stations_.at(a).exchangeUnit(stations_.at(b));
 }
 
 std::size_t DriverSimulator::indexOf(std::uint8_t address) const {

@@ -7,6 +7,7 @@
 #include <std_msgs/UInt32.h>
 
 #include "omni_sim/obstacle_ros.hpp"
+#include "omni_sim/unit_faults.hpp"
 
 namespace omni_sim {
 
@@ -163,27 +164,37 @@ void GroundTruthRobotHW::publishState(double time) {
 }
 
 bool GroundTruthRobotHW::onFault(omni_msgs::SetWheelFault::Request& req, omni_msgs::SetWheelFault::Response& res) {
+  res.success = false;
   try {
     indexOf(req.joint);
+    if (!req.swap_with.empty()) indexOf(req.swap_with);
   } catch (const std::out_of_range& e) {
-    res.success = false;
     res.message = e.what();
+    return true;
+  }
+  if (const std::string e = validate(unitFaultsOf(req)); !e.empty()) {
+    res.message = e;
     return true;
   }
   std::lock_guard<std::mutex> lock(fault_mutex_);
   faults_.push_back(req);
   res.success = true;
-  res.message = req.joint + (req.stalled ? " stalled" : " free");
+  res.message = req.joint + (req.stalled ? " stalled" : " free") + (req.reverse_encoder ? ", encoder reversed" : "") +
+                (req.mirrored ? ", mirrored" : "") + (req.swap_with.empty() ? "" : ", swapped with " + req.swap_with);
   return true;
 }
 
 void GroundTruthRobotHW::applyFaults() {
   std::lock_guard<std::mutex> lock(fault_mutex_);
   for (const auto& f : faults_) {
-    MotorDriver& driver = physics().driver(indexOf(f.joint));
-    driver.setStalled(f.stalled);
-    if (f.encoder_glitch != 0) driver.injectEncoderGlitch(f.encoder_glitch);
-    ROS_WARN("sim: fault injected on %s: %s", f.joint.c_str(), f.stalled ? "stalled" : "free");
+    // The unit faults belong to the wheel at that joint, whatever its station's cabling.
+    const std::size_t joint = indexOf(f.joint);
+    MotorDriver& driver = physics().driver(joint);
+    apply(unitFaultsOf(f), driver);
+    wiring().swap(joint, f.swap_with.empty() ? joint : indexOf(f.swap_with));
+    ROS_WARN("sim: fault injected on %s: %s%s%s", f.joint.c_str(), describe(driver).c_str(),
+             wiring().unitOf(joint) == joint ? "" : ", its station swapped with ",
+             wiring().unitOf(joint) == joint ? "" : jointNames()[wiring().unitOf(joint)].c_str());
   }
   faults_.clear();
 }

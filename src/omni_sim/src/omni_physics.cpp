@@ -226,6 +226,27 @@ void OmniPhysics::reset(double x, double y, double yaw) {
   }
 }
 
+void OmniPhysics::holdLifted(double height) {
+  if (!(std::isfinite(height) && height > physics_.suspension_travel && height <= 1.0))
+    throw std::invalid_argument("lift height is " + std::to_string(height) + " m; allowed: (" +
+                                std::to_string(physics_.suspension_travel) + ", 1] m (above the suspension travel)");
+  const GroundTruth g = groundTruth();
+  Eigen::Isometry3d world_from_base = Eigen::Isometry3d::Identity();
+  world_from_base.linear() = Eigen::AngleAxisd(g.yaw(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  world_from_base.translation() << g.pose.translation().x(), g.pose.translation().y(), height;
+  const btTransform t = toBt(world_from_base * body_from_base_.inverse());
+  btRigidBody& body = *bullet_->body;
+  // Held as blocks hold it: no weight on it, nothing moves it.
+  body.setGravity(btVector3(0, 0, 0));
+  body.setMassProps(0.0, btVector3(0, 0, 0));
+  body.setWorldTransform(t);
+  bullet_->motion->setWorldTransform(t);
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.clearForces();
+  lifted_ = true;
+}
+
 void OmniPhysics::setWheelTargets(const std::vector<double>& targets) {
   if (targets.size() != wheels_.size())
     throw std::invalid_argument("expected " + std::to_string(wheels_.size()) + " wheel targets");
@@ -242,7 +263,7 @@ void OmniPhysics::step() {
       w.state.speed = 0.0;
       continue;
     }
-    w.state.torque = motorWheelTorque(w.driver.motor(), voltage, w.state.speed);
+    w.state.torque = w.driver.wheelTorque(voltage, w.state.speed);
     w.state.speed += dt * w.state.torque / w.inertia;
   }
   applyContacts(dt);

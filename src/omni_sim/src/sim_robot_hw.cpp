@@ -6,7 +6,7 @@
 namespace omni_sim {
 
 SimRobotHW::SimRobotHW(std::vector<std::string> joint_names, std::unique_ptr<OmniPhysics> physics)
-    : RobotHW(std::move(joint_names)), physics_(std::move(physics)) {
+    : RobotHW(std::move(joint_names)), physics_(std::move(physics)), wiring_(size()) {
   if (!physics_) throw std::invalid_argument("SimRobotHW needs a physics world");
   if (physics_->wheelCount() != size())
     throw std::invalid_argument("the physics has " + std::to_string(physics_->wheelCount()) +
@@ -23,16 +23,22 @@ void SimRobotHW::read(double /*time*/, double period) {
     pending_ -= step;
   }
   for (std::size_t i = 0; i < size(); ++i) {
-    const WheelState& w = physics_->wheel(i);
-    position_[i] = w.angle;
-    velocity_[i] = w.speed;
+    const std::size_t u = wiring_.unitOf(i);
+    const WheelState& w = physics_->wheel(u);
+    const MotorDriver& d = physics_->driver(u);
+    position_[i] = d.sensedAngle(w.angle);
+    velocity_[i] = d.sensedSpeed(w.speed);
     effort_[i] = w.torque;
   }
 }
 
 void SimRobotHW::write(double /*time*/, double /*period*/) {
-  for (std::size_t i = 0; i < size(); ++i)
-    targets_[i] = std::isfinite(command_[i]) ? command_[i] : 0.0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    const std::size_t u = wiring_.unitOf(i);
+    targets_[u] = std::isfinite(command_[i]) ? command_[i] : 0.0;
+    physics_->driver(u).setEnabled(drives_enabled_);
+    physics_->driver(u).setBenchCurrent(bench_current_);
+  }
 }
 
 }  // namespace omni_sim

@@ -9,53 +9,19 @@
 #include "omni_sim/driver_station.hpp"
 #include "omni_hw/in_process_bus.hpp"
 #include "cunet_test_bus.hpp"
+#include "cunet_test_rig.hpp"
 
 using namespace omni_hw;
 using namespace omni_sim;
 
 namespace {
 
+using test::key;
+
 CunetBusConfig bus() { return test::fourDriverBus(3); }  // one motor mounted reversed
 
-std::shared_ptr<const cunet::Key> key() {
-  static const auto k = std::make_shared<const cunet::Key>(cunet::Key::random());
-  return k;
-}
-
-struct Rig {
-  explicit Rig(CunetBusConfig config = bus(), cunet::SecureSession::Options auth = {}) : config(config) {
-    shared = std::make_shared<cunet::InProcessBus>();
-    pc = std::make_unique<CunetRobotHW>(config, MotorParams{}, shared->attach(), key(), auth);
-    sim = std::make_unique<DriverSimulator>(config, MotorParams{}, DriverParams{}, DriverStationParams{},
-                                            shared->attach(), key(), 1, auth);
-    for (const auto& d : config.drivers) handles.push_back(pc->velocityHandle(d.joint));
-  }
-  // Runs for `seconds` with the joint commands `cmd`; `drivers_on` false silences the whole simulator.
-  void run(double seconds, const std::vector<double>& cmd, bool drivers_on = true) {
-    const int steps = static_cast<int>(std::lround(seconds / 0.001));
-    for (int k = 0; k < steps; ++k) {
-      t += 0.001;
-      if (drivers_on) sim->cycle(t, 0.001);
-      if (++tick % 2 == 0) {
-        pc->read(t, 0.002);
-        for (std::size_t i = 0; i < handles.size(); ++i) handles[i].setCommand(cmd[i]);
-        pc->write(t, 0.002);
-        if (pc->health().level == HardwareHealth::Level::Error && first_error < 0) {
-          first_error = t;
-          first_error_message = pc->health().message;
-        }
-      }
-    }
-  }
-  CunetBusConfig config;
-  std::shared_ptr<cunet::InProcessBus> shared;
-  std::unique_ptr<CunetRobotHW> pc;
-  std::unique_ptr<DriverSimulator> sim;
-  std::vector<VelocityJointHandle> handles;
-  double t = 0.0;
-  long tick = 0;
-  double first_error = -1.0;
-  std::string first_error_message;
+struct Rig : test::CunetRig {
+  explicit Rig(CunetBusConfig config = bus(), cunet::SecureSession::Options auth = {}) : CunetRig(config, auth) {}
 };
 
 const std::vector<double> kZero{0, 0, 0, 0};
@@ -444,4 +410,38 @@ TEST(CunetRobotHW, TheCountersRenewBeforeTheyWrapWithoutStoppingTheRobot) {
   EXPECT_GE(r.pc->session().renewals(), 5u);
   EXPECT_GE(r.sim->station(0).session().renewals(), 10u);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.handles[i].velocity(), kDrive[i], 0.03 * std::fabs(kDrive[i])) << i;
+}
+
+TEST(CunetRobotHW, SwappedCablesDriveTheOtherWheelAndItsFaultsFollowTheWheel) {
+  Rig r(test::fourDriverBus());
+  r.run(0.05, kZero);
+  r.sim->swapUnits(0, 2);
+  EXPECT_EQ(r.sim->wiring().unitOf(0), 2u);
+  r.run(0.5, {3.0, 0.0, 0.0, 0.0});
+  // Joint 0's command turns the wheel at joint 2, and joint 0 reads that wheel's encoder.
+  EXPECT_NEAR(r.sim->stationOfUnit(2).wheelSpeed(), 3.0, 0.1);
+  EXPECT_NEAR(r.sim->stationOfUnit(0).wheelSpeed(), 0.0, 0.05);
+  EXPECT_NEAR(r.handles[0].velocity(), 3.0, 0.1);
+  // A wheel stalled at joint 2 is what joint 0's station drives.
+  r.sim->stationOfUnit(2).driver().setStalled(true);
+  r.run(0.6, {3.0, 0.0, 0.0, 0.0});
+  EXPECT_NE(r.pc->health().message.find("station 2 (wheel_0_joint) motor stalled"), std::string::npos)
+      << r.pc->health().message;
+  r.sim->stationOfUnit(2).driver().setStalled(false);
+  r.sim->swapUnits(2, 2);  // back as wired
+  EXPECT_EQ(r.sim->wiring().unitOf(0), 0u);
+  EXPECT_FALSE(r.sim->station(2).driver().stalled());
+}
+
+TEST(CunetRobotHW, AReversedEncoderRunsAwayAndCuttingTheDrivesStopsIt) {
+  Rig r(test::fourDriverBus());
+  r.run(0.05, kZero);
+  r.sim->station(1).driver().setEncoderReversed(true);
+  r.run(0.3, {0.0, 1.0, 0.0, 0.0});
+  // The PC reads the runaway against its command; a zero command would not stop it.
+  EXPECT_LT(r.handles[1].velocity(), -10.0);
+  r.pc->setDrivesEnabled(false);
+  r.run(0.3, {0.0, 1.0, 0.0, 0.0});
+  EXPECT_NEAR(r.sim->station(1).wheelSpeed(), 0.0, 0.2);
+  EXPECT_FALSE(r.sim->station(1).lastCommand().enable);
 }

@@ -199,3 +199,46 @@ TEST(SimRobotHW, StepsPhysicsInWholeStepsFromCommands) {
   EXPECT_GT(hw.physics().groundTruth().linear.x(), 0.19);
   EXPECT_THROW(SimRobotHW({"a", "b"}, makePhysics()), std::invalid_argument);
 }
+
+TEST(SimRobotHW, WiringFaultsShowAsTheirEncodersSeeThem) {
+  SimRobotHW hw({"wheel_0_joint", "wheel_1_joint", "wheel_2_joint", "wheel_3_joint"}, makePhysics());
+  hw.physics().reset(0.0, 0.0, 0.0);
+  auto w0 = hw.velocityHandle("wheel_0_joint");
+  auto w2 = hw.velocityHandle("wheel_2_joint");
+  // Joint 0's and joint 2's stations swapped, and the wheel at joint 2 mirrored: joint 0's
+  // command turns the wheel at joint 2 backwards, and joint 0 reads it as turning forwards.
+  hw.wiring().swap(0, 2);
+  hw.physics().driver(2).setMirrored(true);
+  w0.setCommand(2.0);
+  w2.setCommand(0.0);
+  double t = 0.0;
+  for (int i = 0; i < 250; ++i) {
+    hw.write(t, 0.002);
+    t += 0.002;
+    hw.read(t, 0.002);
+  }
+  EXPECT_NEAR(hw.physics().wheel(2).speed, -2.0, 0.1);
+  EXPECT_NEAR(w0.velocity(), 2.0, 0.1);
+  EXPECT_NEAR(w2.velocity(), hw.physics().wheel(0).speed, 1e-12);
+  // Drives off: every driver disabled, whatever the commands.
+  hw.setDrivesEnabled(false);
+  hw.write(t, 0.002);
+  hw.read(t + 0.002, 0.002);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_FALSE(hw.physics().driver(i).enabled()) << i;
+}
+
+TEST(OmniPhysics, OnBlocksTheWheelsTurnInTheAirAndTheChassisStaysPut) {
+  auto sim = makePhysics();
+  sim->reset(0.3, 1.2, 0.5);
+  EXPECT_THROW(sim->holdLifted(0.005), std::invalid_argument);  // the wheels would still touch
+  sim->holdLifted(0.05);
+  sim->setWheelTargets({1.0, 0.0, 0.0, 0.0});
+  for (int i = 0; i < 1000; ++i) sim->step();
+  EXPECT_NEAR(sim->wheel(0).speed, 1.0, 0.05);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_FALSE(sim->wheel(i).in_contact) << i;
+  const GroundTruth g = sim->groundTruth();
+  EXPECT_NEAR(g.pose.translation().x(), 0.3, 1e-9);
+  EXPECT_NEAR(g.pose.translation().y(), 1.2, 1e-9);
+  EXPECT_NEAR(g.pose.translation().z(), 0.05, 1e-9);
+  EXPECT_NEAR(g.yaw(), 0.5, 1e-9);
+}

@@ -11,6 +11,7 @@
   <arg name="goal_yaw" default="0.0"/>
   <arg name="sim_speed" default="1.0" doc="1 = real time, 0 = as fast as the CPU allows"/>
   <arg name="floor" default="carpet" doc="carpet | hard"/>
+  <arg name="on_blocks" default="false" doc="true: the robot stands on blocks, its wheels in the air (rosrun omni_control check_wheels --on-blocks)"/>
   <arg name="camera_height" default="1.83"/>
   <arg name="camera_tilt_deg" default="45.47"/>
   <arg name="camera_info_url" default="package://omni_vision/config/seed_camera.yaml"/>
@@ -48,6 +49,7 @@
     <arg name="sim_speed" value="$(arg sim_speed)"/>
     <arg name="obstacles" value="$(arg obstacles)"/>
     <arg name="obstacles_at" value="$(arg obstacles_at)"/>
+    <arg name="on_blocks" value="$(arg on_blocks)"/>
   </include>
 
   <!-- Simulated time starts once the camera and the follower are up (lockstep clients), so a

@@ -1,8 +1,12 @@
 // ROS layer of the control loop: hardware read -> base controller -> hardware write at a
-// fixed rate, /joint_states, /odom, tf odom -> base_link and /diagnostics.
+// fixed rate, /joint_states, /odom, tf odom -> base_link and /diagnostics. It watches every
+// wheel for a runaway (cutting the drives at once), and turns single lifted wheels for the
+// wiring check (~test_wheel).
 #pragma once
 
+#include <actionlib_msgs/GoalStatusArray.h>
 #include <atomic>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -11,11 +15,14 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
+#include <omni_msgs/TestWheel.h>
 #include <pluginlib/class_loader.hpp>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
+#include "omni_control/runaway_detector.hpp"
+#include "omni_control/wheel_test.hpp"
 #include "omni_control/safety_clock.hpp"
 #include "omni_description/inline_callback_queue.hpp"
 #include "omni_hw/hardware_plugin.hpp"
@@ -49,6 +56,11 @@ class ControlLoop {
   void diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagnoseController(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagnoseHardware(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  // The runaway check and the wheel test, in the cycle: may replace the wheel commands.
+  void watchWheels(double t, const omni_hw::HardwareHealth& health, const std::vector<double>& positions,
+                   const std::vector<double>& speeds, const std::vector<double>& sent, Eigen::VectorXd& commands);
+  bool onTestWheel(omni_msgs::TestWheel::Request& req, omni_msgs::TestWheel::Response& res);
+  void onGoalStatus(const actionlib_msgs::GoalStatusArray::ConstPtr& msg);
 
   ros::NodeHandle nh_, pnh_;
   // The loader and the plugin outlive the hardware they built: its code is in their library.
@@ -83,6 +95,17 @@ class ControlLoop {
   std::atomic<bool> force_diagnostics_{false};
   omni_hw::HardwareHealth::Level last_health_ = omni_hw::HardwareHealth::Level::Ok;
   CommandResult last_refusal_ = CommandResult::Accepted;
+  // Runaway detection and the wheel test: the loop thread against the service's.
+  std::mutex wheels_mutex_;
+  std::condition_variable test_done_;
+  std::unique_ptr<RunawayDetector> runaway_;
+  std::unique_ptr<WheelTest> wheel_test_;
+  std::string runaway_message_;
+  std::string hardware_error_;  // the hardware's error message at the last cycle ("" when none)
+  std::vector<double> last_positions_, last_speeds_;
+  ros::ServiceServer test_srv_;
+  std::vector<ros::Subscriber> goal_status_subs_;
+  std::atomic<double> goal_active_until_{-1.0};  // ROS time (s) a goal was last seen active, plus 1 s
   std::atomic<bool> running_{false};
   std::thread thread_;
 };

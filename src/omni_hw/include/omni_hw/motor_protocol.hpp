@@ -4,7 +4,7 @@
 //
 // Command block (8 B, PC station, block pc.first_block + joint index):
 //   0..3  int32  target wheel speed, 1e-4 rad/s per count, |speed| <= 100 rad/s
-//   4     uint8  flags: bit 0 enable
+//   4     uint8  flags: bit 0 enable, bit 1 bench current (a low current limit)
 //   5     uint8  PC heartbeat, +1 every PC cycle
 //   6..7  uint16 CRC-16/CCITT-FALSE of bytes 0..5
 // Status blocks (16 B, the driver's station, its first two blocks):
@@ -31,6 +31,7 @@ constexpr double kMaxSpeed = 100.0;         // rad/s, the wire's limit
 constexpr double kVoltageLsb = 1e-3;        // V per count
 constexpr std::size_t kStatusBlocks = 2;
 constexpr std::uint8_t kFlagEnable = 0x01;
+constexpr std::uint8_t kFlagBenchCurrent = 0x02;
 
 enum MotorFault : std::uint8_t {
   kFaultStall = 0x01,       // commanded to turn, held still at the current limit; output off
@@ -48,6 +49,7 @@ struct Command {
   double wheel_speed = 0.0;  // rad/s at the wheel, in the driver's direction
   bool enable = false;
   std::uint8_t heartbeat = 0;
+  bool bench_current = false;  // the driver's low current limit, for a lifted wheel's test
 };
 
 struct Status {

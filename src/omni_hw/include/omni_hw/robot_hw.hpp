@@ -61,6 +61,16 @@ class RobotHW {
   // Key/value detail for /diagnostics (counters, per-device state); called at its 1 Hz.
   virtual DiagnosticValues diagnosticValues() const { return {}; }
 
+  // Drives off cuts every motor's output (the drivers disabled), whatever the commands: a
+  // speed loop turned into positive feedback (a motor or an encoder reversed on its own)
+  // runs away even at a zero command, so only cutting the output stops it.
+  void setDrivesEnabled(bool enabled) { drives_enabled_ = enabled; }
+  bool drivesEnabled() const { return drives_enabled_; }
+  // Bench current: the drivers' low current limit, while one lifted wheel is tested on its
+  // own. A loop that runs away then gains speed slowly enough to be stopped in time.
+  void setBenchCurrent(bool on) { bench_current_ = on; }
+  bool benchCurrent() const { return bench_current_; }
+
   const std::vector<std::string>& jointNames() const { return names_; }
   std::size_t size() const { return names_.size(); }
   // Throw std::out_of_range for a joint this hardware does not have.
@@ -71,6 +81,8 @@ class RobotHW {
   std::size_t indexOf(const std::string& joint) const;
   // Storage the handles point into; derived classes fill state and read commands.
   std::vector<double> position_, velocity_, effort_, command_;
+  bool drives_enabled_ = true;
+  bool bench_current_ = false;
 
  private:
   std::vector<std::string> names_;

@@ -12,6 +12,7 @@
 #include "omni_hw/cunet_endpoint.hpp"
 #include "omni_hw/faulty_link.hpp"
 #include "omni_sim/motor_driver.hpp"
+#include "omni_sim/station_wiring.hpp"
 #include "omni_hw/motor_protocol.hpp"
 #include "omni_hw/secure_session.hpp"
 
@@ -65,6 +66,9 @@ class DriverStation {
   bool pcHeartbeatStale() const { return tripped_; }
   cunet::SecureSession& session() { return session_; }
   const cunet::SecureSession& session() const { return session_; }
+  // Exchanges the motor-and-encoder units (and their wheels) of two stations, as when their
+  // cables are swapped: each keeps its bus address, session and watchdog.
+  void exchangeUnit(DriverStation& other);
 
  private:
   MotorDriver driver_;
@@ -110,6 +114,12 @@ class DriverSimulator {
   std::uint64_t commandCount(std::size_t i, cunet::SecureSession::Result r) const {
     return stations_.at(i).session().count(bus_.pc_address, r);
   }
+  // Station i's and station j's units exchanged (i == j: station i back on its own unit).
+  void swapUnits(std::size_t i, std::size_t j);
+  // Which unit (the wheel at which joint index) station i drives.
+  const StationWiring& wiring() const { return wiring_; }
+  // The station that drives the unit of joint index `unit`: where that wheel's faults go.
+  DriverStation& stationOfUnit(std::size_t unit) { return stations_.at(wiring_.stationOf(unit)); }
   cunet::FaultyLink& faults() { return *faulty_; }
   const cunet::Endpoint& endpoint() const { return endpoint_; }
 
@@ -118,6 +128,7 @@ class DriverSimulator {
   cunet::FaultyLink* faulty_;  // owned by endpoint_
   cunet::Endpoint endpoint_;
   std::vector<DriverStation> stations_;
+  StationWiring wiring_;
   std::vector<bool> dropped_, deaf_;
   std::vector<cunet::Nonce> nonces_;       // scratch: the drivers' nonces as seen in memory
   std::vector<cunet::Nonce> pc_nonce_;     // the PC's nonce as each driver last took it in

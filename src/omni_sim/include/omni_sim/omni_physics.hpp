@@ -79,6 +79,11 @@ class OmniPhysics {
 
   // Puts base_link at (x, y, yaw) on the floor, at rest, with the suspension settled.
   void reset(double x, double y, double yaw);
+  // On blocks: the chassis held still `height` metres above the floor (> the suspension
+  // travel, so no wheel touches it) at its current x, y and yaw, for turning the wheels in the
+  // air. Throws std::invalid_argument for a height the wheels would still reach.
+  void holdLifted(double height);
+  bool lifted() const { return lifted_; }
   // Wheel-speed targets (rad/s) for the motor drivers; non-finite values become zero.
   void setWheelTargets(const std::vector<double>& targets);
   // One physics step: drivers, motors, wheel contacts, rigid-body integration.
@@ -122,6 +127,7 @@ class OmniPhysics {
   void countCollisions();
 
   double time_ = 0.0;
+  bool lifted_ = false;
   std::vector<Obstacle> obstacle_specs_;  // in step with the Bullet bodies
   unsigned collisions_ = 0;
 
