@@ -116,6 +116,9 @@ if(CATKIN_ENABLE_TESTING)
   # The patterns' geometry and the tool's arguments: a plain unittest, no master.
   catkin_run_tests_target(pyunit test_patterns pyunit-test_patterns.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_patterns.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_patterns.xml")
+  # The wiring check's findings and the tool's arguments: a plain unittest, no master.
+  catkin_run_tests_target(pyunit test_wheel_check pyunit-test_wheel_check.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_wheel_check.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_wheel_check.xml")
   # The tests that run on the simulator (omni_sim), drive it in lockstep (omni_system.sim_client)
   # or start whole launch files are omni_system's.
 endif()

@@ -48,7 +48,8 @@ std::string WheelTest::start(const WheelTestRequest& r, double now, bool cmd_fre
     why << "no wheel " << r.wheel << " (" << wheels_ << " wheels)";
   else if (!(std::isfinite(r.speed) && r.speed > 0.0 && r.speed <= limits_.max_speed))
     why << "speed " << r.speed << " rad/s; allowed: (0, " << limits_.max_speed << "]";
-  else if (!(std::isfinite(r.angle) && r.angle != 0.0 && std::fabs(r.angle) <= limits_.max_angle))
+  // The limit is half a turn as a decimal: pi given to more digits than the YAML's is that too.
+  else if (!(std::isfinite(r.angle) && r.angle != 0.0 && std::fabs(r.angle) <= limits_.max_angle + 1e-6))
     why << "angle " << r.angle << " rad; allowed: non-zero, |angle| <= " << limits_.max_angle;
   else if (!(std::isfinite(r.timeout) && r.timeout > 0.0 && r.timeout <= limits_.max_timeout))
     why << "timeout " << r.timeout << " s; allowed: (0, " << limits_.max_timeout << "]";

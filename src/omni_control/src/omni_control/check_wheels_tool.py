@@ -4,8 +4,6 @@ import argparse
 import math
 import sys
 
-import rospy
-
 from omni_control import wheel_check
 
 JOINTS = ['wheel_%d_joint' % i for i in range(4)]
@@ -31,6 +29,7 @@ def parse_args(argv):
 
 
 def on_blocks(args):
+    import rospy
     from omni_msgs.srv import TestWheel
     rospy.wait_for_service('/omni_control/test_wheel', timeout=30.0)
     test = rospy.ServiceProxy('/omni_control/test_wheel', TestWheel)
@@ -39,7 +38,8 @@ def on_blocks(args):
     results = []
     for joint in args.joints.split(','):
         res = test(joint=joint, speed=args.speed, angle=args.angle, timeout=timeout)
-        rospy.loginfo('%s: %s (%s)', joint, res.outcome, res.message)
+        # Progress on stderr: stdout carries only the report (JSON with --json).
+        sys.stderr.write('%s: %s (%s)\n' % (joint, res.outcome, res.message))
         results.append((joint, res.outcome, res.message))
         if res.outcome == 'runaway':
             # The runaway stop holds until the wheels stand still; the next test re-arms it.
@@ -49,6 +49,7 @@ def on_blocks(args):
 
 def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
+    import rospy
     rospy.init_node('check_wheels', anonymous=True)
     if args.camera:
         sys.stderr.write('check_wheels --camera is not available yet: use --on-blocks\n')
