@@ -36,8 +36,7 @@ add_library(${PROJECT_NAME}_core
   src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp
   src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
   src/pose_fusion.cpp src/robot_footprint.cpp src/runaway_detector.cpp src/safety_clock.cpp src/teleop.cpp
-  src/wheel_test.cpp
-  src/trajectory.cpp)
+  src/trajectory.cpp src/wheel_test.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)

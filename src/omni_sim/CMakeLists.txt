@@ -87,7 +87,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_drivers test/test_motor_driver.cpp test/test_unit_faults.cpp
     test/test_cunet_robot_hw.cpp)
   target_link_libraries(test_${PROJECT_NAME}_drivers ${PROJECT_NAME}_drivers gtest_main)
-  # The control loop's runaway stop against both simulated plants of a lifted wheel.
+  # The control loop's runaway stop against both simulated plants of a lifted wheel (and the
+  # benchmark below: the control loop's core).
   find_package(omni_control REQUIRED)
   catkin_add_gtest(test_runaway_stop test/test_runaway_stop.cpp)
   target_include_directories(test_runaway_stop SYSTEM PRIVATE ${omni_control_INCLUDE_DIRS})
@@ -109,7 +110,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(bench_cunet ${PROJECT_NAME}_drivers benchmark::benchmark)
   add_dependencies(tests bench_cunet)
   # The simulated base under the base controller, beside the loop-back fake.
-  find_package(omni_control REQUIRED)
   catkin_add_executable_with_gtest(bench_sim_real_time_factor test/bench_sim_real_time_factor.cpp EXCLUDE_FROM_ALL)
   target_include_directories(bench_sim_real_time_factor SYSTEM PRIVATE ${omni_control_INCLUDE_DIRS})
   target_link_libraries(bench_sim_real_time_factor ${PROJECT_NAME}_world ${omni_control_LIBRARIES}

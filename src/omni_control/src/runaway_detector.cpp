@@ -24,12 +24,14 @@ RunawayDetector::RunawayDetector(std::size_t wheels, RunawayParams params) : par
   if (wheels == 0) throw std::invalid_argument("RunawayDetector needs at least one wheel");
   last_badness_.assign(wheels, -std::numeric_limits<double>::infinity());
   worse_for_.assign(wheels, 0);
+  last_speed_.assign(wheels, 0.0);
 }
 
 void RunawayDetector::rearm() {
   tripped_ = false;
   std::fill(last_badness_.begin(), last_badness_.end(), -std::numeric_limits<double>::infinity());
   std::fill(worse_for_.begin(), worse_for_.end(), 0);
+  std::fill(last_speed_.begin(), last_speed_.end(), 0.0);
 }
 
 bool RunawayDetector::update(const std::vector<double>& commands, const std::vector<double>& speeds) {
@@ -47,9 +49,14 @@ bool RunawayDetector::update(const std::vector<double>& commands, const std::vec
       const double along = commanded ? v * (c > 0.0 ? 1.0 : -1.0) : 0.0;
       const double badness = commanded && along < 0.0 ? -along - params_.against_speed
                                                        : std::fabs(v) - (commanded ? std::fabs(c) : 0.0) - params_.over_speed;
-      const bool worse = badness > 0.0 && badness > last_badness_[i];
+      // Worse by the wheel's own doing, not by its command changing (a command falling faster
+      // than the wheel can follow is a lag): further against the command, or faster.
+      const double change = v - last_speed_[i];
+      const bool moving_away = commanded && along < 0.0 ? change * (c > 0.0 ? 1.0 : -1.0) < 0.0 : change * v > 0.0;
+      const bool worse = badness > 0.0 && badness > last_badness_[i] && moving_away;
       worse_for_[i] = worse ? worse_for_[i] + 1 : 0;
       last_badness_[i] = badness;
+      last_speed_[i] = v;
       found = worse_for_[i] >= params_.cycles;
     }
     if (found) {

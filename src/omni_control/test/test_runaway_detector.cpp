@@ -67,6 +67,11 @@ TEST(RunawayDetector, HealthyMotionIsNotARunaway) {
   EXPECT_EQ(cyclesToTrip([&](double t) { return ramp(t - 0.02 > 0 ? t - 0.02 : 0.0); }, ramp), -1);
   // A halt from 12 rad/s: the command drops to zero, the wheel decelerates at 60 rad/s².
   EXPECT_EQ(cyclesToTrip([](double t) { return std::max(0.0, 12.0 - 60.0 * t); }, [](double) { return 0.0; }), -1);
+  // A wheel slowing from 10 rad/s at 100 rad/s² behind a command falling at 400 rad/s² to 4:
+  // ever further beyond its command, but by the command's doing.
+  EXPECT_EQ(cyclesToTrip([](double t) { return -std::max(4.0, 10.0 - 100.0 * t); },
+                         [](double t) { return -std::max(4.0, 10.0 - 400.0 * t); }),
+            -1);
   // A held robot pushed: the wheel jumps to 4 rad/s in 2 ms, then stays (the push's speed).
   EXPECT_EQ(cyclesToTrip([](double t) { return std::min(4.0, 2000.0 * t); }, [](double) { return 0.0; }), -1);
 }

@@ -102,20 +102,14 @@ UnitFaults motorReversed() {  // mirrored, with the encoder turned back: the mot
 
 }  // namespace
 
-TEST(RunawayStop, AReversedEncoderOverCunetIsStoppedInTimeAndBelowTheSpeedBound) {
-  const Outcome o = overCunet(encoderReversed());
-  ASSERT_GE(o.tripped_after, 0.0);
-  EXPECT_LE(o.tripped_after, kDetectWithin);
-  EXPECT_LT(o.peak, kMaxSpeed);
-  std::printf("CUnet, encoder reversed: found after %.1f ms, peak %.2f rad/s\n", o.tripped_after * 1e3, o.peak);
-}
-
-TEST(RunawayStop, AReversedMotorOverCunetIsStoppedInTimeAndBelowTheSpeedBound) {
-  const Outcome o = overCunet(motorReversed());
-  ASSERT_GE(o.tripped_after, 0.0);
-  EXPECT_LE(o.tripped_after, kDetectWithin);
-  EXPECT_LT(o.peak, kMaxSpeed);
-  std::printf("CUnet, motor reversed: found after %.1f ms, peak %.2f rad/s\n", o.tripped_after * 1e3, o.peak);
+TEST(RunawayStop, AReversedEncoderOrMotorOverCunetIsStoppedInTimeAndBelowTheSpeedBound) {
+  for (const auto& [name, f] : {std::pair{"encoder", encoderReversed()}, std::pair{"motor", motorReversed()}}) {
+    const Outcome o = overCunet(f);
+    ASSERT_GE(o.tripped_after, 0.0) << name;
+    EXPECT_LE(o.tripped_after, kDetectWithin) << name;
+    EXPECT_LT(o.peak, kMaxSpeed) << name;
+    std::printf("CUnet, %s reversed: found after %.1f ms, peak %.2f rad/s\n", name, o.tripped_after * 1e3, o.peak);
+  }
 }
 
 TEST(RunawayStop, OnBlocksInTheBulletWorldTooAndAHealthyWheelIsNeverStopped) {

@@ -19,8 +19,9 @@ struct RunawayParams {
   double against_speed = 0.3;
   // rad/s a wheel may turn beyond its command in its own direction (a push, a stop's lag).
   double over_speed = 2.0;
-  // Consecutive cycles the wheel must get worse, each one: a healthy loop always brings the
-  // wheel back toward its command, a push or a lag does not keep getting worse.
+  // Consecutive cycles the wheel must get worse, each one by its own motion (further against
+  // the command, or faster): a healthy loop always brings the wheel back toward its command,
+  // and a push or a lag behind a falling command does not keep the wheel speeding up.
   int cycles = 2;
 };
 
@@ -47,6 +48,7 @@ class RunawayDetector {
   RunawayParams params_;
   std::vector<double> last_badness_;
   std::vector<int> worse_for_;
+  std::vector<double> last_speed_;
   bool tripped_ = false;
   std::size_t wheel_ = 0;
   double command_ = 0.0, speed_ = 0.0;
