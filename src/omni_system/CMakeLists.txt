@@ -43,6 +43,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_manual_patterns.test)
   add_rostest(test/sim_hard_floor.test)
   add_rostest(test/wheel_check_on_blocks.test)
+  add_rostest(test/wheel_check_cunet.test)
   add_rostest(test/sim_speed_equivalence.test)
   add_rostest(test/follower_straight_run.test)
   # The follower's goal outcomes (move_base action) and its stop on a hardware fault, on the

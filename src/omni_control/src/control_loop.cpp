@@ -322,7 +322,10 @@ void ControlLoop::watchWheels(double t, const omni_hw::HardwareHealth& health, c
     if (wheel_test_->finished() != before) test_done_.notify_all();
   }
   hw_->setBenchCurrent(wheel_test_->running());
-  hw_->setDrivesEnabled(!runaway_->tripped());
+  // A wheel tested alone turns with the others' drives cut: a held wheel whose loop is
+  // positive feedback would run away from any creep.
+  for (std::size_t i = 0; i < joints_.size(); ++i)
+    hw_->setDriveEnabled(i, !runaway_->tripped() && (!wheel_test_->running() || wheel_test_->wheel() == i));
   if (runaway_->tripped()) commands.setZero();
 }
 

@@ -227,8 +227,8 @@ void CunetRobotHW::write(double, double) {
   for (std::size_t i = 0; i < drivers_.size(); ++i) {
     motor_protocol::Command c;
     const double joint = std::isfinite(command_[i]) ? command_[i] : 0.0;
-    c.wheel_speed = zero || !drives_enabled_ ? 0.0 : bus_.drivers[i].direction * joint;
-    c.enable = drives_enabled_;  // enabled at zero: the drivers hold the wheels actively
+    c.wheel_speed = zero || !drive_enabled_[i] ? 0.0 : bus_.drivers[i].direction * joint;
+    c.enable = drive_enabled_[i];  // enabled at zero: the drivers hold the wheels actively
     c.bench_current = bench_current_;
     c.heartbeat = heartbeat_;
     const cunet::Block b = motor_protocol::encodeCommand(c);

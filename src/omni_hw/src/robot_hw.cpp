@@ -22,6 +22,7 @@ RobotHW::RobotHW(std::vector<std::string> joint_names) : names_(std::move(joint_
   velocity_.assign(names_.size(), 0.0);
   effort_.assign(names_.size(), 0.0);
   command_.assign(names_.size(), 0.0);
+  drive_enabled_.assign(names_.size(), true);
 }
 
 std::size_t RobotHW::indexOf(const std::string& joint) const {
@@ -53,7 +54,7 @@ void LoopbackRobotHW::write(double /*time*/, double /*period*/) {
   sent_.resize(size());
   // Even ideal hardware refuses a non-finite command.
   for (std::size_t i = 0; i < size(); ++i)
-    sent_[i] = drives_enabled_ && std::isfinite(command_[i]) ? command_[i] : 0.0;
+    sent_[i] = drive_enabled_[i] && std::isfinite(command_[i]) ? command_[i] : 0.0;
 }
 
 }  // namespace omni_hw

@@ -36,7 +36,7 @@ void SimRobotHW::write(double /*time*/, double /*period*/) {
   for (std::size_t i = 0; i < size(); ++i) {
     const std::size_t u = wiring_.unitOf(i);
     targets_[u] = std::isfinite(command_[i]) ? command_[i] : 0.0;
-    physics_->driver(u).setEnabled(drives_enabled_);
+    physics_->driver(u).setEnabled(drive_enabled_[i]);
     physics_->driver(u).setBenchCurrent(bench_current_);
   }
 }

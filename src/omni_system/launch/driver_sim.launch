@@ -12,6 +12,7 @@
   <arg name="cunet_pc_port" default="" doc="UDP port of the PC station; empty: cunet.yaml's"/>
   <arg name="cunet_drivers_port" default="" doc="UDP port of the driver stations; empty: cunet.yaml's"/>
   <arg name="cunet_shm_name" default="" doc="shared-memory segment (transport shm); empty: cunet.yaml's"/>
+  <arg name="on_blocks" default="false" doc="true: each wheel turns in the air, its load the wheel alone (the wheel check)"/>
 
   <node pkg="omni_sim" type="cunet_driver_sim" name="driver_sim" output="screen" clear_params="true">
     <rosparam command="load" file="$(arg cunet_config)"/>
@@ -20,6 +21,8 @@
     <param name="driver_sim/drop_fraction" value="$(arg drop_fraction)"/>
     <param name="driver_sim/corrupt_fraction" value="$(arg corrupt_fraction)"/>
     <param name="driver_sim/generate_key" value="$(arg generate_key)"/>
+    <!-- In the air a wheel's load is its own axle inertia (the URDF wheel's), not a quarter of the robot. -->
+    <param if="$(arg on_blocks)" name="driver_sim/load_inertia" value="3.125e-4"/>
     <param if="$(eval cunet_key != '')" name="cunet/key_file" value="$(arg cunet_key)"/>
     <param if="$(eval cunet_pc_port != '')" name="cunet/udp/pc_port" value="$(arg cunet_pc_port)" type="int"/>
     <param if="$(eval cunet_drivers_port != '')" name="cunet/udp/drivers_port" value="$(arg cunet_drivers_port)" type="int"/>

@@ -8,30 +8,19 @@ drives before the wheel passes 3 rad/s (the bench current gives it under 200 rad
 air), and the fix printed is rewiring. A stalled wheel is not_moving. A mirrored unit is
 healthy to its own driver: on blocks it passes.
 """
-import json
-import os
-import subprocess
-import sys
 import unittest
 
-import rospkg
 import rospy
 import rostest
 from omni_msgs.srv import SetWheelFault, TestWheel
 
+from omni_system.wheel_check_run import run_check
+
 MAX_RUNAWAY_SPEED = 3.0  # rad/s, the bound of the runaway stop
-TOOL = os.path.join(rospkg.RosPack().get_path('omni_control'), 'scripts', 'check_wheels')
 
 
-def check(*extra):
-    """Runs the tool as a user would; returns (exit code, findings)."""
-    run = subprocess.run([sys.executable, TOOL, '--on-blocks', '--json'] + list(extra),
-                         capture_output=True, text=True, timeout=90)
-    try:
-        return run.returncode, json.loads(run.stdout)
-    except ValueError:
-        raise AssertionError('check_wheels printed no JSON (exit %d): %s %s' % (run.returncode, run.stdout,
-                                                                                run.stderr))
+def check():
+    return run_check('--on-blocks')
 
 
 class WheelCheckOnBlocks(unittest.TestCase):

@@ -53,6 +53,8 @@ class WheelTest {
   void abort(double now, const std::string& why);
 
   bool running() const { return phase_ != Phase::Idle; }
+  // The wheel under test (valid while running()).
+  std::size_t wheel() const { return request_.wheel; }
   // The last finished test's result; `finished()` counts them, for a waiting caller.
   const WheelTestResult& result() const { return result_; }
   unsigned finished() const { return finished_; }

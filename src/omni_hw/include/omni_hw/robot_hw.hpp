@@ -64,8 +64,10 @@ class RobotHW {
   // Drives off cuts every motor's output (the drivers disabled), whatever the commands: a
   // speed loop turned into positive feedback (a motor or an encoder reversed on its own)
   // runs away even at a zero command, so only cutting the output stops it.
-  void setDrivesEnabled(bool enabled) { drives_enabled_ = enabled; }
-  bool drivesEnabled() const { return drives_enabled_; }
+  void setDrivesEnabled(bool enabled) { drive_enabled_.assign(size(), enabled); }
+  // One joint's drive (i in joint order): a wheel tested alone turns with the others' cut.
+  void setDriveEnabled(std::size_t i, bool enabled) { drive_enabled_.at(i) = enabled; }
+  bool driveEnabled(std::size_t i) const { return drive_enabled_.at(i); }
   // Bench current: the drivers' low current limit, while one lifted wheel is tested on its
   // own. A loop that runs away then gains speed slowly enough to be stopped in time.
   void setBenchCurrent(bool on) { bench_current_ = on; }
@@ -81,7 +83,7 @@ class RobotHW {
   std::size_t indexOf(const std::string& joint) const;
   // Storage the handles point into; derived classes fill state and read commands.
   std::vector<double> position_, velocity_, effort_, command_;
-  bool drives_enabled_ = true;
+  std::vector<bool> drive_enabled_;  // per joint, all true at start
   bool bench_current_ = false;
 
  private:
