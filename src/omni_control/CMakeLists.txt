@@ -36,7 +36,7 @@ add_library(${PROJECT_NAME}_core
   src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp
   src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
   src/pose_fusion.cpp src/robot_footprint.cpp src/runaway_detector.cpp src/safety_clock.cpp src/teleop.cpp
-  src/trajectory.cpp src/wheel_test.cpp)
+  src/trajectory.cpp src/wheel_test.cpp src/wiring_identification.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -89,7 +89,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
     test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_runaway_detector.cpp
-    test/test_safety_clock.cpp test/test_wheel_test.cpp)
+    test/test_safety_clock.cpp test/test_wheel_test.cpp test/test_wiring_identification.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 
