@@ -372,13 +372,16 @@ bool ControlLoop::onTestWheel(omni_msgs::TestWheel::Request& req, omni_msgs::Tes
   const unsigned before = wheel_test_->finished();
   ROS_INFO("control loop: testing %s at %.2f rad/s over %.2f rad", req.joint.c_str(), r.speed, r.angle);
   // The loop ends every test within its timeout and settle time (on its own clock); the wall
-  // limit only guards against a loop that stopped cycling.
+  // limit only guards against a loop that stopped cycling, and a shutdown ends the wait at once.
   const auto wall_limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(10.0 * (r.timeout + 10.0));
-  while (wheel_test_->finished() == before && ros::ok())
-    if (test_done_.wait_until(lock, wall_limit) == std::cv_status::timeout) {
+  while (wheel_test_->finished() == before) {
+    test_done_.wait_for(lock, std::chrono::milliseconds(100));
+    if (wheel_test_->finished() != before) break;
+    if (!ros::ok() || !running_ || std::chrono::steady_clock::now() > wall_limit) {
       wheel_test_->abort(safety_->now(), "aborted: the control loop stopped cycling");
       break;
     }
+  }
   const WheelTestResult& result = wheel_test_->result();
   res.outcome = toString(result.outcome);
   res.success = result.outcome != WheelTestResult::Outcome::Aborted;

@@ -28,6 +28,25 @@ def parse_args(argv):
     return args
 
 
+def call_test(rospy, test, **request):
+    """One wheel test. A call whose connection broke is made again once the loop has finished
+    the test it started (it refuses a new one while one runs), at most for 30 s."""
+    deadline = rospy.get_rostime().to_sec() + 30.0
+    broken = False
+    while True:
+        try:
+            res = test(**request)
+        except rospy.ServiceException:
+            if broken:
+                raise
+            broken = True
+            continue
+        if not (broken and res.outcome == 'refused' and 'running' in res.message) or \
+                rospy.get_rostime().to_sec() > deadline:
+            return res
+        rospy.sleep(0.2)
+
+
 def on_blocks(args):
     import rospy
     from omni_msgs.srv import TestWheel
@@ -37,7 +56,7 @@ def on_blocks(args):
     timeout = min(10.0, 2.0 * args.angle / args.speed + 1.0)
     results = []
     for joint in args.joints.split(','):
-        res = test(joint=joint, speed=args.speed, angle=args.angle, timeout=timeout)
+        res = call_test(rospy, test, joint=joint, speed=args.speed, angle=args.angle, timeout=timeout)
         # Progress on stderr: stdout carries only the report (JSON with --json).
         sys.stderr.write('%s: %s (%s)\n' % (joint, res.outcome, res.message))
         results.append((joint, res.outcome, res.message))
