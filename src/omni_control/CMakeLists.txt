@@ -35,8 +35,8 @@ add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
   src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp
   src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
-  src/latency_matcher.cpp src/pose_fusion.cpp src/robot_footprint.cpp src/safety_clock.cpp src/teleop.cpp
-  src/trajectory.cpp)
+  src/latency_matcher.cpp src/pose_fusion.cpp src/robot_footprint.cpp src/runaway_detector.cpp src/safety_clock.cpp
+  src/teleop.cpp src/trajectory.cpp src/wheel_test.cpp src/wiring_identification.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -82,7 +82,7 @@ install(TARGETS control_loop_node follower_node pose_fusion_node RUNTIME DESTINA
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/manual_patterns.py scripts/pattern
+catkin_install_python(PROGRAMS scripts/check_wheels scripts/manual_patterns.py scripts/pattern
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -93,7 +93,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
-    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp
+    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_runaway_detector.cpp
+    test/test_safety_clock.cpp test/test_wheel_test.cpp test/test_wiring_identification.cpp
     test/test_latency_matcher.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
@@ -120,6 +121,9 @@ if(CATKIN_ENABLE_TESTING)
   # The patterns' geometry and the tool's arguments: a plain unittest, no master.
   catkin_run_tests_target(pyunit test_patterns pyunit-test_patterns.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_patterns.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_patterns.xml")
+  # The wiring check's findings and the tool's arguments: a plain unittest, no master.
+  catkin_run_tests_target(pyunit test_wheel_check pyunit-test_wheel_check.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_wheel_check.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_wheel_check.xml")
   # The tests that run on the simulator (omni_sim), drive it in lockstep (omni_system.sim_client)
   # or start whole launch files are omni_system's.
 endif()
