@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo demo-manual demo-paths demo-obstacle test test-paths test-obstacles nav-eval bench lint install install-test asan soak clean fuzz graph
+.PHONY: all deps build demo demo-manual demo-paths demo-obstacle test test-paths test-obstacles test-kinematics nav-eval bench lint install install-test asan soak clean fuzz graph
 
 all: build
 
@@ -55,6 +55,10 @@ test-paths: build
 # The obstacle map against the simulator's truth over 24 seeded layouts (make test runs five).
 test-obstacles: build
 	tools/test_obstacles.sh $(BUILD_DIR)
+
+# calibrate_kinematics on simulated wrong wheels, in full: three rounds, two robots (make test runs two rounds of one).
+test-kinematics: build
+	tools/test_kinematics.sh $(BUILD_DIR)
 
 # Goals planned round 50 seeded random layouts, judged against the truth (make test runs three).
 nav-eval: build

@@ -30,12 +30,14 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core: kinematics, base controller and odometry, trajectory and PID follower, goal
 # checks, command mux, teleop, joystick events, pose fusion, the global planner on an
-# occupancy grid and its path checks (the URDF is read by omni_description_urdf).
+# occupancy grid and its path checks, the kinematic calibration (the URDF is read by omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
-  src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematics.cpp
+  src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematic_calibration.cpp
+  src/kinematics.cpp
   src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
-  src/pose_fusion.cpp src/robot_footprint.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp)
+  src/pose_fusion.cpp src/robot_footprint.cpp src/safety_clock.cpp src/teleop.cpp src/trajectory.cpp
+  src/wheel_calibration.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
@@ -66,7 +68,13 @@ add_dependencies(teleop_node ${PROJECT_NAME}_nodelets)
 # Joystick driver (/joy as the joy package's joy_node); teleop_node is above.
 add_executable(joy_node src/joy_driver.cpp src/joy_node.cpp)
 target_link_libraries(joy_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-install(TARGETS joy_node teleop_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# calibrate_kinematics: drives the calibration pattern and fits the wheel geometry (the fit is
+# the core's).
+add_executable(calibrate_kinematics src/calibrate_kinematics.cpp)
+target_link_libraries(calibrate_kinematics ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(calibrate_kinematics ${catkin_EXPORTED_TARGETS})
+install(TARGETS calibrate_kinematics joy_node teleop_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -87,7 +95,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop.cpp test/test_joy_publishing.cpp
     test/test_base_controller.cpp test/test_joystick.cpp test/test_kinematics.cpp
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
-    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp)
+    test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_safety_clock.cpp
+    test/test_kinematic_calibration.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 

@@ -37,7 +37,8 @@ target_link_libraries(${PROJECT_NAME}_drivers ${omni_hw_LIBRARIES})
 # ROS-free core: an obstacle of the world (its pose over time), for the physics and the camera.
 add_library(${PROJECT_NAME}_obstacles src/obstacle.cpp)
 
-add_library(${PROJECT_NAME}_world src/lockstep_barrier.cpp src/omni_physics.cpp src/sim_robot_hw.cpp)
+add_library(${PROJECT_NAME}_world src/lockstep_barrier.cpp src/omni_physics.cpp src/sim_robot_hw.cpp
+  src/true_geometry.cpp)
 target_compile_options(${PROJECT_NAME}_world PUBLIC ${BULLET_CFLAGS_OTHER})
 target_link_libraries(${PROJECT_NAME}_world ${PROJECT_NAME}_drivers ${PROJECT_NAME}_obstacles ${BULLET_LDFLAGS})
 
@@ -80,7 +81,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/bad_parameters.test)
   set(OMNI_URDF "${CMAKE_CURRENT_SOURCE_DIR}/../omni_description/urdf/omni.urdf")
-  catkin_add_gtest(test_${PROJECT_NAME}_world test/test_omni_physics.cpp test/test_obstacles.cpp
+  catkin_add_gtest(test_${PROJECT_NAME}_world test/test_omni_physics.cpp test/test_obstacles.cpp test/test_true_geometry.cpp
     test/test_lockstep_barrier.cpp)
   target_link_libraries(test_${PROJECT_NAME}_world ${PROJECT_NAME}_world gtest_main)
   # The motor driver, and the CUnet hardware interface against the simulated driver stations.

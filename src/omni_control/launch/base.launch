@@ -4,6 +4,8 @@
   <arg name="hardware" default="loopback"
        doc="a hardware plugin's name: loopback | cunet (omni_hw) | bullet (omni_sim: include omni_sim's sim_base.launch, which sets its parameters)"/>
   <arg name="config" default="$(find omni_control)/config/base_controller.yaml"/>
+  <arg name="kinematics" default=""
+       doc="a calibrated wheel geometry YAML (wheel_radius: four values, wheel_distance; calibrate_kinematics writes it) for the controller and the odometry; empty: the URDF's"/>
   <!-- Real hardware only (hardware:=cunet). -->
   <arg name="cunet_config" default="$(find omni_hw)/config/cunet.yaml"/>
   <!-- Overrides of cunet_config's values; empty: the file's. -->
@@ -19,6 +21,7 @@
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" file="$(find omni_hw)/config/motor.yaml"/>
     <param name="hardware" value="$(arg hardware)"/>
+    <rosparam if="$(eval kinematics != '')" command="load" file="$(arg kinematics)" ns="kinematics"/>
   </node>
   <group if="$(eval hardware == 'cunet')" ns="control_loop">
     <rosparam command="load" file="$(arg cunet_config)"/>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "omni_description/validation.hpp"
 
@@ -77,6 +78,19 @@ BaseController::BaseController(OmniKinematics kinematics, BaseControllerConfig c
   setConfig(config);
 }
 
+namespace {
+void checkSameWheels(const OmniKinematics& now, const OmniKinematics& next) {
+  if (next.size() != now.size())
+    throw std::invalid_argument("the new wheel geometry has " + std::to_string(next.size()) + " wheels, not " +
+                                std::to_string(now.size()));
+}
+}  // namespace
+
+void BaseController::setKinematics(const OmniKinematics& kinematics) {
+  checkSameWheels(kinematics_, kinematics);
+  kinematics_ = kinematics;
+}
+
 void BaseController::setConfig(const BaseControllerConfig& config) {
   const std::string error = validate(config);
   if (!error.empty()) throw std::invalid_argument(error);
@@ -145,6 +159,11 @@ void WheelOdometry::reset(double x, double y, double yaw) {
   yaw_ = wrapAngle(yaw);
   initialised_ = false;
   twist_ = Twist2D{};
+}
+
+void WheelOdometry::setKinematics(const OmniKinematics& kinematics) {
+  checkSameWheels(kinematics_, kinematics);
+  kinematics_ = kinematics;
 }
 
 bool WheelOdometry::update(const Eigen::VectorXd& positions, const Eigen::VectorXd& velocities) {

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/JointState.h>
 
 #include "omni_control/limit_params.hpp"
+#include "omni_control/wheel_calibration.hpp"
 #include "omni_description/guarded_thread.hpp"
 #include "omni_description/msg_conversions.hpp"
 #include "omni_description/ros_params.hpp"
@@ -86,7 +88,8 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw ParameterError("parameter '" + nh_.resolveName("robot_description") +
                          "' is not set; load the URDF (omni_description/urdf/omni.urdf)");
   const auto joint_names = readParam(pnh_, "joints", defaultWheelJoints());
-  OmniKinematics kinematics(wheelGeometryFromUrdf(urdf, joint_names, base_frame_));
+  nominal_wheels_ = wheelGeometryFromUrdf(urdf, joint_names, base_frame_);
+  const OmniKinematics kinematics = readKinematics();
   const omni_description::SimRobotModel sim_model = simModelFromUrdf(urdf, joint_names, base_frame_);
   controller_ = std::make_unique<BaseController>(kinematics, readControllerConfig(pnh_));
   odometry_ = std::make_unique<WheelOdometry>(kinematics);
@@ -119,6 +122,7 @@ ControlLoop::ControlLoop(ros::NodeHandle nh, ros::NodeHandle pnh)
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   cmd_sub_ = omni_description::subscribeInline(nh_, "cmd_vel", 10, &ControlLoop::onCommand, this, inline_queue_);
+  reload_kinematics_srv_ = pnh_.advertiseService("reload_kinematics", &ControlLoop::onReloadKinematics, this);
   ROS_INFO("control loop: %zu wheels on '%s' hardware at %.0f Hz", joint_names.size(),
            hardware.c_str(), loop_rate_);
 }
@@ -184,6 +188,50 @@ void ControlLoop::run() {
   }
 }
 
+OmniKinematics ControlLoop::readKinematics() const {
+  if (!pnh_.hasParam("kinematics")) return OmniKinematics(nominal_wheels_);
+  const std::string ns = pnh_.resolveName("kinematics");
+  for (const char* key : {"wheel_radius", "wheel_distance"})
+    if (!pnh_.hasParam(std::string("kinematics/") + key))
+      throw ParameterError("parameter '" + ns + "/" + key + "' is not set; a kinematics YAML holds wheel_radius (" +
+                           std::to_string(nominal_wheels_.size()) + " values, m) and wheel_distance (m)");
+  WheelCalibration c;
+  c.wheel_radius = readParam(pnh_, "kinematics/wheel_radius", c.wheel_radius);
+  c.wheel_distance = readParam(pnh_, "kinematics/wheel_distance", c.wheel_distance);
+  if (const std::string e = validate(c, nominal_wheels_, "parameter " + ns + "/"); !e.empty()) throw ParameterError(e);
+  return OmniKinematics(calibrated(nominal_wheels_, c));
+}
+
+bool ControlLoop::onReloadKinematics(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+  std::unique_ptr<OmniKinematics> next;
+  try {
+    next = std::make_unique<OmniKinematics>(readKinematics());
+  } catch (const std::exception& e) {
+    response.success = false;
+    response.message = e.what();
+    return true;
+  }
+  std::ostringstream text;
+  text << "wheel radii";
+  for (const WheelGeometry& w : next->wheels()) text << " " << w.radius;
+  text << " m, wheel distance " << wheelDistance(next->wheels()) << " m"
+       << (pnh_.hasParam("kinematics") ? " (" + pnh_.resolveName("kinematics") + ")" : " (the URDF's)");
+  std::lock_guard<std::mutex> lock(controller_mutex_);
+  const Twist2D& moving = controller_->limitedTwist();
+  if (controller_->commandFresh(safety_->now()) || moving.vx != 0.0 || moving.vy != 0.0 || moving.wz != 0.0) {
+    response.success = false;
+    response.message = "refused while the base is driving; stop it (no cmd_vel for " +
+                       std::to_string(controller_->config().cmd_timeout) + " s) and call again";
+    return true;
+  }
+  pending_kinematics_ = std::move(next);
+  kinematics_pending_ = true;
+  response.success = true;
+  response.message = text.str();
+  ROS_INFO("control loop: %s", text.str().c_str());
+  return true;
+}
+
 void ControlLoop::onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event) {
   const geometry_msgs::Twist& msg = *event.getConstMessage();
   CommandResult result;
@@ -208,6 +256,14 @@ void ControlLoop::cycle(const ros::Time& now, double safety_time, double period)
   const double t = safety_time;
   safety_->step(t);
   hw_->read(t, period);
+  if (kinematics_pending_.exchange(false)) {
+    std::lock_guard<std::mutex> lock(controller_mutex_);
+    if (pending_kinematics_) {  // a second reload may have been taken with the first's flag
+      controller_->setKinematics(*pending_kinematics_);
+      odometry_->setKinematics(*pending_kinematics_);
+      pending_kinematics_.reset();
+    }
+  }
 
   const std::size_t n = joints_.size();
   Eigen::VectorXd positions(n), velocities(n);
@@ -327,6 +383,10 @@ void ControlLoop::diagnoseController(diagnostic_updater::DiagnosticStatusWrapper
   stat.add("limited wz", t.wz);
   stat.add("wheel saturation scale", controller_->lastSaturationScale());
   stat.add("wheel inconsistency (m/s)", inconsistency);
+  std::ostringstream radii;
+  for (const WheelGeometry& w : controller_->kinematics().wheels()) radii << (radii.tellp() > 0 ? " " : "") << w.radius;
+  stat.add("wheel radii (m)", radii.str());
+  stat.add("wheel distance (m)", wheelDistance(controller_->kinematics().wheels()));
   stat.add("refused commands", controller_->refusedCount());
   stat.add("clamped commands", controller_->clampedCount());
 }

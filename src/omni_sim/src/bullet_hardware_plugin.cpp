@@ -10,6 +10,7 @@
 #include "omni_sim/ground_truth_robot_hw.hpp"
 #include "omni_sim/lockstep_clock.hpp"
 #include "omni_sim/obstacle_ros.hpp"
+#include "omni_sim/true_geometry.hpp"
 
 using omni_description::ParameterError;
 using omni_description::readParam;
@@ -43,8 +44,14 @@ class BulletHardware : public omni_hw::HardwarePlugin {
     // obstacle sensing has learned the empty floor, when it learns at start.
     std::vector<Obstacle> obstacles = obstaclesFromParam(pnh, "obstacles");
     const double obstacles_at = readRange(pnh, "obstacles_at", 0.0, 0.0, 3600.0, false);
+    // The wheels the world really has; the controller keeps the URDF's (or its calibration's).
+    TrueGeometry truth;
+    truth.radius_scale = readParam(pnh, "true_wheel_radius_scale", truth.radius_scale);
+    truth.wheel_distance = readParam(pnh, "true_wheel_distance", truth.wheel_distance);
+    if (const std::string e = validate(truth, setup.model, pnh.getNamespace() + "/"); !e.empty())
+      throw ParameterError("parameter " + e);
 
-    auto world = std::make_unique<OmniPhysics>(setup.model, floor, physics, omni_hw::readMotorParams(pnh),
+    auto world = std::make_unique<OmniPhysics>(withTrueGeometry(setup.model, truth), floor, physics, omni_hw::readMotorParams(pnh),
                                                readDriverParams(pnh));
     world->reset(start_x, start_y, start_yaw);
     ros::NodeHandle nh = setup.nh;

@@ -12,6 +12,7 @@
   <arg name="camera_tilt_deg" default="" doc="deg from the downward vertical; empty: the extrinsics YAML's"/>
   <arg name="floor_model" default="" doc="the obstacle sensing's saved floor model (/omni_vision/learn_floor writes it); empty or missing: the floor is learned at start"/>
   <arg name="markers" default="" doc="the tracker's colour YAML (calibrate_colours writes one); empty: omni_vision's config/markers.yaml"/>
+  <arg name="kinematics" default="" doc="a calibrated wheel geometry YAML (wheel_radius, wheel_distance; rosrun omni_control calibrate_kinematics writes it); empty: the URDF's"/>
   <arg name="joy" default="true"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="cunet" doc="cunet (the motor drivers) or loopback (ideal wheels, no drivers)"/>
@@ -40,6 +41,7 @@
     <arg name="cunet_pc_port" value="$(arg cunet_pc_port)"/>
     <arg name="cunet_drivers_port" value="$(arg cunet_drivers_port)"/>
     <arg name="cunet_shm_name" value="$(arg cunet_shm_name)"/>
+    <arg name="kinematics" value="$(arg kinematics)"/>
   </include>
   <include file="$(find omni_system)/launch/include/control_side.launch">
     <arg name="fusion" value="$(arg vision)"/>

@@ -23,6 +23,9 @@
   <arg name="marker_heading_rgb" default="" doc="the heading ball's true colour, as marker_center_rgb"/>
   <arg name="decoy_markers" default="" doc="a second pair of marker balls with no robot under them, at world &quot;[x, y, yaw]&quot;; empty: none"/>
   <arg name="markers" default="" doc="the tracker's colour YAML (calibrate_colours writes one); empty: omni_vision's config/markers.yaml"/>
+  <arg name="true_wheel_radius_scale" default="" doc="the simulated robot's real wheel radii over the URDF's: a YAML list of four factors, e.g. &quot;[1.04, 0.97, 1.0, 1.02]&quot;; empty: all 1"/>
+  <arg name="true_wheel_distance" default="" doc="m, the simulated robot's real centre-to-wheel distance; empty: the URDF's"/>
+  <arg name="kinematics" default="" doc="a calibrated wheel geometry YAML (wheel_radius, wheel_distance) for the controller and the odometry; empty: the URDF's"/>
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
   <arg name="hardware" default="bullet" doc="fake hardware: bullet (physics) or loopback (ideal wheels)"/>
@@ -53,6 +56,9 @@
     <arg name="sim_speed" value="$(arg sim_speed)"/>
     <arg name="obstacles" value="$(arg obstacles)"/>
     <arg name="obstacles_at" value="$(arg obstacles_at)"/>
+    <arg name="true_wheel_radius_scale" value="$(arg true_wheel_radius_scale)"/>
+    <arg name="true_wheel_distance" value="$(arg true_wheel_distance)"/>
+    <arg name="kinematics" value="$(arg kinematics)"/>
   </include>
 
   <!-- Simulated time starts once the camera and the follower are up (lockstep clients), so a

@@ -68,6 +68,9 @@ class BaseController {
   std::uint64_t refusedCount() const { return refused_; }
   std::uint64_t clampedCount() const { return clamped_; }
   const OmniKinematics& kinematics() const { return kinematics_; }
+  // A calibrated wheel geometry from now on (the same wheels); the twist and target are kept.
+  // Throws std::invalid_argument for another number of wheels.
+  void setKinematics(const OmniKinematics& kinematics);
   const BaseControllerConfig& config() const { return config_; }
   void setConfig(const BaseControllerConfig& config);
 
@@ -88,6 +91,9 @@ class WheelOdometry {
  public:
   explicit WheelOdometry(const OmniKinematics& kinematics);
   void reset(double x = 0.0, double y = 0.0, double yaw = 0.0);
+  // A calibrated wheel geometry for the motion from now on; the pose is kept. Throws
+  // std::invalid_argument for another number of wheels.
+  void setKinematics(const OmniKinematics& kinematics);
   // Integrates the motion since the previous joint positions (rad); velocities (rad/s)
   // give the twist and the consistency residual. Non-finite input is skipped.
   bool update(const Eigen::VectorXd& joint_positions, const Eigen::VectorXd& joint_velocities);

@@ -13,6 +13,7 @@
 #include <geometry_msgs/Twist.h>
 #include <pluginlib/class_loader.hpp>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "omni_control/base_controller.hpp"
@@ -44,6 +45,12 @@ class ControlLoop {
   // Real hardware: zero to every wheel for a few cycles (shutdown, a failed loop thread).
   void commandZero();
   void onCommand(const ros::MessageEvent<geometry_msgs::Twist const>& event);
+  // The wheel geometry: ~kinematics (wheel_radius, wheel_distance) over the URDF's, or the
+  // URDF's alone when ~kinematics is not set. Throws ParameterError naming a bad value.
+  OmniKinematics readKinematics() const;
+  // ~reload_kinematics: reads ~kinematics again and takes it at the next cycle; refused while
+  // the base is driving, so the geometry never changes under a moving wheel.
+  bool onReloadKinematics(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
   void publishJointStates(const ros::Time& now);
   void publishOdometry(const ros::Time& now);
   void diagnoseLoop(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -60,6 +67,9 @@ class ControlLoop {
   std::vector<omni_hw::VelocityJointHandle> joints_;
   std::unique_ptr<BaseController> controller_;
   std::unique_ptr<WheelOdometry> odometry_;
+  std::vector<WheelGeometry> nominal_wheels_;  // the URDF's
+  std::unique_ptr<OmniKinematics> pending_kinematics_;  // reloaded, for the next cycle (controller_mutex_)
+  std::atomic<bool> kinematics_pending_{false};
   std::mutex controller_mutex_;  // cmd_vel callbacks against the loop thread
 
   double loop_rate_;
@@ -75,6 +85,7 @@ class ControlLoop {
   omni_description::InlineCallbackQueue inline_queue_;
   ros::Subscriber cmd_sub_;
   ros::Publisher joint_state_pub_, odom_pub_;
+  ros::ServiceServer reload_kinematics_srv_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   diagnostic_updater::Updater diagnostics_;
 

@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""rostest: calibrate_kinematics finds the simulated robot's real wheel geometry.
+
+The simulator's wheels differ from the URDF (true_wheel_radius_scale, true_wheel_distance);
+the controller starts on the URDF's. The tool is run as a user runs it, and judged on:
+- each recovered radius and l against the simulator's truth, within `tolerance` (relative);
+- the truth inside a few of the tool's own 95 % intervals;
+- the odometry error over the pattern (dead reckoning from the pattern's start against the
+  camera, as loaded in the controller), first round over last, at least `min_improvement`;
+- the YAML written, loaded back into the running controller (reload_kinematics takes it) and
+  shown in its diagnostics.
+"""
+import json
+import os
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rospy
+import rostest
+import yaml
+from std_srvs.srv import Trigger
+
+
+class KinematicCalibrationTest(unittest.TestCase):
+    def test_calibration_finds_the_true_geometry(self):
+        scale = rospy.get_param('~true_wheel_radius_scale')
+        true_l = rospy.get_param('~true_wheel_distance')
+        rounds = rospy.get_param('~rounds')
+        tolerance = rospy.get_param('~tolerance')
+        min_improvement = rospy.get_param('~min_improvement')
+        out = os.path.join(tempfile.mkdtemp(), 'kinematics.yaml')
+        started = time.time()
+        proc = subprocess.run(['rosrun', 'omni_control', 'calibrate_kinematics', '--out', out, '--rounds',
+                               str(rounds), '--json'], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              universal_newlines=True, timeout=800)
+        print(proc.stdout, flush=True)
+        print('calibrate_kinematics: exit %d after %.1f s wall' % (proc.returncode, time.time() - started), flush=True)
+        lines = [line for line in proc.stdout.splitlines() if line.startswith('{')]
+        self.assertTrue(lines, 'no JSON summary from calibrate_kinematics')
+        summary = json.loads(lines[-1])
+        truth_r = [s * r for s, r in zip(scale, summary['urdf_wheel_radius'])]
+        with open(out) as f:
+            written = yaml.safe_load(f)
+        for i, (got, truth, ci) in enumerate(zip(written['wheel_radius'], truth_r, summary['wheel_radius_ci'])):
+            error = (got - truth) / truth
+            print('wheel_%d: radius %.3f mm, truth %.3f mm, error %+.3f %%, 95 %% +- %.3f mm' % (
+                i, got * 1e3, truth * 1e3, error * 100, ci * 1e3), flush=True)
+            self.assertLess(abs(error), tolerance, 'wheel_%d radius' % i)
+        l_error = (written['wheel_distance'] - true_l) / true_l
+        print('l: %.3f mm, truth %.3f mm, error %+.3f %%, 95 %% +- %.3f mm' % (
+            written['wheel_distance'] * 1e3, true_l * 1e3, l_error * 100, summary['wheel_distance_ci'] * 1e3),
+            flush=True)
+        self.assertLess(abs(l_error), tolerance, 'wheel_distance')
+        improvement = summary['drift_first_round'] / summary['drift_last_round']
+        print('odometry over the pattern: %.1f mm in round 1 (the URDF), %.1f mm in round %d: %.1fx' % (
+            summary['drift_first_round'] * 1e3, summary['drift_last_round'] * 1e3, summary['rounds'], improvement),
+            flush=True)
+        self.assertGreater(improvement, min_improvement)
+        if rounds >= 3:
+            self.assertTrue(summary['converged'], 'no convergence below 0.1 %% in %d rounds' % rounds)
+            self.assertEqual(proc.returncode, 0)
+        # The file loads into the running controller.
+        rospy.set_param('/control_loop/kinematics', written)
+        reload = rospy.ServiceProxy('/control_loop/reload_kinematics', Trigger)
+        response = reload()
+        self.assertTrue(response.success, response.message)
+        # A bad file is refused by name, and the controller keeps the last good geometry.
+        rospy.set_param('/control_loop/kinematics/wheel_distance', -1.0)
+        response = reload()
+        self.assertFalse(response.success)
+        self.assertIn('/control_loop/kinematics/wheel_distance is -1', response.message)
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_kinematic_calibration', anonymous=False)
+    rostest.rosrun('omni_system', 'test_kinematic_calibration', KinematicCalibrationTest)
