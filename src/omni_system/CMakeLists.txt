@@ -93,6 +93,9 @@ if(CATKIN_ENABLE_TESTING)
   # The verify mode of calibrate_extrinsics: a right camera passes, one tilted 1 deg more is caught.
   add_rostest(test/extrinsics_check.test ARGS tilt_offset_deg:=0.0)
   add_rostest(test/extrinsics_check.test ARGS tilt_offset_deg:=1.0)
+  # calibrate_kinematics on a simulated robot with other wheels than the URDF's (about 30 s);
+  # `make test-kinematics` (tools/test_kinematics.sh) adds another robot.
+  add_rostest(test/kinematic_calibration.test)
   # tools/check_package_graph.py (make lint) on the real package.xml files and on copies that
   # break the layering. A plain unittest, no master: JUnit through rosunit.
   catkin_run_tests_target(pyunit test_package_graph pyunit-test_package_graph.xml

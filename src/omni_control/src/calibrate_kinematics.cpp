@@ -108,10 +108,13 @@ class Recorder {
     joint_sub_ = nh.subscribe("/joint_states", 50, &Recorder::onJoints, this);
     pose_sub_ = nh.subscribe("/omni_vision/pose", 50, &Recorder::onPose, this);
   }
-  void begin() {
+  // Starts a stretch with the fixes of the last `rest` seconds: the robot stood still then,
+  // and the fit averages them.
+  void begin(double rest) {
     std::lock_guard<std::mutex> lock(mutex_);
     stretch_.clear();
-    if (last_) stretch_.push_back(*last_);  // the fix at rest before the motion
+    for (const auto& [stamp, sample] : recent_)
+      if (stamp >= recent_.back().first - rest) stretch_.push_back(sample);
     recording_ = true;
   }
   std::vector<CalibrationSample> end() {
@@ -121,7 +124,7 @@ class Recorder {
   }
   bool ready() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return last_.has_value();
+    return !recent_.empty();
   }
 
  private:
@@ -161,8 +164,10 @@ class Recorder {
       const Joints& a = history_[k - 1];
       const Joints& b = history_[k];
       const double w = b.stamp > a.stamp ? (t - a.stamp) / (b.stamp - a.stamp) : 1.0;
-      last_ = CalibrationSample{camera, a.positions + w * (b.positions - a.positions)};
-      if (recording_) stretch_.push_back(*last_);
+      const CalibrationSample sample{camera, a.positions + w * (b.positions - a.positions)};
+      recent_.emplace_back(t, sample);
+      while (recent_.size() > 60) recent_.pop_front();
+      if (recording_) stretch_.push_back(sample);
     }
   }
 
@@ -170,7 +175,7 @@ class Recorder {
   std::mutex mutex_;
   std::deque<Joints> history_;
   std::deque<std::pair<double, Pose2D>> fixes_;
-  std::optional<CalibrationSample> last_;
+  std::deque<std::pair<double, CalibrationSample>> recent_;  // stamp, sample
   std::vector<CalibrationSample> stretch_;
   bool recording_ = false;
   ros::Subscriber joint_sub_, pose_sub_;
@@ -289,7 +294,7 @@ int run(const Options& o) {
     KinematicCalibration calibration(nominal);
     std::vector<CalibrationSample> track;
     for (const auto& leg : legs) {
-      recorder.begin();
+      recorder.begin(0.5 * settle.toSec());
       if (!follow(client, leg, o.speed, error)) {
         recorder.end();
         say("calibrate_kinematics: a leg of the pattern failed: " + error);

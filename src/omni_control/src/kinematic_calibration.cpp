@@ -56,12 +56,34 @@ void KinematicCalibration::addStretch(const std::vector<CalibrationSample>& samp
         !std::isfinite(s.camera.yaw))
       throw std::invalid_argument("a sample holds a non-finite value");
   }
+  // The fixes at rest at each end, averaged into one (headings about the end's, unwrapped).
+  auto still = [&](const CalibrationSample& s, const CalibrationSample& end) {
+    return (s.joints - end.joints).cwiseAbs().maxCoeff() <= kRestTolerance;
+  };
+  std::size_t first = 0, last = samples.size() - 1;
+  while (first + 1 < last && still(samples[first + 1], samples.front())) ++first;
+  while (last > first + 1 && still(samples[last - 1], samples.back())) --last;
+  auto mean = [&](std::size_t from, std::size_t to) {
+    Pose2D m{0.0, 0.0, 0.0};
+    const Pose2D& ref = samples[from].camera;
+    for (std::size_t k = from; k <= to; ++k) {
+      m.x += samples[k].camera.x;
+      m.y += samples[k].camera.y;
+      m.yaw += wrapAngle(samples[k].camera.yaw - ref.yaw);
+    }
+    const double n = static_cast<double>(to - from + 1);
+    return Pose2D{m.x / n, m.y / n, ref.yaw + m.yaw / n};
+  };
+  std::vector<Pose2D> track{mean(0, first)};
+  for (std::size_t k = first + 1; k < last; ++k) track.push_back(samples[k].camera);
+  track.push_back(mean(last, samples.size() - 1));
+
   // The body-frame displacement, each camera step turned by its mid heading: exact for
   // steps of constant twist, and the noise of the fixes in between nearly cancels.
   Stretch row{Eigen::Vector2d::Zero(), 0.0, samples.back().joints - samples.front().joints};
-  for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
-    const Pose2D& a = samples[k].camera;
-    const Pose2D& b = samples[k + 1].camera;
+  for (std::size_t k = 0; k + 1 < track.size(); ++k) {
+    const Pose2D& a = track[k];
+    const Pose2D& b = track[k + 1];
     const double turn = wrapAngle(b.yaw - a.yaw);
     const double mid = a.yaw + 0.5 * turn;
     const double dx = b.x - a.x, dy = b.y - a.y;

@@ -51,6 +51,23 @@ class BadParameters(unittest.TestCase):
         self.assertIn('odom_frame', out)
         self.assertIn('string', out)
 
+    def test_bad_kinematics(self):
+        # A kinematics YAML as base.launch loads it (kinematics:=FILE) into ~kinematics.
+        rospy.set_param('/bad_radius/kinematics', {'wheel_radius': [0.05, 0.05, 0.5, 0.05], 'wheel_distance': 0.15})
+        code, out = run_with('bad_radius')
+        self.assertNotEqual(code, 0)
+        self.assertIn('/bad_radius/kinematics/wheel_radius[2] is 0.5', out)
+        self.assertIn('wheel_2_joint', out)
+        rospy.set_param('/no_distance/kinematics', {'wheel_radius': [0.05, 0.05, 0.05, 0.05]})
+        code, out = run_with('no_distance')
+        self.assertNotEqual(code, 0)
+        self.assertIn('/no_distance/kinematics/wheel_distance', out)
+        self.assertIn('is not set', out)
+        rospy.set_param('/three_radii/kinematics', {'wheel_radius': [0.05, 0.05, 0.05], 'wheel_distance': 0.15})
+        code, out = run_with('three_radii')
+        self.assertNotEqual(code, 0)
+        self.assertIn('wheel_radius has 3 values', out)
+
     def test_unknown_joint(self):
         # roscpp parses only scalars on the command line: set the list on the server.
         rospy.set_param('/bad_joint/joints', ['wheel_0_joint', 'wheel_9_joint', 'wheel_2_joint'])

@@ -3,6 +3,7 @@
 // parameter refused; the calibrated geometry's checks; the odometry drift measure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -21,8 +22,10 @@ namespace {
 const std::vector<double> kTrueRadius{1.04 * kRadius, 0.96 * kRadius, 1.02 * kRadius, 0.97 * kRadius};
 const double kTrueL = 1.03 * kL;
 
+constexpr double kRamp = 0.25;  // s
+
 // A stretch of motion from rest to rest at `start`: the body twist (vx, vy, wz) ramped up and
-// down (a smooth speed profile) for `seconds`, seen by a camera at 30 Hz with Gaussian noise of
+// down for `seconds` (it travels (seconds - kRamp) times the twist), seen by a camera at 30 Hz with Gaussian noise of
 // `noise_m` and `noise_rad`; joint positions from the true geometry, rolling without slip.
 struct Motion {
   Pose2D pose{0.0, 2.0, 0.0};
@@ -30,14 +33,18 @@ struct Motion {
   std::mt19937 rng{7};
   double noise_m = 0.0, noise_rad = 0.0;
 
-  std::vector<CalibrationSample> stretch(double vx, double vy, double wz, double seconds) {
+  // `rest_fixes` more fixes at rest before and after the motion.
+  std::vector<CalibrationSample> stretch(double vx, double vy, double wz, double seconds, int rest_fixes = 0) {
     const OmniKinematics truth(calibrated(paperWheels(), {kTrueRadius, kTrueL}));
     std::vector<CalibrationSample> out{sample()};
+    for (int k = 0; k < rest_fixes; ++k) out.push_back(sample());
     const double dt = 1.0 / 30.0, sub = dt / 20.0;
     for (double t = 0.0; t < seconds - 1e-9; t += dt) {
       for (int k = 0; k < 20; ++k) {
-        const double u = (t + (k + 0.5) * sub) / seconds;
-        const double profile = std::pow(std::sin(M_PI * u), 2);  // 0 at both ends: rest to rest
+        // Up and down in 0.25 s, as the base controller ramps: rest to rest, and the first
+        // fix after the start has moved past kRestTolerance.
+        const double u = t + (k + 0.5) * sub;
+        const double profile = std::clamp(std::min(u, seconds - u) / kRamp, 0.0, 1.0);
         const Twist2D body{profile * vx, profile * vy, profile * wz};
         joints += truth.jointVelocities(body) * sub;
         const double mid = pose.yaw + 0.5 * body.wz * sub;
@@ -47,6 +54,7 @@ struct Motion {
       }
       out.push_back(sample());
     }
+    for (int k = 0; k < rest_fixes; ++k) out.push_back(sample());
     return out;
   }
   CalibrationSample sample() {
@@ -58,15 +66,15 @@ struct Motion {
 
 // The calibration pattern: lines there and back along x, y and both diagonals, and spins
 // both ways, `rounds` times.
-std::vector<std::vector<CalibrationSample>> pattern(Motion& m, int rounds = 1) {
+std::vector<std::vector<CalibrationSample>> pattern(Motion& m, int rounds = 1, int rest_fixes = 0) {
   std::vector<std::vector<CalibrationSample>> out;
   for (int r = 0; r < rounds; ++r) {
     for (const auto& [vx, vy] : std::vector<std::pair<double, double>>{{0.2, 0}, {0, 0.2}, {0.14, 0.14}, {0.14, -0.14}}) {
-      out.push_back(m.stretch(vx, vy, 0.0, 2.0));
-      out.push_back(m.stretch(-vx, -vy, 0.0, 2.0));
+      out.push_back(m.stretch(vx, vy, 0.0, 2.0, rest_fixes));
+      out.push_back(m.stretch(-vx, -vy, 0.0, 2.0, rest_fixes));
     }
-    out.push_back(m.stretch(0.0, 0.0, 2.0, 4.0));
-    out.push_back(m.stretch(0.0, 0.0, -2.0, 4.0));
+    out.push_back(m.stretch(0.0, 0.0, 2.0, 4.0, rest_fixes));
+    out.push_back(m.stretch(0.0, 0.0, -2.0, 4.0, rest_fixes));
   }
   return out;
 }
@@ -137,6 +145,22 @@ TEST(KinematicCalibration, NoisyDataWithinItsConfidenceIntervals) {
   // The residual is the fixes' noise at both ends of a stretch: about √2 mm, plus heading noise.
   EXPECT_GT(fit.residual_rms, 0.0005);
   EXPECT_LT(fit.residual_rms, 0.004);
+}
+
+// Sixteen fixes at rest at each end, averaged, have a quarter of one fix's noise: the
+// intervals shrink about fourfold, and the truth stays inside them.
+TEST(KinematicCalibration, FixesAtRestAreAveraged) {
+  Motion single, averaged;
+  single.noise_m = averaged.noise_m = 0.001;
+  single.noise_rad = averaged.noise_rad = 0.005;
+  const KinematicFit a = fitOf(pattern(single, 3));
+  const KinematicFit b = fitOf(pattern(averaged, 3, 15));
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_LT(b.radius_ci[i], 0.4 * a.radius_ci[i]) << i;
+    EXPECT_LT(std::abs(b.geometry.wheel_radius[i] - kTrueRadius[i]), 2.0 * b.radius_ci[i]) << i;
+  }
+  EXPECT_LT(b.wheel_distance_ci, 0.4 * a.wheel_distance_ci);
+  EXPECT_LT(std::abs(b.geometry.wheel_distance - kTrueL), 2.0 * b.wheel_distance_ci);
 }
 
 TEST(KinematicCalibration, MotionThatCannotDetermineEveryParameterIsRefused) {
@@ -232,8 +256,8 @@ TEST(KinematicCalibration, TheToolsPatternDeterminesEveryParameter) {
       const double dx = target.x - m.pose.x, dy = target.y - m.pose.y, dyaw = wrapAngle(target.yaw - m.pose.yaw);
       const double c = std::cos(m.pose.yaw), s = std::sin(m.pose.yaw);
       ASSERT_TRUE(std::abs(dyaw) < 1e-9 || std::hypot(dx, dy) < 1e-9) << "a leg both turns and translates";
-      // The sin² profile averages 1/2: twice the mean speed at its peak.
-      calibration.addStretch(m.stretch(c * dx + s * dy, -s * dx + c * dy, dyaw, 2.0));
+      const double scale = 1.0 / (2.0 - kRamp);
+      calibration.addStretch(m.stretch(scale * (c * dx + s * dy), scale * (-s * dx + c * dy), scale * dyaw, 2.0));
     }
     EXPECT_NEAR(m.pose.x, leg.back().x, 1e-3);
     EXPECT_NEAR(m.pose.y, leg.back().y, 1e-3);

@@ -40,6 +40,16 @@ class SimBadParameters(unittest.TestCase):
         self.assertIn('physics/step', out)
         self.assertIn('0.5', out)
 
+    def test_true_wheels_out_of_range(self):
+        rospy.set_param('/bullet_wheels/true_wheel_radius_scale', [1.0, 1.5, 1.0, 1.0])
+        code, out = run_with(CONTROL_LOOP, 'bullet_wheels', '_hardware:=bullet')
+        self.assertNotEqual(code, 0)
+        self.assertIn('/bullet_wheels/true_wheel_radius_scale is 1.5', out)
+        self.assertIn('[0.8, 1.2]', out)
+        code, out = run_with(CONTROL_LOOP, 'bullet_distance', '_hardware:=bullet', '_true_wheel_distance:=0.3')
+        self.assertNotEqual(code, 0)
+        self.assertIn('/bullet_distance/true_wheel_distance is 0.3', out)
+
     def test_clock_rate_above_the_loop_rate(self):
         code, out = run_with(CONTROL_LOOP, 'bullet_clock', '_hardware:=bullet', '_clock_rate:=2000.0')
         self.assertNotEqual(code, 0)

@@ -42,7 +42,9 @@ class KinematicCalibration {
   // Throws std::invalid_argument for fewer than three wheels.
   explicit KinematicCalibration(std::vector<WheelGeometry> nominal);
 
-  // One stretch of motion: consecutive fixes, at rest at both ends. Throws
+  // One stretch of motion: consecutive fixes, at rest at both ends. The fixes at rest before
+  // and after the motion (joints within kRestTolerance of the first's, or of the last's) are
+  // averaged into one, which cuts the camera's noise where it counts. Throws
   // std::invalid_argument for fewer than two samples, a wrong joint count or a non-finite value.
   void addStretch(const std::vector<CalibrationSample>& samples);
   std::size_t stretches() const { return rows_.size(); }
@@ -54,6 +56,8 @@ class KinematicCalibration {
 
   // What the fit needs at least (m): rim travel from lines along each wheel, and from turning.
   static constexpr double kMinTravel = 0.1;
+  // rad of every joint: still (0.05 mm of rim at r = 50 mm).
+  static constexpr double kRestTolerance = 1e-3;
 
  private:
   struct Stretch {
