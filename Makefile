@@ -56,7 +56,7 @@ test-paths: build
 test-obstacles: build
 	tools/test_obstacles.sh $(BUILD_DIR)
 
-# calibrate_kinematics on simulated wrong wheels, in full: three rounds, two robots (make test runs two rounds of one).
+# calibrate_kinematics on two simulated robots with wrong wheels (make test runs the first).
 test-kinematics: build
 	tools/test_kinematics.sh $(BUILD_DIR)
 

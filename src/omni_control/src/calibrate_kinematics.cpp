@@ -287,12 +287,14 @@ int run(const Options& o) {
   KinematicFit fit;
   double change = 1.0, first_drift = NAN, last_drift = NAN, nominal_drift = NAN, fitted_drift = NAN;
   int round = 0;
+  std::vector<std::pair<double, double>> round_times;  // ROS time of each round's pattern
   const ros::WallTime started = ros::WallTime::now();
   while (round < o.rounds && change >= kConverged && ros::ok()) {
     ++round;
     settle.sleep();
     KinematicCalibration calibration(nominal);
     std::vector<CalibrationSample> track;
+    round_times.emplace_back(ros::Time::now().toSec(), 0.0);
     for (const auto& leg : legs) {
       recorder.begin(0.5 * settle.toSec());
       if (!follow(client, leg, o.speed, error)) {
@@ -309,6 +311,7 @@ int run(const Options& o) {
       calibration.addStretch(stretch);
       track.insert(track.end(), stretch.begin(), stretch.end());
     }
+    round_times.back().second = ros::Time::now().toSec();
     try {
       fit = calibration.fit();
     } catch (const std::exception& e) {
@@ -360,7 +363,11 @@ int run(const Options& o) {
       << ", \"urdf_wheel_radius\": " << listText(urdf_geometry.wheel_radius, 1.0, 9)
       << ", \"urdf_wheel_distance\": " << urdf_geometry.wheel_distance << ", \"last_change\": " << change << ", \"drift_first_round\": " << first_drift
       << ", \"drift_last_round\": " << last_drift << ", \"drift_last_round_urdf\": " << nominal_drift
-      << ", \"drift_last_round_fit\": " << fitted_drift << ", \"wall_time\": " << wall << "}";
+      << ", \"drift_last_round_fit\": " << fitted_drift << ", \"wall_time\": " << wall << ", \"round_times\": [";
+    for (std::size_t i = 0; i < round_times.size(); ++i)
+      j << (i ? ", " : "") << std::fixed << std::setprecision(3) << "[" << round_times[i].first << ", "
+        << round_times[i].second << "]";
+    j << "]}";
     say(j.str());
   }
   return converged ? 0 : 1;
