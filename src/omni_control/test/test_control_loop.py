@@ -14,6 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 L = 0.15   # centre-to-wheel distance in the URDF
 R = 0.05   # wheel radius in the URDF
@@ -176,6 +177,45 @@ class ControlLoopTest(unittest.TestCase):
         self.assertAlmostEqual(float(values['rate (Hz)']), 500.0)
         self.assertAlmostEqual(float(values['period p50 (ms)']), 2.0, delta=0.2)
         self.assertEqual(hw.level, DiagnosticStatus.OK)
+
+    def test_7_reloaded_kinematics_drive_the_wheels(self):
+        reload = rospy.ServiceProxy('/control_loop/reload_kinematics', Trigger)
+        radii, l = [0.052, 0.048, 0.051, 0.049], 0.155
+        rospy.set_param('/control_loop/kinematics', {'wheel_radius': radii, 'wheel_distance': l})
+        try:
+            # Refused while a command is fresh: the geometry never changes under a moving wheel.
+            self.drive(0.1, 0.0, 0.0, 0.2)
+            refused = reload()
+            self.assertFalse(refused.success)
+            self.assertIn('driving', refused.message)
+            self.assertTrue(self.wait_still())
+            rospy.sleep(0.3)  # past the command timeout
+            taken = reload()
+            self.assertTrue(taken.success, taken.message)
+            self.assertIn('0.052', taken.message)
+            vx, wz = 0.1, 0.4
+            self.drive(vx, 0.0, wz, 1.0)
+            js, odom = self.snapshot()
+            rims = [vx + l * wz, -vx + l * wz]
+            for got, rim, r in zip(js.velocity[:2], rims, radii[:2]):
+                self.assertAlmostEqual(got, rim / r, delta=1e-6)
+            self.assertAlmostEqual(odom.twist.twist.angular.z, wz, delta=1e-6)
+            self.assertTrue(self.wait_still())
+            # A bad value is refused by name, and the last good geometry stays.
+            rospy.set_param('/control_loop/kinematics/wheel_distance', 0.5)
+            bad = reload()
+            self.assertFalse(bad.success)
+            self.assertIn('/control_loop/kinematics/wheel_distance is 0.5', bad.message)
+        finally:
+            rospy.delete_param('/control_loop/kinematics')
+            rospy.sleep(0.3)
+            back = reload()
+        self.assertTrue(back.success, back.message)
+        self.assertIn("the URDF's", back.message)
+        self.drive(0.1, 0.0, 0.0, 0.5)
+        js, _ = self.snapshot()
+        self.assertAlmostEqual(js.velocity[0], 0.1 / R, delta=1e-6)
+        self.assertTrue(self.wait_still())
 
 
 if __name__ == '__main__':
