@@ -287,3 +287,28 @@ TEST(WheelOdometry, FlagsOneSlippingWheelAndSkipsBadInput) {
   EXPECT_FALSE(odom.update(bad, rate));
   EXPECT_TRUE(std::isfinite(odom.x()));
 }
+
+// A calibrated geometry taken at run time: the wheel commands and the odometry use it from
+// then on, the pose integrated so far stays, and another number of wheels is refused.
+TEST(BaseController, NewKinematicsAreUsedFromThenOn) {
+  BaseController c(OmniKinematics(paperWheels()), {});
+  WheelOdometry odometry{OmniKinematics(paperWheels())};
+  std::vector<WheelGeometry> larger = paperWheels();
+  for (auto& w : larger) w.radius *= 1.04;
+  odometry.update(Eigen::Vector4d(0, 0, 0, 0), Eigen::Vector4d::Zero());
+  odometry.update(Eigen::Vector4d(2, -2, 0, 0), Eigen::Vector4d::Zero());  // 0.1 m along x
+  EXPECT_NEAR(odometry.x(), 0.1, 1e-12);
+  c.setKinematics(OmniKinematics(larger));
+  odometry.setKinematics(OmniKinematics(larger));
+  EXPECT_NEAR(odometry.x(), 0.1, 1e-12);
+  odometry.update(Eigen::Vector4d(4, -4, 0, 0), Eigen::Vector4d::Zero());
+  EXPECT_NEAR(odometry.x(), 0.1 + 0.104, 1e-12);
+  c.setCommand({0.1, 0.0, 0.0}, 0.0);
+  Eigen::VectorXd joints;
+  for (int k = 1; k <= 100; ++k) joints = c.update(k * 0.002, 0.002);  // past the 0.8 m/s² ramp, within the timeout
+  EXPECT_NEAR(joints(0), 0.1 / (1.04 * 0.05), 1e-9);
+  std::vector<WheelGeometry> three = paperWheels();
+  three.pop_back();
+  EXPECT_THROW(c.setKinematics(OmniKinematics(three)), std::invalid_argument);
+  EXPECT_THROW(odometry.setKinematics(OmniKinematics(three)), std::invalid_argument);
+}
