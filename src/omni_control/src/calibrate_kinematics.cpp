@@ -13,6 +13,7 @@
 // a round run on a wrong geometry underestimates the error. Rounds repeat until the fit
 // changes the loaded geometry by less than 0.1 %. The result is written as a kinematics YAML
 // (robot.launch / sim.launch kinematics:=FILE). Exit 0: converged and written; 1: otherwise.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -382,6 +383,11 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   Options options;
   std::string error;
+  if (std::find(args.begin(), args.end(), "--help") != args.end() ||
+      std::find(args.begin(), args.end(), "-h") != args.end()) {
+    std::cout << kUsage;
+    return 0;
+  }
   if (!parse(args, options, error)) {
     std::cerr << "calibrate_kinematics: " << error << "\n\n" << kUsage;
     return 2;
