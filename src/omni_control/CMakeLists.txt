@@ -30,14 +30,15 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core: kinematics, base controller and odometry, trajectory and PID follower, goal
 # checks, command mux, teleop, joystick events, pose fusion, the global planner on an
-# occupancy grid and its path checks, the kinematic calibration (the URDF is read by omni_description_urdf).
+# occupancy grid and its path checks, the kinematic calibration, the wheel test and runaway stop,
+# the wiring identification, the latency matcher (the URDF is read by omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
-  src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp src/kinematic_calibration.cpp
-  src/kinematics.cpp
-  src/navigator.cpp src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
-  src/latency_matcher.cpp src/pose_fusion.cpp src/robot_footprint.cpp src/runaway_detector.cpp src/safety_clock.cpp
-  src/teleop.cpp src/trajectory.cpp src/wheel_calibration.cpp src/wheel_test.cpp src/wiring_identification.cpp)
+  src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp
+  src/kinematic_calibration.cpp src/kinematics.cpp src/latency_matcher.cpp src/navigator.cpp
+  src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
+  src/pose_fusion.cpp src/robot_footprint.cpp src/runaway_detector.cpp src/safety_clock.cpp src/teleop.cpp
+  src/trajectory.cpp src/wheel_calibration.cpp src/wheel_test.cpp src/wiring_identification.cpp)
 
 # Thin ROS layer and its nodelet / node shells.
 add_library(${PROJECT_NAME}_ros src/control_loop.cpp src/follower_ros.cpp src/limit_params.cpp)
