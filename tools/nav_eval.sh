@@ -15,16 +15,7 @@ mkdir -p "$ROS_HOME" "$results"
 export ROS_TEST_RESULTS_DIR="$results"
 seeds=${SEEDS:-0-49}
 rostest omni_system nav_eval.test seeds:="$seeds" > "$results/nav_eval.log" 2>&1
-/usr/bin/python3 - "$results/omni_system/rosunit-test_nav_eval.xml" <<'PY'
-import re, sys, xml.etree.ElementTree as ET
-try:
-    out = ''.join(e.text or '' for e in ET.parse(sys.argv[1]).iter('system-out'))
-except (OSError, ET.ParseError) as err:
-    out = 'no result: %s' % err
-for line in out.splitlines():
-    if re.search(r'^layout|total|no result|Error', line):
-        print(line)
-PY
+/usr/bin/python3 tools/test_output.py "$results/omni_system/rosunit-test_nav_eval.xml" '^layout|total|no result|Error'
 # What blocking the floor the camera cannot see costs, on the same layouts (truth only).
 rosrun omni_system unknown_floor_cost.py
 /usr/bin/python3 tools/test_summary.py "$results"

@@ -19,16 +19,7 @@ run() {
   echo "=== $case ==="
   rostest omni_system kinematic_calibration.test case:="$case" "$@" > "$results/$case.log" 2>&1
   # The figures, from the test's output kept in its JUnit file.
-  /usr/bin/python3 - "$results/omni_system/rosunit-test_kinematic_calibration_$case.xml" <<'PY'
-import re, sys, xml.etree.ElementTree as ET
-try:
-    out = ''.join(e.text or '' for e in ET.parse(sys.argv[1]).iter('system-out'))
-except (OSError, ET.ParseError) as err:
-    out = 'no result: %s' % err
-for line in out.splitlines():
-    if re.match(r'(round|converged|NOT|wheel_|l:|odometry|/odom|calibrate_kinematics|no result)', line):
-        print(line)
-PY
+  /usr/bin/python3 tools/test_output.py "$results/omni_system/rosunit-test_kinematic_calibration_$case.xml" '(round|converged|NOT|wheel_|l:|odometry|/odom|calibrate_kinematics|no result)' --match
 }
 run full
 run other_way true_wheel_radius_scale:="[0.97, 1.02, 0.96, 1.04]" true_wheel_distance:=0.1455

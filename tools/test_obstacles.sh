@@ -15,14 +15,5 @@ mkdir -p "$ROS_HOME" "$results"
 export ROS_TEST_RESULTS_DIR="$results"
 seeds=${SEEDS:-0-23}
 rostest omni_system obstacle_map.test case:=layouts seeds:="$seeds" > "$results/layouts.log" 2>&1
-/usr/bin/python3 - "$results/omni_system/rosunit-test_obstacle_map_layouts.xml" <<'PY'
-import re, sys, xml.etree.ElementTree as ET
-try:
-    out = ''.join(e.text or '' for e in ET.parse(sys.argv[1]).iter('system-out'))
-except (OSError, ET.ParseError) as err:
-    out = 'no result: %s' % err
-for line in out.splitlines():
-    if re.search(r'^seed|^  |total|no result|Error', line):
-        print(line)
-PY
+/usr/bin/python3 tools/test_output.py "$results/omni_system/rosunit-test_obstacle_map_layouts.xml" '^seed|^  |total|no result|Error'
 /usr/bin/python3 tools/test_summary.py "$results"

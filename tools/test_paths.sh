@@ -17,15 +17,6 @@ for pattern in ${PATTERNS:-circle circle_spin square figure8 sideways diagonal};
   echo "=== $pattern ==="
   rostest omni_system path_table.test pattern:="$pattern" > "$results/$pattern.log" 2>&1
   # The row's figures and verdicts, from the test's output kept in its JUnit file.
-  /usr/bin/python3 - "$results/omni_system/rosunit-test_path_$pattern.xml" <<'PY'
-import re, sys, xml.etree.ElementTree as ET
-try:
-    out = ''.join(e.text or '' for e in ET.parse(sys.argv[1]).iter('system-out'))
-except (OSError, ET.ParseError) as err:
-    out = 'no result: %s' % err
-for line in out.splitlines():
-    if re.search(r'distance RMS|<=|result:|no result|Error', line):
-        print(line)
-PY
+  /usr/bin/python3 tools/test_output.py "$results/omni_system/rosunit-test_path_$pattern.xml" 'distance RMS|<=|result:|no result|Error'
 done
 /usr/bin/python3 tools/test_summary.py "$results"
