@@ -75,6 +75,11 @@ install(TARGETS latency_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATI
 add_executable(joy_node src/joy_driver.cpp src/joy_node.cpp)
 target_link_libraries(joy_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
+# identify_wiring: the wheels' wiring from body motions (check_wheels --camera runs it).
+add_executable(identify_wiring src/identify_wiring.cpp)
+target_link_libraries(identify_wiring ${PROJECT_NAME}_core ${omni_description_LIBRARIES})
+install(TARGETS identify_wiring RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # calibrate_kinematics: drives the calibration pattern and fits the wheel geometry (the fit is
 # the core's).
 add_executable(calibrate_kinematics src/calibrate_kinematics.cpp)

@@ -43,6 +43,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_manual_patterns.test)
   add_rostest(test/sim_hard_floor.test)
   add_rostest(test/wheel_check_on_blocks.test)
+  # The wheel check under the camera: a clean robot, then a mirrored unit and two swapped cables.
+  add_rostest(test/wheel_check_camera.test)
   add_rostest(test/wheel_check_cunet.test)
   add_rostest(test/sim_speed_equivalence.test)
   add_rostest(test/follower_straight_run.test)

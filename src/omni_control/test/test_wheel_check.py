@@ -54,6 +54,32 @@ class Arguments(unittest.TestCase):
                 parse_args(bad)
 
 
+class CameraFindings(unittest.TestCase):
+    J = ['wheel_%d_joint' % i for i in range(4)]
+
+    def test_a_healthy_wiring_gives_nothing(self):
+        self.assertEqual(wheel_check.camera_findings(self.J, [0, 1, 2, 3], [1, 1, 1, 1], True), [])
+
+    def test_a_swapped_pair_and_a_mirrored_unit(self):
+        f = wheel_check.camera_findings(self.J, [3, 1, 2, 0], [1, 1, -1, 1], True)
+        kinds = sorted((x['joint'], x['finding']) for x in f)
+        self.assertEqual(kinds, [('wheel_0_joint', 'swapped'), ('wheel_2_joint', 'mirrored'),
+                                 ('wheel_3_joint', 'swapped')])
+        self.assertIn('direction: -1 for wheel_2_joint', [x for x in f if x['finding'] == 'mirrored'][0]['fix'])
+        self.assertIn('exchange the entries of wheel_0_joint and wheel_3_joint', f[0]['fix'])
+        self.assertEqual(wheel_check.exit_code(f), 1)
+
+    def test_no_confident_wiring_is_an_error(self):
+        with self.assertRaises(RuntimeError):
+            wheel_check.camera_findings(self.J, [0, 1, 2, 3], [1, 1, 1, 1], False)
+
+    def test_displacement_is_in_the_start_body_frame(self):
+        import math
+        d = wheel_check.displacement((1.0, 2.0, math.pi / 2), (1.0, 2.04, math.pi / 2 + 0.1))
+        self.assertAlmostEqual(d[0], 0.04)
+        self.assertAlmostEqual(d[1], 0.0)
+        self.assertAlmostEqual(d[2], 0.1)
+
 if __name__ == '__main__':
     if any(arg.startswith('--gtest_output=xml:') for arg in sys.argv):
         import rosunit

@@ -1,5 +1,10 @@
-"""rosrun omni_control check_wheels --on-blocks [--json]: turns each lifted wheel on its own
-through /omni_control/test_wheel and reports runaway and not_moving wheels (wheel_check)."""
+"""rosrun omni_control check_wheels --on-blocks | --camera [--json].
+
+--on-blocks: turns each lifted wheel on its own through /omni_control/test_wheel and reports
+runaway and not_moving wheels. --camera: on the floor under the camera, drives slow body
+motions by /cmd_vel, measures each on /omni_vision/pose at rest before and after, and finds
+from them (identify_wiring) which joint's station drives which wheel and which way it pushes:
+mirrored units and swapped cables (wheel_check)."""
 import argparse
 import math
 import sys
@@ -66,15 +71,87 @@ def on_blocks(args):
     return wheel_check.on_blocks_findings(results)
 
 
+def camera(args):
+    import os
+    import subprocess
+    import tempfile
+    import threading
+
+    import rospy
+    import roslib.packages
+    from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
+    lock = threading.Lock()
+    fixes = []
+
+    def on_pose(m):
+        p = m.pose.pose
+        with lock:
+            fixes.append((m.header.stamp.to_sec(), p.position.x, p.position.y,
+                          2.0 * math.atan2(p.orientation.z, p.orientation.w)))
+
+    sub = rospy.Subscriber('/omni_vision/pose', PoseWithCovarianceStamped, on_pose, queue_size=50)
+    pub = rospy.Publisher('/cmd_vel', Twist, queue_size=5)
+    rate = rospy.Rate(50)
+
+    def rest_pose(seconds=0.5):
+        """The mean pose over `seconds` of fixes with the robot standing."""
+        start = rospy.get_time()
+        rospy.sleep(seconds)
+        with lock:
+            got = [f for f in fixes if f[0] >= start]
+        if len(got) < 3:
+            raise RuntimeError('no camera fixes: is the robot in view (%d fixes in %.1f s)?' % (len(got), seconds))
+        yaw = math.atan2(sum(math.sin(f[3]) for f in got), sum(math.cos(f[3]) for f in got))
+        return (sum(f[1] for f in got) / len(got), sum(f[2] for f in got) / len(got), yaw)
+
+    def drive(motion, seconds):
+        t = Twist()
+        t.linear.x, t.linear.y, t.angular.z = (v / seconds for v in motion)
+        end = rospy.get_time() + seconds
+        while rospy.get_time() < end and not rospy.is_shutdown():
+            pub.publish(t)
+            rate.sleep()
+        for _ in range(10):  # at rest: zero commands, then the base's timeout holds it
+            pub.publish(Twist())
+            rate.sleep()
+
+    rospy.sleep(1.0)  # the publisher connects
+    trials = []
+    for motion in wheel_check.BODY_MOTIONS:
+        seconds = max(abs(motion[2]) / 0.3, math.hypot(motion[0], motion[1]) / 0.05)
+        before = rest_pose()
+        drive(motion, seconds)
+        after = rest_pose(0.8)
+        seen = wheel_check.displacement(before, after)
+        sys.stderr.write('commanded (%+.3f, %+.3f, %+.3f), seen (%+.3f, %+.3f, %+.3f)\n' % (motion + seen))
+        trials.append(motion + seen)
+    sub.unregister()
+    binary = roslib.packages.find_node('omni_control', 'identify_wiring')
+    if not binary:
+        raise RuntimeError('identify_wiring not found (is omni_control built?)')
+    with tempfile.NamedTemporaryFile('w', suffix='.urdf', delete=False) as f:
+        f.write(rospy.get_param('/robot_description'))
+        urdf = f.name
+    try:
+        out = subprocess.run([binary[0], urdf], input='\n'.join(' '.join('%.6f' % v for v in t) for t in trials),
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=30)
+    finally:
+        os.unlink(urdf)
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr.strip())
+    fields = dict((line.split()[0], line.split()[1:]) for line in out.stdout.splitlines() if line.strip())
+    sys.stderr.write('wiring: stations %s, signs %s, misfit %s m^2 (next %s)\n' % (
+        ' '.join(fields['station_of']), ' '.join(fields['sign']), fields['cost'][0], fields['runner_up'][0]))
+    return wheel_check.camera_findings(JOINTS, [int(v) for v in fields['station_of']],
+                                       [int(v) for v in fields['sign']], fields['confident'][0] == '1')
+
+
 def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
     import rospy
     rospy.init_node('check_wheels', anonymous=True)
-    if args.camera:
-        sys.stderr.write('check_wheels --camera is not available yet: use --on-blocks\n')
-        return 2
     try:
-        findings = on_blocks(args)
+        findings = camera(args) if args.camera else on_blocks(args)
     except (rospy.ROSException, rospy.ServiceException, RuntimeError) as e:
         sys.stderr.write('check_wheels: %s\n' % e)
         return 2

@@ -1,6 +1,9 @@
-"""The wiring check's findings (no ROS): from the single-wheel tests' outcomes to
-{joint, finding, detail, fix}, and the exit code and the printed report of check_wheels."""
+"""The wiring check's findings (no ROS): from the single-wheel tests' outcomes, and from the
+wiring the camera's view of body motions gives (identify_wiring), to {joint, finding, detail,
+fix}; the body motions and their displacements; the exit code and the printed report of
+check_wheels."""
 import json
+import math
 
 FINDINGS = ('runaway', 'not_moving', 'mirrored', 'swapped')
 
@@ -33,6 +36,51 @@ def on_blocks_findings(results):
             out.append(finding(joint, 'not_moving', message, NOT_MOVING_FIX.format(joint=joint)))
         else:
             raise RuntimeError('%s: the test did not run (%s): %s' % (joint, outcome, message))
+    return out
+
+
+# Slow body motions for the check under the camera: (dx, dy, dyaw) in the body frame at the
+# start, m and rad: a few centimetres each way along x and y, a turn each way, and moves that
+# drive x, y and the turn at once (two cables swapped between the x and y wheels otherwise
+# explain the pure motions as well as another wiring does).
+BODY_MOTIONS = ((0.04, 0.0, 0.0), (-0.04, 0.0, 0.0), (0.0, 0.04, 0.0), (0.0, -0.04, 0.0), (0.0, 0.0, 0.3),
+                (0.0, 0.0, -0.3), (0.03, 0.03, 0.2), (0.03, -0.03, -0.2))
+
+
+def displacement(start, end):
+    """(x, y, yaw) of `end` in the body frame of `start`, both (x, y, yaw) in world."""
+    c, s = math.cos(start[2]), math.sin(start[2])
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    return (c * dx + s * dy, -s * dx + c * dy, math.remainder(end[2] - start[2], 2.0 * math.pi))
+
+
+def camera_findings(joints, station_of, sign, confident):
+    """The findings of a wiring: station_of[p] is the joint whose command turns the wheel at
+    joint p's place, sign[p] -1 when that wheel pushes backwards. Swapped cables are fixed by
+    exchanging the two joints' entries in cunet.yaml, a mirrored unit by its direction. Raises
+    RuntimeError when the motions could not tell the wirings apart."""
+    if not confident:
+        raise RuntimeError('the body motions could not tell the best wiring from the next: slip, the camera '
+                           'losing the robot, or two wirings that move the base alike (the camera sees only the '
+                           'rigid motion, not how hard the wheels fight); run it again, and if it repeats, trace '
+                           'the cables by hand')
+    out = []
+    for p, q in enumerate(station_of):
+        if q != p and p < q and station_of[q] == p:
+            for a, b in ((p, q), (q, p)):
+                out.append(finding(joints[a], 'swapped', "its wheel is driven by %s's station" % joints[b],
+                                   'exchange the entries of %s and %s in cunet.yaml (their station addresses), '
+                                   'or their cables' % (joints[p], joints[q])))
+        elif q != p and station_of[q] != p:
+            out.append(finding(joints[p], 'swapped', "its wheel is driven by %s's station" % joints[q],
+                               'the stations are permuted beyond a pair: give %s the station entry of %s '
+                               'in cunet.yaml' % (joints[p], joints[q])))
+    for p, s in enumerate(sign):
+        if s < 0:
+            out.append(finding(joints[p], 'mirrored', 'its wheel pushes backwards for a forward command, '
+                               'its driver healthy (motor and encoder mounted mirrored together)',
+                               'in cunet.yaml, set direction: -1 for %s (the other sign of what it has)'
+                               % joints[p]))
     return out
 
 
