@@ -271,7 +271,9 @@ class PoseFusionSim(unittest.TestCase):
         self.assertTrue(stale, 'no stale warning on /diagnostics')
         print(f'stale warning on /diagnostics at {stale[0][0]:.3f} s: "{stale[0][2]}"', flush=True)
         self.assertLess(stale[0][0], last_fix + camera_timeout + 0.1)
-        ok = [d for d in diag_list if last_fix - 1.0 < d[0] < last_fix and d[1] == DiagnosticStatus.OK]
+        # Two of the 1 Hz updates: one period alone can fall just outside, the ticks and the
+        # tracker's shutdown being on different timers.
+        ok = [d for d in diag_list if last_fix - 2.0 < d[0] < last_fix and d[1] == DiagnosticStatus.OK]
         self.assertTrue(ok, 'no OK status while the camera was fresh')
         self.assertGreater(float(ok[-1][3]['fix rate (Hz)']), 25.0)  # 30 fps, all frames detected
 
