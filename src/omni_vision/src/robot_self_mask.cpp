@@ -20,8 +20,11 @@ RobotSelfMask::RobotSelfMask(const CameraModel& camera, const omni_description::
       throw std::invalid_argument("robot hull part '" + part.link + "': " + std::to_string(part.support.size()) +
                                   " support values, height " + std::to_string(part.height) +
                                   " m; allowed: at least three finite values and a positive height");
-    Part p{part, 0.0};
-    for (const Eigen::Vector2d& v : omni_description::outline(part)) p.reach = std::max(p.reach, v.norm());
+    Part p{omni_description::outline(part), omni_description::outline(part, 1.0), part.height, 0.0};
+    for (std::size_t i = 0; i < p.outline.size(); ++i) {
+      p.growth[i] -= p.outline[i];
+      p.reach = std::max(p.reach, p.outline[i].norm());
+    }
     parts_.push_back(std::move(p));
   }
 }
@@ -53,8 +56,9 @@ void RobotSelfMask::drawImage(const Eigen::Vector2d& position, double yaw, doubl
     // Turning by up to `turn` moves a point of the part by at most that arc of its circle.
     const double grow = margin + std::abs(turn) * part.reach;
     world.clear();
-    for (const Eigen::Vector2d& v : omni_description::outline(part.hull, grow)) world.push_back(position + rotation * v);
-    drawPrism(world, part.hull.height + margin, mask);
+    for (std::size_t i = 0; i < part.outline.size(); ++i)
+      world.push_back(position + rotation * (part.outline[i] + grow * part.growth[i]));
+    drawPrism(world, part.height + margin, mask);
   }
 }
 

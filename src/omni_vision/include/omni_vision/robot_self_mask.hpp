@@ -48,8 +48,11 @@ class RobotSelfMask {
 
  private:
   struct Part {
-    omni_description::HullPart hull;
-    double reach;  // m, its farthest point from base_link's z axis
+    // The outline is linear in its growth (each vertex meets two support lines moved out
+    // alike): grown by g it is outline + g * growth, so a frame needs no solve.
+    std::vector<Eigen::Vector2d> outline, growth;  // base_link, counter-clockwise; per m grown
+    double height;                                 // m
+    double reach;                                  // m, its farthest point from base_link's z axis
   };
   // The convex image of a vertical prism on `outline` (world) from the floor to `top` (m).
   void drawPrism(const std::vector<Eigen::Vector2d>& outline, double top, cv::Mat& mask) const;
