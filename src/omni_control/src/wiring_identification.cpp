@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <Eigen/LU>
+
 namespace omni_control {
 
 bool Wiring::identity() const {
@@ -16,9 +18,32 @@ bool Wiring::identity() const {
 
 namespace {
 bool finite(const Twist2D& t) { return std::isfinite(t.vx) && std::isfinite(t.vy) && std::isfinite(t.wz); }
+
+// The constant body twist (times its duration) that moves the base by `d`: a push turns the
+// base while it slides, which bends the path; the logarithm straightens it again.
+Eigen::Vector3d se2Log(const Pose2D& d) {
+  const double th = d.yaw;
+  Eigen::Matrix2d v = Eigen::Matrix2d::Identity();
+  if (std::abs(th) > 1e-9) v << std::sin(th) / th, -(1.0 - std::cos(th)) / th, (1.0 - std::cos(th)) / th,
+      std::sin(th) / th;
+  const Eigen::Vector2d u = v.inverse() * Eigen::Vector2d(d.x, d.y);
+  return {u.x(), u.y(), th};
+}
+
+// Squared misfit (m²) of a push's motion `seen` (vx, vy, length·wz) to the cone of motions that
+// the wheel with body-matrix row `row` makes, pushed the way `way` (±1): translation along its
+// drive direction and a turn with its lever arm's sign, each with a free non-negative scale.
+double pushMisfit(const Eigen::Vector3d& seen, const Eigen::RowVector3d& row, double way) {
+  const Eigen::Vector2d along = way * row.head<2>().transpose().normalized();
+  const Eigen::Vector2d slide = seen.head<2>();
+  const double forward = std::max(0.0, slide.dot(along));
+  const double turn = way * row(2) > 0.0 ? std::max(0.0, seen(2)) : way * row(2) < 0.0 ? std::min(0.0, seen(2)) : 0.0;
+  return (slide - forward * along).squaredNorm() + (seen(2) - turn) * (seen(2) - turn);
+}
 }  // namespace
 
-Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<WiringTrial>& trials, double length) {
+Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<WiringTrial>& trials, double length,
+                      const std::vector<WiringPush>& pushes) {
   const std::size_t n = kinematics.size();
   if (trials.size() < 3) throw std::invalid_argument("wiring: at least 3 trials needed, got " + std::to_string(trials.size()));
   if (!(std::isfinite(length) && length > 0.0)) throw std::invalid_argument("wiring: length must be > 0");
@@ -27,6 +52,15 @@ Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<Wiring
   for (const auto& t : trials) {
     if (!finite(t.commanded) || !finite(t.observed)) throw std::invalid_argument("wiring: a trial is not finite");
     commanded.push_back(kinematics.jointVelocities(t.commanded));
+  }
+  std::vector<Eigen::Vector3d> pushed;  // each push's constant-twist motion, rotation weighted
+  for (const auto& p : pushes) {
+    if (p.joint >= n) throw std::invalid_argument("wiring: a push of joint " + std::to_string(p.joint) + " of " + std::to_string(n));
+    if (!(std::isfinite(p.angle) && p.angle != 0.0) ||
+        !(std::isfinite(p.observed.x) && std::isfinite(p.observed.y) && std::isfinite(p.observed.yaw)))
+      throw std::invalid_argument("wiring: a push is zero or not finite");
+    const Eigen::Vector3d log = se2Log(p.observed);
+    pushed.emplace_back(log.x(), log.y(), length * log.z());
   }
   // Observed and predicted motions as one weighted vector over the trials.
   Eigen::VectorXd seen(3 * trials.size()), moved(3 * trials.size());
@@ -47,7 +81,16 @@ Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<Wiring
     // motion alike; it never turns a motion round (at least 0).
     const double mm = moved.squaredNorm();
     const double scale = mm > 0.0 ? std::max(0.0, seen.dot(moved) / mm) : 0.0;
-    return (seen - scale * moved).squaredNorm() / static_cast<double>(trials.size());
+    double cost = (seen - scale * moved).squaredNorm() / static_cast<double>(trials.size());
+    // A push of joint j moves the wheel at the place p that j's station drives.
+    for (std::size_t k = 0; k < pushes.size(); ++k) {
+      const std::size_t p = static_cast<std::size_t>(
+          std::find(station_of.begin(), station_of.end(), pushes[k].joint) - station_of.begin());
+      const double way = ((signs >> p) & 1u ? -1.0 : 1.0) * (pushes[k].angle > 0.0 ? 1.0 : -1.0);
+      cost += pushMisfit(pushed[k], kinematics.bodyMatrix().row(static_cast<Eigen::Index>(p)), way) /
+              static_cast<double>(pushes.size());
+    }
+    return cost;
   };
   Wiring best;
   best.cost = best.runner_up = std::numeric_limits<double>::infinity();
@@ -70,6 +113,8 @@ Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<Wiring
   return best;
 }
 
-bool confident(const Wiring& w, double ratio) { return w.runner_up >= ratio * w.cost && w.runner_up > 0.0; }
+bool confident(const Wiring& w, double ratio, double floor) {
+  return w.runner_up >= ratio * w.cost && w.runner_up - w.cost > floor;
+}
 
 }  // namespace omni_control

@@ -2,7 +2,8 @@
 
 --on-blocks: turns each lifted wheel on its own through /omni_control/test_wheel and reports
 runaway and not_moving wheels. --camera: on the floor under the camera, drives slow body
-motions by /cmd_vel, measures each on /omni_vision/pose at rest before and after, and finds
+motions by /cmd_vel, then pushes with each wheel on its own both ways (/omni_control/test_wheel,
+the other drives cut), measures each on /omni_vision/pose at rest before and after, and finds
 from them (identify_wiring) which joint's station drives which wheel and which way it pushes:
 mirrored units and swapped cables (wheel_check)."""
 import argparse
@@ -116,7 +117,7 @@ def camera(args):
             rate.sleep()
 
     rospy.sleep(1.0)  # the publisher connects
-    trials = []
+    lines = []
     for motion in wheel_check.BODY_MOTIONS:
         seconds = max(abs(motion[2]) / 0.3, math.hypot(motion[0], motion[1]) / 0.05)
         before = rest_pose()
@@ -124,7 +125,23 @@ def camera(args):
         after = rest_pose(0.8)
         seen = wheel_check.displacement(before, after)
         sys.stderr.write('commanded (%+.3f, %+.3f, %+.3f), seen (%+.3f, %+.3f, %+.3f)\n' % (motion + seen))
-        trials.append(motion + seen)
+        lines.append(' '.join('%.6f' % v for v in motion + seen))
+    # Body motions cannot tell a swap of the x pair's cables from one of the y pair's; a wheel
+    # pushing on its own can. Each push is undone by one the other way.
+    rospy.wait_for_service('/omni_control/test_wheel', timeout=30.0)
+    from omni_msgs.srv import TestWheel
+    test = rospy.ServiceProxy('/omni_control/test_wheel', TestWheel)
+    timeout = 2.0 * wheel_check.PUSH_ANGLE / wheel_check.PUSH_SPEED + 1.0
+    for j, joint in enumerate(JOINTS):
+        for angle in (wheel_check.PUSH_ANGLE, -wheel_check.PUSH_ANGLE):
+            before = rest_pose()
+            res = call_test(rospy, test, joint=joint, speed=wheel_check.PUSH_SPEED, angle=angle, timeout=timeout)
+            if res.outcome != 'ok':
+                raise RuntimeError('the push of %s ended %s (%s): run check_wheels --on-blocks first'
+                                   % (joint, res.outcome, res.message))
+            seen = wheel_check.displacement(before, rest_pose(0.8))
+            sys.stderr.write('pushed %s %+.2f rad, seen (%+.3f, %+.3f, %+.3f)\n' % ((joint, res.turned) + seen))
+            lines.append('push %d %.6f ' % (j, res.turned) + ' '.join('%.6f' % v for v in seen))
     sub.unregister()
     binary = roslib.packages.find_node('omni_control', 'identify_wiring')
     if not binary:
@@ -133,7 +150,7 @@ def camera(args):
         f.write(rospy.get_param('/robot_description'))
         urdf = f.name
     try:
-        out = subprocess.run([binary[0], urdf], input='\n'.join(' '.join('%.6f' % v for v in t) for t in trials),
+        out = subprocess.run([binary[0], urdf], input='\n'.join(lines),
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=30)
     finally:
         os.unlink(urdf)

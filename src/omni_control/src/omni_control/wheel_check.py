@@ -46,6 +46,12 @@ def on_blocks_findings(results):
 BODY_MOTIONS = ((0.04, 0.0, 0.0), (-0.04, 0.0, 0.0), (0.0, 0.04, 0.0), (0.0, -0.04, 0.0), (0.0, 0.0, 0.3),
                 (0.0, 0.0, -0.3), (0.03, 0.03, 0.2), (0.03, -0.03, -0.2))
 
+# Each wheel's push on its own under the camera (the single-wheel test, bench current, the other
+# drives cut): rad and rad/s. Three quarters of a wheel's half turn moves the simulated base about
+# 5 cm and turns it about 0.18 rad.
+PUSH_ANGLE = 1.5
+PUSH_SPEED = 1.0
+
 
 def displacement(start, end):
     """(x, y, yaw) of `end` in the body frame of `start`, both (x, y, yaw) in world."""
