@@ -116,7 +116,13 @@ def camera(args):
             pub.publish(Twist())
             rate.sleep()
 
-    rospy.sleep(1.0)  # the publisher connects
+    # The base's subscriber connects in wall time, whatever the simulation's speed.
+    import time
+    deadline = time.monotonic() + 10.0
+    while pub.get_num_connections() == 0:
+        if time.monotonic() > deadline or rospy.is_shutdown():
+            raise RuntimeError('nothing subscribes to /cmd_vel: is the base controller running?')
+        time.sleep(0.05)
     lines = []
     for motion in wheel_check.BODY_MOTIONS:
         seconds = max(abs(motion[2]) / 0.3, math.hypot(motion[0], motion[1]) / 0.05)
