@@ -79,6 +79,29 @@ TEST(GridInflation, OccupiedAndUnknownCellsAreInflatedAlike) {
   EXPECT_EQ(open.cell(at(open, grid, 10 + 7, 25)), InflatedGrid::Cell::Inflated);
 }
 
+TEST(GridInflation, AnEdgeMarginBelowTheThresholdIsNotInflated) {
+  // omni_vision's obstacle map publishes an obstacle's edge margin at 50: not free, but below the
+  // occupied threshold (65, map_server's), so the inflation is measured from the obstacle itself.
+  OccupancyGrid grid(geometry(), OccupancyGrid::kFree);
+  grid.set(10, 25, OccupancyGrid::kOccupied);
+  grid.set(11, 25, 50);
+  grid.set(40, 25, 65);
+  InflationOptions options;
+  options.robot_radius = 0.1;
+  options.safety_margin = 0.05;
+  const InflatedGrid map(grid, kArea, options);
+  EXPECT_EQ(map.cell(at(map, grid, 40, 25)), InflatedGrid::Cell::Occupied);
+  EXPECT_NE(map.cell(at(map, grid, 11, 25)), InflatedGrid::Cell::Occupied);
+  EXPECT_NEAR(map.clearance(at(map, grid, 11 + 3, 25 + 4)), std::hypot(0.08, 0.08), 1e-12);
+  EXPECT_EQ(map.cell(at(map, grid, 10 + 8, 25)), InflatedGrid::Cell::Inflated);  // 0.16 m from the obstacle
+  EXPECT_EQ(map.cell(at(map, grid, 10 + 9, 25)), InflatedGrid::Cell::Free);      // 0.18 m
+  // A map whose every not-free cell is an obstacle: the threshold down to 50 blocks the margin.
+  options.occupied_threshold = 50;
+  const InflatedGrid strict(grid, kArea, options);
+  EXPECT_EQ(strict.cell(at(strict, grid, 11, 25)), InflatedGrid::Cell::Occupied);
+  EXPECT_EQ(strict.cell(at(strict, grid, 10 + 9, 25)), InflatedGrid::Cell::Inflated);
+}
+
 TEST(GridInflation, ClearanceIsTheExactDistance) {
   OccupancyGrid grid(geometry(), OccupancyGrid::kFree);
   grid.set(3, 4, OccupancyGrid::kOccupied);

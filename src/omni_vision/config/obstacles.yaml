@@ -11,8 +11,9 @@ gain_inlier: 0.08
 # camera ray, hidden floor (unknown) beyond; max_obstacle_height bounds what one obstacle hides.
 max_obstacle_height: 0.6   # m
 max_obstacle_depth: 0.35   # m
-# Free cells this many 8-neighbour steps from an occupied one are published occupied: a cell
-# whose centre is just inside an edge has a floor pixel that straddles it.
+# Free cells this many 8-neighbour steps from an occupied one are published as the edge margin
+# (50, not free, below the usual occupied threshold): a cell whose centre is just inside an edge
+# has a floor pixel that straddles it.
 edge_cells: 1
 # The map: cells of resolution over the camera's view of the floor, out to max_range.
 resolution: 0.02   # m

@@ -98,14 +98,16 @@ void ObstacleMap::addEdgeMargin(const std::vector<std::uint8_t>& keep) {
         for (int dy = -1; dy <= 1 && !near; ++dy)
           for (int dx = -1; dx <= 1 && !near; ++dx) {
             const int nx = x + dx, ny = y + dy;
-            near = nx >= 0 && ny >= 0 && nx < w && ny < h && before[static_cast<std::size_t>(ny) * w + nx] == kOccupied;
+            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+            const std::int8_t v = before[static_cast<std::size_t>(ny) * w + nx];
+            near = v == kOccupied || v == kEdgeMargin;
           }
-        if (near) published_[i] = kOccupied;
+        if (near) published_[i] = kEdgeMargin;
       }
     }
   }
   occupied_ = 0;
-  for (const std::int8_t v : published_) occupied_ += v == kOccupied;
+  for (const std::int8_t v : published_) occupied_ += v == kOccupied || v == kEdgeMargin;
 }
 
 }  // namespace omni_vision

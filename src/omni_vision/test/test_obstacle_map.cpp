@@ -120,10 +120,10 @@ TEST(ObstacleMap, TheEdgeMarginGrowsOccupiedCellsIntoFreeOnesOnly) {
   const scene::Prism box = scene::box(0.0, 2.0, 0.0, 0.1, 0.1, 0.1, cv::Scalar(200, 60, 60));
   f.see({box});
   const int with_margin = f.sensor.map().occupiedCount();
-  // One cell (0.02 m) outside the near and the side edges: occupied by the margin; two cells
-  // out: free.
-  EXPECT_EQ(f.at(0.0, 1.935), ObstacleMap::kOccupied);
-  EXPECT_EQ(f.at(0.065, 2.0), ObstacleMap::kOccupied);
+  // One cell (0.02 m) outside the near and the side edges: the margin; two cells out: free.
+  EXPECT_EQ(f.at(0.0, 1.935), ObstacleMap::kEdgeMargin);
+  EXPECT_EQ(f.at(0.065, 2.0), ObstacleMap::kEdgeMargin);
+  EXPECT_EQ(f.at(0.0, 1.975), ObstacleMap::kOccupied);
   EXPECT_EQ(f.at(0.0, 1.895), ObstacleMap::kFree);
   EXPECT_EQ(f.at(0.105, 2.0), ObstacleMap::kFree);
   ObstacleSensorConfig none;

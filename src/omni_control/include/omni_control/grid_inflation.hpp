@@ -31,7 +31,10 @@ struct InflationOptions {
   double robot_radius = 0.165;
   double safety_margin = 0.05;      // m added to it
   bool unknown_traversable = false;  // unseen floor in view: blocked, or free (not inflated)
-  int occupied_threshold = 50;       // a value at or above this (0–100) is occupied
+  // A value at or above this (0–100) is occupied: map_server's usual occupied_thresh, 0.65.
+  // omni_vision's obstacle map publishes its edge margin (cells that may straddle an obstacle's
+  // edge) at 50, below it: the safety margin already keeps the robot off the obstacle's edge.
+  int occupied_threshold = 65;
 };
 // Empty when valid; otherwise names the field.
 std::string validate(const InflationOptions& options);

@@ -24,8 +24,10 @@
 // So no cell an object stands on is free unless its floor pixel is (at the footprint's
 // edge, within a pixel's reach), and every floor point the camera sees uncovered is free.
 // The edge margin closes that gap: free cells within edge_cells (8-neighbour steps) of an
-// occupied one are published occupied, except under the robot. A cell whose centre is just
-// inside an edge, whose floor pixel straddles the edge, is then still occupied.
+// occupied one are published at kEdgeMargin, except under the robot. A cell whose centre is just
+// inside an edge, whose floor pixel straddles the edge, is then still not free. The margin's
+// value, 50, is as likely occupied as not: below ROS's usual occupied threshold (map_server's
+// 0.65), so a planner that adds its own safety margin round obstacles need not add this one too.
 //
 // Known limits: the depth of an object along the ray is not measured, so up to
 // max_obstacle_depth behind its near edge counts as occupied even where it is hidden floor,
@@ -57,7 +59,7 @@ std::string validate(const MapConfig& config, double camera_height);
 
 class ObstacleMap {
  public:
-  static constexpr std::int8_t kOccupied = 100, kFree = 0, kUnknown = -1;
+  static constexpr std::int8_t kOccupied = 100, kEdgeMargin = 50, kFree = 0, kUnknown = -1;
 
   // Throws std::invalid_argument for a configuration validate() refuses.
   ObstacleMap(const FloorProjection& projection, const MapConfig& config);
@@ -73,6 +75,7 @@ class ObstacleMap {
   // The published map: the cells' values with the edge margin.
   const std::vector<std::int8_t>& values() const { return published_; }
   const GridSpec& grid() const { return projection_.grid(); }
+  // Cells published occupied or as the edge margin.
   int occupiedCount() const { return occupied_; }
 
  private:
