@@ -23,3 +23,8 @@ max_extrapolation: 0.05
 camera_timeout: 0.075       # s, at most 1
 # Share of each fix's innovation taken, in (0, 1]; 1 takes each fix whole.
 correction_gain: 1.0
+# While an obstacle hides the heading ball, the tracker publishes the centre ball's position
+# alone (/omni_vision/position); it is taken with the odometry's heading for at most this long
+# after the last full fix (s, at most 10). The wheels' heading drifts by well under 0.1 deg a
+# second on the carpet.
+max_heading_age: 2.0

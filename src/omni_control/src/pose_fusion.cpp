@@ -83,6 +83,7 @@ const char* toString(FixResult result) {
     case FixResult::TooOld: return "stamp too old";
     case FixResult::OutOfOrder: return "stamp not newer than the last fix";
     case FixResult::NoOdometry: return "no odometry at the stamp";
+    case FixResult::NoHeading: return "position only, no full fix within max_heading_age";
   }
   return "?";
 }
@@ -95,7 +96,8 @@ std::string validate(const PoseFusionConfig& c) {
        checkRange("correction_gain", c.correction_gain, 0.0, 1.0),
        checkRange("history_length", c.history_length, 0.0, 600.0),
        checkRange("max_extrapolation", c.max_extrapolation, 0.0, 10.0, false),
-       checkRange("rate_window", c.rate_window, 0.0, 60.0)});
+       checkRange("rate_window", c.rate_window, 0.0, 60.0),
+       checkRange("max_heading_age", c.max_heading_age, 0.0, 10.0)});
   std::ostringstream s;
   if (e.empty() && c.history_length < c.max_age)
     s << "history_length is " << c.history_length << "; allowed: at least max_age (" << c.max_age << ")";
@@ -117,7 +119,7 @@ PoseFusion::PoseFusion(PoseFusionConfig config)
 
 bool PoseFusion::addOdometry(double t, const Pose2D& odom) { return history_.add(t, odom); }
 
-FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now) {
+FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now, bool heading_seen) {
   auto done = [this](FixResult r) {
     ++counts_[static_cast<std::size_t>(r)];
     return r;
@@ -131,8 +133,12 @@ FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now)
   const std::optional<Pose2D> odom = history_.at(stamp, config_.max_extrapolation);
   if (!odom) return done(FixResult::NoOdometry);
 
+  if (!heading_seen && !(has_fix_ && stamp - last_heading_stamp_ <= config_.max_heading_age))
+    return done(FixResult::NoHeading);
+
   Pose2D target = world_pose;
-  target.yaw = wrapAngle(target.yaw);
+  // Position only: the heading the odometry has carried since the last full fix.
+  target.yaw = heading_seen ? wrapAngle(target.yaw) : compose(correction_, *odom).yaw;
   if (has_fix_ && config_.correction_gain < 1.0) {
     // Blend the robot's pose in world at the stamp, not the correction's (x, y, yaw): a
     // yaw change of the correction pivots about the odom origin, which would swing the
@@ -145,6 +151,7 @@ FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now)
   correction_ = compose(target, inverse(*odom));
   has_fix_ = true;
   last_fix_stamp_ = stamp;
+  if (heading_seen) last_heading_stamp_ = stamp;
   arrivals_.push_back(now);
   while (!arrivals_.empty() && arrivals_.front() <= now - config_.rate_window) arrivals_.pop_front();
   return done(FixResult::Accepted);
@@ -181,6 +188,7 @@ void PoseFusion::reset() {
   correction_.yaw = wrapAngle(correction_.yaw);
   has_fix_ = false;
   last_fix_stamp_ = 0.0;
+  last_heading_stamp_ = 0.0;
   last_delay_ = std::numeric_limits<double>::quiet_NaN();
   arrivals_.clear();
 }

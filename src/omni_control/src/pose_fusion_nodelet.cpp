@@ -45,6 +45,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   ~PoseFusionNodelet() override {
     odom_sub_.shutdown();
     fix_sub_.shutdown();
+    position_sub_.shutdown();
     diag_timer_.stop();
   }
 
@@ -70,6 +71,9 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     // crashed the standalone node.
     odom_sub_ = omni_description::subscribeInline(nh, "odom", 50, &PoseFusionNodelet::onOdometry, this, inline_queue_);
     fix_sub_ = omni_description::subscribeInline(nh, "omni_vision/pose", 10, &PoseFusionNodelet::onFix, this, inline_queue_);
+    // The tracker's position-only fixes, while the heading ball is hidden.
+    position_sub_ = omni_description::subscribeInline(nh, "omni_vision/position", 10,
+                                                      &PoseFusionNodelet::onPositionFix, this, inline_queue_);
     // Freshness is judged at odometry stamps; this timer stands in while odometry is silent,
     // so that a dead base still shows as a stale fusion.
     diag_timer_ = nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
@@ -115,6 +119,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     config_.history_length = readRange(pnh, "history_length", std::max(d.history_length, config_.max_age),
                                        config_.max_age, 600.0, false);
     config_.max_extrapolation = readRange(pnh, "max_extrapolation", d.max_extrapolation, 0.0, 1.0, false);
+    config_.max_heading_age = readRange(pnh, "max_heading_age", d.max_heading_age, 0.0, 10.0);
     config_.initial.x = readRange(pnh, "initial_x", 0.0, -1000.0, 1000.0, false);
     config_.initial.y = readRange(pnh, "initial_y", 0.0, -1000.0, 1000.0, false);
     config_.initial.yaw = readRange(pnh, "initial_yaw", 0.0, -2.0 * M_PI, 2.0 * M_PI, false);
@@ -139,6 +144,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
                    "starts again from the initial correction", stamp.toSec(), history.newest());
       fusion_->reset();
       pending_fix_.reset();
+      pending_heading_seen_ = true;
       was_fresh_ = false;
       force_diagnostics_ = true;
     }
@@ -199,17 +205,21 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     return h.empty() || h.newest() <= now.toSec() ? now : ros::Time(h.newest());
   }
 
-  void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+  void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) { onAnyFix(msg, true); }
+  void onPositionFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) { onAnyFix(msg, false); }
+
+  void onAnyFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg, bool heading_seen) {
     std::lock_guard<std::mutex> lock(mutex_);
     // Odometry due at or before the fix's stamp is waited for (the next odometry message),
     // so that the fix is taken in on the same odometry whichever message came first: in
     // simulation a frame at an odometry instant races that odometry here.
     if (!pending_fix_ && bare(msg->header.frame_id) == world_frame_ && fusion_->odometryDue(msg->header.stamp.toSec())) {
       pending_fix_ = msg;
+      pending_heading_seen_ = heading_seen;
       return;
     }
     takePendingFix();  // no odometry came: the older fix first
-    takeFix(msg);
+    takeFix(msg, heading_seen);
   }
 
   // The fix waiting for its odometry, if any (lock held).
@@ -217,10 +227,10 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     if (!pending_fix_) return;
     const auto fix = std::move(pending_fix_);
     pending_fix_.reset();
-    takeFix(fix);
+    takeFix(fix, pending_heading_seen_);
   }
 
-  void takeFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+  void takeFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg, bool heading_seen) {
     const ros::Time now = knownNow();
     if (bare(msg->header.frame_id) != world_frame_) {
       ++wrong_frame_;
@@ -234,9 +244,16 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     }
     const auto& p = msg->pose.pose;
     const double stamp = msg->header.stamp.toSec();
-    const FixResult result = fusion_->addFix(stamp, {p.position.x, p.position.y, yawOf(p.orientation)}, now.toSec());
+    const FixResult result =
+        fusion_->addFix(stamp, {p.position.x, p.position.y, yawOf(p.orientation)}, now.toSec(), heading_seen);
     if (result == FixResult::Accepted) {
+      // A position-only fix keeps the last full fix's heading variance: the odometry carries it.
+      const double yaw_variance = fix_covariance_[35];
       fix_covariance_ = msg->pose.covariance;
+      if (!heading_seen) {
+        fix_covariance_[35] = yaw_variance;
+        ++position_only_;
+      }
       if (fusion_->accepted() == 1) {
         const Pose2D& c = fusion_->correction();
         NODELET_INFO("first camera fix at %.3f s (%.3f s old): %s -> %s = (%.4f, %.4f, %.4f)", stamp,
@@ -267,6 +284,9 @@ class PoseFusionNodelet : public nodelet::Nodelet {
       case FixResult::NoOdometry:
         why << " (odometry ends at " << fusion_->history().newest() << " s; allowed: max_extrapolation "
             << config_.max_extrapolation << " s past it)";
+        break;
+      case FixResult::NoHeading:
+        why << " (the heading ball has been hidden for more than " << config_.max_heading_age << " s)";
         break;
       default:
         break;
@@ -338,8 +358,9 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     stat.add("camera_timeout (s)", config_.camera_timeout);
     stat.add("arrival - stamp of the last fix (s)", fusion_->lastDelay());
     stat.add("fixes accepted", fusion_->accepted());
+    stat.add("position-only fixes accepted (heading ball hidden)", position_only_);
     for (FixResult r : {FixResult::NonFinite, FixResult::Future, FixResult::TooOld, FixResult::OutOfOrder,
-                        FixResult::NoOdometry})
+                        FixResult::NoOdometry, FixResult::NoHeading})
       stat.add(std::string("refused: ") + toString(r), fusion_->count(r));
     stat.add("refused: wrong frame", wrong_frame_);
     stat.add("last refusal", last_rejection_);
@@ -357,9 +378,11 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   boost::array<double, 36> fix_covariance_{};
   geometry_msgs::TwistWithCovariance odom_twist_;  // of the newest odometry
   geometry_msgs::PoseWithCovarianceStamped::ConstPtr pending_fix_;  // waits for the odometry due before it
+  bool pending_heading_seen_ = true;
+  std::uint64_t position_only_ = 0;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   ros::Publisher pose_pub_;
-  ros::Subscriber odom_sub_, fix_sub_;
+  ros::Subscriber odom_sub_, fix_sub_, position_sub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::Timer diag_timer_;
   bool was_fresh_ = false;

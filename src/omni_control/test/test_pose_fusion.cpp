@@ -286,6 +286,52 @@ TEST(PoseFusion, StaleAfterCameraTimeout) {
   expectPose({0.0, 1.2, 0.0}, f.correction(), 1e-12, 1e-12);
 }
 
+TEST(PoseFusion, APositionOnlyFixKeepsTheOdometryHeading) {
+  PoseFusionConfig c;
+  c.camera_timeout = 0.2;
+  c.max_heading_age = 2.0;
+  PoseFusion f(c);
+  // Odometry turning at 0.1 rad/s on the spot, fed up to each fix's arrival.
+  int fed = 0;
+  auto feed = [&](double until) {
+    for (; fed * kOdomPeriod <= until + 1e-9; ++fed)
+      ASSERT_TRUE(f.addOdometry(fed * kOdomPeriod, {0.0, 0.0, 0.1 * fed * kOdomPeriod}));
+  };
+  // Before any full fix a position says nothing about the heading: refused.
+  feed(0.52);
+  EXPECT_EQ(f.addFix(0.5, {0.3, 1.2, 2.0}, 0.52, false), FixResult::NoHeading);
+  EXPECT_FALSE(f.hasFix());
+  // A full fix: world -> odom turned by 0.3 rad.
+  feed(1.02);
+  ASSERT_EQ(f.addFix(1.0, {0.3, 1.2, 0.1 + 0.3}, 1.02), FixResult::Accepted);
+  // Position only, 1.5 s later, the robot moved 0.05 m: its position is taken, its yaw (2.0
+  // here, not measured) is not; the heading stays the odometry's through the correction.
+  feed(2.52);
+  ASSERT_EQ(f.addFix(2.5, {0.35, 1.2, 2.0}, 2.52, false), FixResult::Accepted);
+  const Pose2D at = f.fuse({0.0, 0.0, 0.25});
+  EXPECT_NEAR(at.x, 0.35, 1e-12);
+  EXPECT_NEAR(at.y, 1.2, 1e-12);
+  EXPECT_NEAR(at.yaw, 0.25 + 0.3, 1e-12);
+  // It keeps the fused pose fresh like any fix.
+  EXPECT_TRUE(f.fresh(2.6));
+  // More than max_heading_age after the last full fix: refused, and the pose goes stale.
+  feed(3.12);
+  EXPECT_EQ(f.addFix(3.1, {0.36, 1.2, 2.0}, 3.12, false), FixResult::NoHeading);
+  EXPECT_EQ(f.count(FixResult::NoHeading), 2u);
+  EXPECT_FALSE(f.fresh(2.71));
+  // A full fix starts the allowance again.
+  feed(3.22);
+  ASSERT_EQ(f.addFix(3.2, {0.36, 1.2, 0.32 + 0.3}, 3.22, true), FixResult::Accepted);
+  feed(4.92);
+  EXPECT_EQ(f.addFix(4.9, {0.37, 1.2, 0.0}, 4.92, false), FixResult::Accepted);
+  // reset() forgets the full fix.
+  f.reset();
+  for (int i = 0; i <= 10; ++i) ASSERT_TRUE(f.addOdometry(i * kOdomPeriod, {}));
+  EXPECT_EQ(f.addFix(0.1, {0.0, 1.2, 0.0}, 0.12, false), FixResult::NoHeading);
+  c.max_heading_age = -1.0;
+  EXPECT_NE(validate(c).find("max_heading_age"), std::string::npos);
+}
+
 TEST(PoseFusion, GainBlendsTheRobotPoseNotTheCorrection) {
   PoseFusionConfig c;
   c.correction_gain = 0.5;

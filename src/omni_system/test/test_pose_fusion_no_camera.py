@@ -11,6 +11,9 @@
   tf world -> odom goes on.
 - Fixes stamped 1 s in the future, in the wrong frame, or NaN are refused: the correction
   does not move and /diagnostics reports each at once.
+- Position only (/omni_vision/position, the heading ball hidden): within max_heading_age of a
+  full fix the position is taken and the heading stays the odometry's; later it is refused
+  and reported at once.
 - A bad parameter stops the node with a message naming it.
 """
 import math
@@ -144,6 +147,37 @@ class PoseFusionNoCamera(unittest.TestCase):
             self.assertLess(first[0], sent + 0.1)  # pushed at once, not at the 1 Hz tick
         with lock:
             self.assertEqual([s for s in fused if s[0] > last_fused], [])
+
+        # 4. Position only. At rest: a full fix at the truth, then a position 10 mm off with a
+        # yaw 1 rad off, which is not measured: the correction moves 10 mm and does not turn.
+        pos_pub = rospy.Publisher('/omni_vision/position', PoseWithCovarianceStamped, queue_size=10,
+                                  tcp_nodelay=True)
+        wall_end = time.monotonic() + 10
+        while pos_pub.get_num_connections() == 0 and time.monotonic() < wall_end:
+            time.sleep(0.05)
+        with lock:
+            here = truth.at(t - 0.05)
+        fix_pub.publish(fix_msg(t - 0.05, here))
+        t = client.idle(t, 0.3, step=0.02)
+        base = correction()
+        t_full = t - 0.3 - 0.05
+        pos_pub.publish(fix_msg(t - 0.05, (here[0] + 0.01, here[1], here[2] + 1.0)))
+        t = client.idle(t, 0.3, step=0.02)
+        moved = correction()
+        print(f'position only: correction {base} -> {moved}', flush=True)
+        self.assertAlmostEqual(math.hypot(moved[0] - base[0], moved[1] - base[1]), 0.01, delta=1e-4)
+        self.assertAlmostEqual(moved[2], base[2], delta=1e-9)
+        # More than max_heading_age (2 s) after the full fix: refused, reported at once.
+        t = client.idle(t, 2.2 - (t - t_full), step=0.02)
+        sent = t
+        pos_pub.publish(fix_msg(t - 0.05, (here[0] + 0.05, here[1], here[2])))
+        t = client.idle(t, 0.3, step=0.02)
+        self.assertEqual(correction(), moved)
+        counter = 'refused: position only, no full fix within max_heading_age'
+        reports = [d for d in diag_since(sent) if d[3].get(counter) == '1']
+        self.assertTrue(reports, f'no report with "{counter}" = 1')
+        self.assertIn('heading ball', reports[0][2])
+        self.assertLess(reports[0][0], sent + 0.1)
         client.release()
 
     def test_bad_parameter_stops_the_node(self):

@@ -478,19 +478,50 @@ Detection MarkerTracker::process(const cv::Mat& bgr) {
     Candidate b, g;
     const cv::Point bp(std::lround(last_.centre.centroid.x), std::lround(last_.centre.centroid.y));
     const cv::Point gp(std::lround(last_.heading.centroid.x), std::lround(last_.heading.centroid.y));
-    if (candidateAt(bgr, bp, config_.blue, kBlue, layout_.centre.z(), b) &&
-        candidateAt(bgr, gp, config_.green, kGreen, layout_.heading.z(), g)) {
+    const bool centre_seen = candidateAt(bgr, bp, config_.blue, kBlue, layout_.centre.z(), b);
+    if (centre_seen && candidateAt(bgr, gp, config_.green, kGreen, layout_.heading.z(), g)) {
       Detection d = choosePair({b}, {g});
       if (d.valid) {
         d.used_roi = true;
         last_ = d;
+        position_only_frames_ = 0;
         return d;
       }
     }
+    Detection d = search(bgr, {image});
+    if (d.valid) {
+      last_ = d;
+      position_only_frames_ = 0;
+      return d;
+    }
+    // The centre ball where it was, the heading ball lost: its position alone, with no heading.
+    // Off base_link's axis the position would need the heading, which is what is missing.
+    if (centre_seen && layout_.centre.head<2>().norm() < 1e-3 && position_only_frames_ < kMaxPositionOnlyFrames) {
+      ++position_only_frames_;
+      d.position_only = true;
+      d.used_roi = true;
+      d.x = b.world.x() - layout_.centre.x();
+      d.y = b.world.y() - layout_.centre.y();
+      d.yaw = last_.yaw;
+      const double var = config_.centroid_sigma * config_.centroid_sigma;
+      const Eigen::Matrix2d jb = camera_.planeJacobian(b.blob.centroid, layout_.centre.z());
+      d.covariance.setZero();
+      d.covariance.topLeftCorner<2, 2>() = var * jb * jb.transpose();
+      d.centre = b.blob;
+      if (!checkFinite(d).empty()) d.position_only = false;
+      last_.centre = b.blob;  // the region of interest follows the centre ball
+      have_last_ = d.position_only;
+      return d;
+    }
+    have_last_ = false;
+    return d;
   }
   Detection d = search(bgr, {image});
   have_last_ = d.valid;
-  if (d.valid) last_ = d;
+  if (d.valid) {
+    last_ = d;
+    position_only_frames_ = 0;
+  }
   return d;
 }
 

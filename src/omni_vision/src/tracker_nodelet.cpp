@@ -73,6 +73,8 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     reconfigure_->setCallback([this](TrackerParamsConfig& c, uint32_t) { onReconfigure(c); });
 
     pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("omni_vision/pose", 10);
+    // base_link's position alone while the heading ball is hidden (its yaw is not measured).
+    position_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("omni_vision/position", 10);
     footprint_pub_ = nh.advertise<geometry_msgs::PolygonStamped>("omni_vision/footprint", 1, true);
     image_transport::ImageTransport it(nh);
     debug_pub_ = it.advertise("omni_vision/debug_image", 1);
@@ -153,14 +155,18 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       return;
     }
     const Detection d = tracker_->process(cv->image);
-    const std::string not_finite = d.valid ? checkFinite(d) : std::string();
+    const std::string not_finite = d.valid || d.position_only ? checkFinite(d) : std::string();
     if (!not_finite.empty()) {
       // The core refuses these already; nothing non-finite may reach the fusion whatever it does.
       ++refused_;
       last_reason_ = not_finite;
       NODELET_WARN_THROTTLE(1.0, "pose not published: %s", not_finite.c_str());
-    } else if (d.valid) {
-      ++detections_;
+    } else if (d.valid || d.position_only) {
+      if (d.valid) ++detections_;
+      else {
+        ++position_only_;
+        last_reason_ = d.reason + " (the centre ball alone: position only)";
+      }
       geometry_msgs::PoseWithCovarianceStamped pose;
       pose.header.stamp = image->header.stamp;  // the capture time, not now
       pose.header.frame_id = world_frame_;
@@ -171,9 +177,10 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       const int idx[3] = {0, 1, 5};  // x, y, yaw in the 6×6 (x y z roll pitch yaw)
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) cov[static_cast<std::size_t>(idx[r] * 6 + idx[c])] = d.covariance(r, c);
-      // Unobserved: the robot is on the floor.
+      // Unobserved: the robot is on the floor; and, position only, the heading.
       cov[14] = cov[21] = cov[28] = 1e6;
-      pose_pub_.publish(pose);
+      if (d.position_only) cov[35] = 1e6;
+      (d.valid ? pose_pub_ : position_pub_).publish(pose);
     } else {
       last_reason_ = d.reason;
     }
@@ -235,11 +242,12 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "tracking");
     stat.add("frames", frames_);
     stat.add("detection rate", rate);
+    stat.add("position-only frames (heading ball hidden)", position_only_);
     stat.add("mean processing (ms)", frames_ ? total_ms_ / frames_ : 0.0);
     stat.add("max processing (ms)", max_ms_);
     stat.add("last reason for no pose", last_reason_);
     stat.add("non-finite poses refused", refused_);
-    frames_ = detections_ = 0;
+    frames_ = detections_ = position_only_ = 0;
     total_ms_ = max_ms_ = 0.0;
   }
 
@@ -254,7 +262,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<TrackerParamsConfig>> reconfigure_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Publisher pose_pub_, footprint_pub_;
+  ros::Publisher pose_pub_, position_pub_, footprint_pub_;
   double footprint_inset_px_ = 16.0;
   double footprint_max_range_ = 10.0;
   image_transport::Publisher debug_pub_, mask_pub_;
@@ -262,7 +270,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
   image_transport::CameraSubscriber camera_sub_;
   diagnostic_updater::Updater diagnostics_;
   ros::Timer diag_timer_;
-  std::uint64_t frames_ = 0, detections_ = 0, refused_ = 0;
+  std::uint64_t frames_ = 0, detections_ = 0, refused_ = 0, position_only_ = 0;
   double total_ms_ = 0.0, max_ms_ = 0.0;
   std::string last_reason_;
 };

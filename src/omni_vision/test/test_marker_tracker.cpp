@@ -127,6 +127,53 @@ TEST(MarkerTracker, SaysNothingWhenUnsure) {
   EXPECT_FALSE(tracker.process(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0, 0, 0))).valid);
 }
 
+TEST(MarkerTracker, TheCentreBallAloneGivesThePositionWhileTheHeadingBallIsHidden) {
+  const CameraModel cam = seedCamera();
+  MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+  const Detection first = tracker.process(frame(cam, 0.16, 1.98, 0.0));
+  ASSERT_TRUE(first.valid) << first.reason;
+  // A green box standing behind the heading ball: in the image the ball is drawn over the
+  // box's face, and their blobs are one, not ball-shaped.
+  auto merged = [&](double x) {
+    cv::Mat img(240, 320, CV_8UC3, cv::Scalar(120, 125, 130));
+    const cv::Point2d g = cam.worldToPixel({x + 0.12, 1.98, 0.2});
+    const double r = cam.sphereRadiusPx({x + 0.12, 1.98, 0.2}, 0.02);
+    cv::rectangle(img, cv::Point(int(g.x - 2 * r), int(g.y - 8 * r)), cv::Point(int(g.x + 6 * r), int(g.y)), kGreen,
+                  cv::FILLED);
+    drawBall(img, cam, {x, 1.98, 0.20}, kBlue);
+    drawBall(img, cam, {x + 0.12, 1.98, 0.20}, kGreen);
+    return img;
+  };
+  const Detection d = tracker.process(merged(0.165));
+  EXPECT_FALSE(d.valid);
+  ASSERT_TRUE(d.position_only) << d.reason;
+  EXPECT_NEAR(d.x, 0.165, 0.006);
+  EXPECT_NEAR(d.y, 1.98, 0.006);
+  EXPECT_DOUBLE_EQ(d.yaw, first.yaw);
+  EXPECT_GT(d.covariance(0, 0), 0.0);
+  EXPECT_EQ(d.covariance(2, 2), 0.0);
+  // Not for ever: the region of interest follows the centre ball for a bounded run of frames.
+  for (int i = 1; i < MarkerTracker::kMaxPositionOnlyFrames; ++i)
+    ASSERT_TRUE(tracker.process(merged(0.165)).position_only) << i;
+  EXPECT_FALSE(tracker.process(merged(0.165)).position_only);
+  // Never from a cold start: a blue ball alone is not a robot.
+  tracker.reset();
+  EXPECT_FALSE(tracker.process(merged(0.165)).position_only);
+  // The heading ball back in the clear: the whole pose again.
+  ASSERT_TRUE(tracker.process(frame(cam, 0.16, 1.98, 0.0)).valid);
+  ASSERT_TRUE(tracker.process(merged(0.165)).position_only);
+  const Detection back = tracker.process(frame(cam, 0.17, 1.98, 0.0));
+  EXPECT_TRUE(back.valid);
+  EXPECT_FALSE(back.position_only);
+  // The centre ball off base_link's axis would need the heading: no position-only pose then.
+  MarkerLayout off;
+  off.centre = {0.02, 0.0, 0.20};
+  off.heading = {0.14, 0.0, 0.20};
+  MarkerTracker shifted(cam, off, TrackerConfig{});
+  ASSERT_TRUE(shifted.process(frame(cam, 0.16, 1.98, 0.0)).valid);
+  EXPECT_FALSE(shifted.process(merged(0.165)).position_only);
+}
+
 TEST(MarkerTracker, RejectsDistractorsOfNearbyColourOrWrongSize) {
   const CameraModel cam = seedCamera(2);
   MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});

@@ -71,8 +71,9 @@ enum class FixResult {
   TooOld,      // stamp earlier than now − max_age, or than the odometry history
   OutOfOrder,  // stamp not later than the last accepted fix
   NoOdometry,  // the odometry does not reach the stamp (odometry missing or late)
+  NoHeading,   // a position-only fix with no full fix within max_heading_age before it
 };
-constexpr std::size_t kFixResultCount = 6;
+constexpr std::size_t kFixResultCount = 7;
 const char* toString(FixResult result);
 
 // Upper bound on camera_timeout: dead reckoning on the wheels alone for longer is not allowed.
@@ -86,6 +87,9 @@ struct PoseFusionConfig {
   double history_length = 2.0;      // s of odometry kept; >= max_age
   double max_extrapolation = 0.05;  // s odometry may be extrapolated past its newest sample
   double rate_window = 1.0;         // s over which the fix rate is counted
+  // s a position-only fix (the heading ball hidden) may follow the last full fix: the heading
+  // meanwhile is the odometry's, which drifts by the wheels' slip.
+  double max_heading_age = 2.0;
   Pose2D initial;                   // world -> odom until the first fix
 };
 
@@ -107,8 +111,11 @@ class PoseFusion {
   // previous sample (a clock that went back needs reset()).
   bool addOdometry(double t, const Pose2D& odom);
 
-  // A camera fix: base_link in world at `stamp`, received at time `now`.
-  FixResult addFix(double stamp, const Pose2D& world_pose, double now);
+  // A camera fix: base_link in world at `stamp`, received at time `now`. `heading_seen` false:
+  // a position-only fix (the tracker saw the centre ball alone): its yaw is ignored, the
+  // heading stays the odometry's since the last full fix, and it is refused (NoHeading) when
+  // that fix is more than max_heading_age older.
+  FixResult addFix(double stamp, const Pose2D& world_pose, double now, bool heading_seen = true);
   // Whether an odometry sample at or before `stamp` is still due, by the odometry's period: a
   // fix that beat that sample in is better taken after it (interpolated, not extrapolated),
   // and then does not depend on which of the two came first.
@@ -151,6 +158,7 @@ class PoseFusion {
   Pose2D correction_;
   bool has_fix_ = false;
   double last_fix_stamp_ = 0.0;
+  double last_heading_stamp_ = 0.0;  // of the last full fix
   double last_delay_;
   std::deque<double> arrivals_;  // of accepted fixes, within rate_window
   std::array<std::uint64_t, kFixResultCount> counts_{};

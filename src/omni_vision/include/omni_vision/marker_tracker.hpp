@@ -8,7 +8,10 @@
 // ball covers); then the sphere's centre under perspective on its known plane, through the
 // exact camera model; then the blue/green pair whose distance on its planes fits the robot.
 // When the pair is missing, ambiguous, or a ball is partly hidden (too small for where it is,
-// or cut by the image's border), it reports nothing rather than a wrong pose.
+// or cut by the image's border), it reports nothing rather than a wrong pose. One exception:
+// when the heading ball is lost (merged into an object of its colour behind it, say) but the
+// centre ball is found where it last was, the centre ball alone gives base_link's position, not
+// its heading (Detection::position_only).
 #pragma once
 
 #include <array>
@@ -85,6 +88,11 @@ struct Detection {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, yaw)
   Blob centre, heading;
   bool used_roi = false;
+  // Not valid, but the centre ball was found alone near its last place: x, y and the
+  // covariance's top-left 2×2 hold base_link's position; yaw is the last pose's, not measured.
+  // Only while the centre ball sits on base_link's axis, for at most kMaxPositionOnlyFrames
+  // frames in a row.
+  bool position_only = false;
 };
 
 // Empty when the detection's pose and covariance are all finite; otherwise why not. A pose
@@ -93,6 +101,10 @@ std::string checkFinite(const Detection& d);
 
 class MarkerTracker {
  public:
+  // Frames in a row a position-only detection may follow the last pose (3 s at 30 fps): the
+  // region of interest follows the centre ball no longer than that.
+  static constexpr int kMaxPositionOnlyFrames = 90;
+
   MarkerTracker(const CameraModel& camera, const MarkerLayout& layout, const TrackerConfig& config);
 
   // Throws std::invalid_argument for a config that fails validate(config, layout).
@@ -100,7 +112,10 @@ class MarkerTracker {
   const TrackerConfig& config() const { return config_; }
   // One frame (BGR8, the camera's size). Keeps the last pose for region-of-interest search.
   Detection process(const cv::Mat& bgr);
-  void reset() { have_last_ = false; }
+  void reset() {
+    have_last_ = false;
+    position_only_frames_ = 0;
+  }
   // Threshold masks of the last frame's searched regions (blue 255, green 128), for tuning.
   cv::Mat masks(const cv::Mat& bgr) const;
   // The coarse scan's grid step in the image's middle row (px); it varies with the row.
@@ -139,6 +154,7 @@ class MarkerTracker {
   std::vector<float> row_radius_; // per image row: the ball's largest image radius (px)
   bool have_last_ = false;
   Detection last_;
+  int position_only_frames_ = 0;
 };
 
 }  // namespace omni_vision
