@@ -17,6 +17,12 @@ LatencyMatcher::LatencyMatcher(double commanding_window, double answer_window)
 void LatencyMatcher::expire(double t) {
   for (std::deque<Waiting>* q : {&frames_, &fixes_, &fused_})
     while (!q->empty() && t - q->front().t_frame > answer_window_) q->pop_front();
+  while (!answers_.empty() && t - answers_.front().t > answer_window_) answers_.pop_front();
+}
+
+void LatencyMatcher::answered(Waiting w, double t) {
+  w.t_fused = t;
+  fused_.push_back(w);
 }
 
 void LatencyMatcher::frame(std::int64_t stamp_ns, double t) {
@@ -27,30 +33,48 @@ void LatencyMatcher::frame(std::int64_t stamp_ns, double t) {
 
 void LatencyMatcher::fix(std::int64_t stamp_ns, double t) {
   expire(t);
+  // A fused pose that came in before this fix answers it when stamped after the fix before it
+  // (older ones answered fixes no frame here waited for).
+  double answer = -1.0;
+  while (!answers_.empty() && answers_.front().stamp <= stamp_ns) {
+    if (answers_.front().stamp > last_fix_stamp_) answer = answers_.front().t;
+    answers_.pop_front();
+  }
+  last_fix_stamp_ = stamp_ns;
   for (auto it = frames_.begin(); it != frames_.end(); ++it)
     if (it->stamp == stamp_ns) {
       Waiting w = *it;
       w.t_fix = t;
       frames_.erase(frames_.begin(), it + 1);  // older frames got no fix: dropped by the tracker
-      fixes_.push_back(w);
+      if (answer >= 0.0)
+        answered(w, answer);
+      else
+        fixes_.push_back(w);
       return;
     }
 }
 
-void LatencyMatcher::fused(double t) {
+void LatencyMatcher::fused(std::int64_t stamp_ns, double t) {
   expire(t);
-  for (Waiting& w : fixes_) {
-    w.t_fused = t;
-    fused_.push_back(w);
-  }
-  fixes_.clear();
+  // A fused pose on odometry has a stamp of its own; one on a fix repeats the last stamp.
+  const bool on_fix = stamp_ns == last_fused_stamp_;
+  last_fused_stamp_ = stamp_ns;
+  if (!on_fix) return;
+  for (auto it = fixes_.begin(); it != fixes_.end(); ++it)
+    if (it->stamp >= stamp_ns) {
+      const Waiting w = *it;
+      fixes_.erase(fixes_.begin(), it + 1);  // older fixes were refused: no fused pose answers them
+      answered(w, t);
+      return;
+    }
+  answers_.push_back({stamp_ns, t});
 }
 
 void LatencyMatcher::command(double t) {
   expire(t);
   last_command_ = t;
   for (const Waiting& w : fused_)
-    samples_.push_back({t - w.t_frame, w.t_fix - w.t_frame, w.t_fused - w.t_fix, t - w.t_fused});
+    samples_.push_back({t - w.t_frame, w.t_fix - w.t_frame, w.t_fused - w.t_frame, t - w.t_fused});
   fused_.clear();
 }
 
@@ -73,11 +97,11 @@ std::string LatencyMatcher::report() const {
   for (const LatencySample& s : samples_) {
     total.push_back(s.total);
     a.push_back(s.frame_to_fix);
-    b.push_back(s.fix_to_fused);
+    b.push_back(s.frame_to_fused);
     c.push_back(s.fused_to_command);
   }
   return std::to_string(samples_.size()) + " frames: camera image -> cmd_vel " + summary(total) +
-         "; image -> fix " + summary(a) + "; fix -> fused pose " + summary(b) + "; fused pose -> cmd_vel " +
+         "; image -> fix " + summary(a) + "; image -> fused pose " + summary(b) + "; fused pose -> cmd_vel " +
          summary(c);
 }
 

@@ -49,10 +49,10 @@ class Probe {
     std::lock_guard<std::mutex> lock(mutex_);
     matcher_.fix(static_cast<std::int64_t>(m->header.stamp.toNSec()), t);
   }
-  void onFused(const nav_msgs::Odometry::ConstPtr&) {
+  void onFused(const nav_msgs::Odometry::ConstPtr& m) {
     const double t = monotonic();
     std::lock_guard<std::mutex> lock(mutex_);
-    matcher_.fused(t);
+    matcher_.fused(static_cast<std::int64_t>(m->header.stamp.toNSec()), t);
   }
   void onCommand(const geometry_msgs::Twist::ConstPtr&) {
     const double t = monotonic();
