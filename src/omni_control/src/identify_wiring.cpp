@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
     std::printf("\nsign");
     for (const int s : w.sign) std::printf(" %d", s);
     // Wheels that fight (a mirrored unit, swapped cables) move the base unlike the least-squares
-    // model: on the simulated carpet, with the pushes, the next-best wiring misfits 4.4x the best
-    // with a unit mirrored and two cables swapped, 7.7x with the cables alone (healthy: 230x).
+    // model: on the simulated carpet, with the pushes, the next-best wiring misfits 4.3x the best
+    // with a unit mirrored and two cables swapped, 7.6x with the cables alone (healthy: 223x).
     // Equal misfits (motions that cannot tell them apart) stay refused.
     constexpr double kConfidence = 1.5;
     std::printf("\ncost %.9g\nrunner_up %.9g\nconfident %d\n", w.cost, w.runner_up,

@@ -151,7 +151,10 @@ FixResult PoseFusion::addFix(double stamp, const Pose2D& world_pose, double now,
   correction_ = compose(target, inverse(*odom));
   has_fix_ = true;
   last_fix_stamp_ = stamp;
-  if (heading_seen) last_heading_stamp_ = stamp;
+  if (heading_seen)
+    last_heading_stamp_ = stamp;
+  else
+    ++position_only_;
   arrivals_.push_back(now);
   while (!arrivals_.empty() && arrivals_.front() <= now - config_.rate_window) arrivals_.pop_front();
   return done(FixResult::Accepted);

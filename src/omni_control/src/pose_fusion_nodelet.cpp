@@ -250,10 +250,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
       // A position-only fix keeps the last full fix's heading variance: the odometry carries it.
       const double yaw_variance = fix_covariance_[35];
       fix_covariance_ = msg->pose.covariance;
-      if (!heading_seen) {
-        fix_covariance_[35] = yaw_variance;
-        ++position_only_;
-      }
+      if (!heading_seen) fix_covariance_[35] = yaw_variance;
       if (fusion_->accepted() == 1) {
         const Pose2D& c = fusion_->correction();
         NODELET_INFO("first camera fix at %.3f s (%.3f s old): %s -> %s = (%.4f, %.4f, %.4f)", stamp,
@@ -358,7 +355,7 @@ class PoseFusionNodelet : public nodelet::Nodelet {
     stat.add("camera_timeout (s)", config_.camera_timeout);
     stat.add("arrival - stamp of the last fix (s)", fusion_->lastDelay());
     stat.add("fixes accepted", fusion_->accepted());
-    stat.add("position-only fixes accepted (heading ball hidden)", position_only_);
+    stat.add("position-only fixes accepted (heading ball hidden)", fusion_->acceptedPositionOnly());
     for (FixResult r : {FixResult::NonFinite, FixResult::Future, FixResult::TooOld, FixResult::OutOfOrder,
                         FixResult::NoOdometry, FixResult::NoHeading})
       stat.add(std::string("refused: ") + toString(r), fusion_->count(r));
@@ -379,7 +376,6 @@ class PoseFusionNodelet : public nodelet::Nodelet {
   geometry_msgs::TwistWithCovariance odom_twist_;  // of the newest odometry
   geometry_msgs::PoseWithCovarianceStamped::ConstPtr pending_fix_;  // waits for the odometry due before it
   bool pending_heading_seen_ = true;
-  std::uint64_t position_only_ = 0;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   ros::Publisher pose_pub_;
   ros::Subscriber odom_sub_, fix_sub_, position_sub_;

@@ -30,14 +30,22 @@ Eigen::Vector3d se2Log(const Pose2D& d) {
   return {u.x(), u.y(), th};
 }
 
-// Squared misfit (m²) of a push's motion `seen` (vx, vy, length·wz) to the cone of motions that
-// the wheel with body-matrix row `row` makes, pushed the way `way` (±1): translation along its
-// drive direction and a turn with its lever arm's sign, each with a free non-negative scale.
-double pushMisfit(const Eigen::Vector3d& seen, const Eigen::RowVector3d& row, double way) {
-  const Eigen::Vector2d along = way * row.head<2>().transpose().normalized();
+// How the wheel at one place pushes the base forward: its unit drive direction, and the sign
+// of its lever arm about the centre (the way it turns the base; 0 through the centre).
+struct PushDirection {
+  Eigen::Vector2d along;
+  double turn_sign;
+};
+
+// Squared misfit (m²) of a push's motion `seen` (vx, vy, length·wz) to the cone of motions the
+// wheel makes pushed the way `way` (±1): translation along its drive direction and a turn of its
+// lever arm's sign, each with a free non-negative scale.
+double pushMisfit(const Eigen::Vector3d& seen, const PushDirection& d, double way) {
+  const Eigen::Vector2d along = way * d.along;
   const Eigen::Vector2d slide = seen.head<2>();
   const double forward = std::max(0.0, slide.dot(along));
-  const double turn = way * row(2) > 0.0 ? std::max(0.0, seen(2)) : way * row(2) < 0.0 ? std::min(0.0, seen(2)) : 0.0;
+  const double sign = way * d.turn_sign;
+  const double turn = sign > 0.0 ? std::max(0.0, seen(2)) : sign < 0.0 ? std::min(0.0, seen(2)) : 0.0;
   return (slide - forward * along).squaredNorm() + (seen(2) - turn) * (seen(2) - turn);
 }
 }  // namespace
@@ -52,6 +60,11 @@ Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<Wiring
   for (const auto& t : trials) {
     if (!finite(t.commanded) || !finite(t.observed)) throw std::invalid_argument("wiring: a trial is not finite");
     commanded.push_back(kinematics.jointVelocities(t.commanded));
+  }
+  std::vector<PushDirection> directions;  // of the wheel at each place
+  for (std::size_t p = 0; p < n; ++p) {
+    const Eigen::RowVector3d row = kinematics.bodyMatrix().row(static_cast<Eigen::Index>(p));
+    directions.push_back({row.head<2>().transpose().normalized(), row(2) > 0.0 ? 1.0 : row(2) < 0.0 ? -1.0 : 0.0});
   }
   std::vector<Eigen::Vector3d> pushed;  // each push's constant-twist motion, rotation weighted
   for (const auto& p : pushes) {
@@ -87,8 +100,7 @@ Wiring identifyWiring(const OmniKinematics& kinematics, const std::vector<Wiring
       const std::size_t p = static_cast<std::size_t>(
           std::find(station_of.begin(), station_of.end(), pushes[k].joint) - station_of.begin());
       const double way = ((signs >> p) & 1u ? -1.0 : 1.0) * (pushes[k].angle > 0.0 ? 1.0 : -1.0);
-      cost += pushMisfit(pushed[k], kinematics.bodyMatrix().row(static_cast<Eigen::Index>(p)), way) /
-              static_cast<double>(pushes.size());
+      cost += pushMisfit(pushed[k], directions[p], way) / static_cast<double>(pushes.size());
     }
     return cost;
   };

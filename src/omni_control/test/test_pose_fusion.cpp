@@ -324,6 +324,8 @@ TEST(PoseFusion, APositionOnlyFixKeepsTheOdometryHeading) {
   ASSERT_EQ(f.addFix(3.2, {0.36, 1.2, 0.32 + 0.3}, 3.22, true), FixResult::Accepted);
   feed(4.92);
   EXPECT_EQ(f.addFix(4.9, {0.37, 1.2, 0.0}, 4.92, false), FixResult::Accepted);
+  EXPECT_EQ(f.acceptedPositionOnly(), 2u);
+  EXPECT_EQ(f.accepted(), 4u);
   // reset() forgets the full fix.
   f.reset();
   for (int i = 0; i <= 10; ++i) ASSERT_TRUE(f.addOdometry(i * kOdomPeriod, {}));

@@ -281,6 +281,11 @@ void MarkerTracker::scan(const cv::Mat& bgr, const cv::Rect& area, std::vector<c
   }
 }
 
+Eigen::Matrix2d MarkerTracker::planeCovariance(const Blob& blob, double plane_z) const {
+  const Eigen::Matrix2d j = camera_.planeJacobian(blob.centroid, plane_z);
+  return config_.centroid_sigma * config_.centroid_sigma * j * j.transpose();
+}
+
 double MarkerTracker::expectedRadius(const cv::Point2d& pixel, double plane_z) const {
   Eigen::Vector3d w;
   if (!camera_.pixelToPlane(pixel, plane_z, w)) return 0.0;
@@ -435,10 +440,8 @@ Detection MarkerTracker::choosePair(const std::vector<Candidate>& blue,
   d.y = base.y();
 
   // Covariance from the centroid noise through the exact camera model.
-  const double var = config_.centroid_sigma * config_.centroid_sigma;
-  const Eigen::Matrix2d jb = camera_.planeJacobian(best_b->blob.centroid, layout_.centre.z());
-  const Eigen::Matrix2d jg = camera_.planeJacobian(best_g->blob.centroid, layout_.heading.z());
-  const Eigen::Matrix2d sb = var * jb * jb.transpose(), sg = var * jg * jg.transpose();
+  const Eigen::Matrix2d sb = planeCovariance(best_b->blob, layout_.centre.z());
+  const Eigen::Matrix2d sg = planeCovariance(best_g->blob, layout_.heading.z());
   const double length = along.norm();
   const Eigen::Vector2d normal(-along.y() / length, along.x() / length);
   d.covariance.topLeftCorner<2, 2>() = sb;
@@ -503,10 +506,8 @@ Detection MarkerTracker::process(const cv::Mat& bgr) {
       d.x = b.world.x() - layout_.centre.x();
       d.y = b.world.y() - layout_.centre.y();
       d.yaw = last_.yaw;
-      const double var = config_.centroid_sigma * config_.centroid_sigma;
-      const Eigen::Matrix2d jb = camera_.planeJacobian(b.blob.centroid, layout_.centre.z());
       d.covariance.setZero();
-      d.covariance.topLeftCorner<2, 2>() = var * jb * jb.transpose();
+      d.covariance.topLeftCorner<2, 2>() = planeCovariance(b.blob, layout_.centre.z());
       d.centre = b.blob;
       if (!checkFinite(d).empty()) d.position_only = false;
       last_.centre = b.blob;  // the region of interest follows the centre ball

@@ -144,6 +144,8 @@ class PoseFusion {
   double lastDelay() const { return last_delay_; }
 
   std::uint64_t accepted() const { return counts_[0]; }
+  // Of those, position-only fixes (the heading ball hidden).
+  std::uint64_t acceptedPositionOnly() const { return position_only_; }
   std::uint64_t count(FixResult result) const { return counts_[static_cast<std::size_t>(result)]; }
   std::uint64_t rejected() const;
 
@@ -162,6 +164,7 @@ class PoseFusion {
   double last_delay_;
   std::deque<double> arrivals_;  // of accepted fixes, within rate_window
   std::array<std::uint64_t, kFixResultCount> counts_{};
+  std::uint64_t position_only_ = 0;
 };
 
 }  // namespace omni_control

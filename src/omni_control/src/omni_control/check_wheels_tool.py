@@ -9,6 +9,7 @@ mirrored units and swapped cables (wheel_check)."""
 import argparse
 import math
 import sys
+import time
 
 from omni_control import wheel_check
 
@@ -58,8 +59,7 @@ def on_blocks(args):
     from omni_msgs.srv import TestWheel
     rospy.wait_for_service('/omni_control/test_wheel', timeout=30.0)
     test = rospy.ServiceProxy('/omni_control/test_wheel', TestWheel)
-    # Twice the time the turn needs at the speed, plus the driver's response.
-    timeout = min(10.0, 2.0 * args.angle / args.speed + 1.0)
+    timeout = wheel_check.test_timeout(args.angle, args.speed)
     results = []
     for joint in args.joints.split(','):
         res = call_test(rospy, test, joint=joint, speed=args.speed, angle=args.angle, timeout=timeout)
@@ -117,7 +117,6 @@ def camera(args):
             rate.sleep()
 
     # The base's subscriber connects in wall time, whatever the simulation's speed.
-    import time
     deadline = time.monotonic() + 10.0
     while pub.get_num_connections() == 0:
         if time.monotonic() > deadline or rospy.is_shutdown():
@@ -137,7 +136,7 @@ def camera(args):
     rospy.wait_for_service('/omni_control/test_wheel', timeout=30.0)
     from omni_msgs.srv import TestWheel
     test = rospy.ServiceProxy('/omni_control/test_wheel', TestWheel)
-    timeout = 2.0 * wheel_check.PUSH_ANGLE / wheel_check.PUSH_SPEED + 1.0
+    timeout = wheel_check.test_timeout(wheel_check.PUSH_ANGLE, wheel_check.PUSH_SPEED)
     for j, joint in enumerate(JOINTS):
         for angle in (wheel_check.PUSH_ANGLE, -wheel_check.PUSH_ANGLE):
             before = rest_pose()

@@ -53,6 +53,12 @@ PUSH_ANGLE = 1.5
 PUSH_SPEED = 1.0
 
 
+def test_timeout(angle, speed):
+    """s the single-wheel test may take: twice what the turn needs at the speed, plus the
+    driver's response, at most the service's 10 s."""
+    return min(10.0, 2.0 * abs(angle) / speed + 1.0)
+
+
 def displacement(start, end):
     """(x, y, yaw) of `end` in the body frame of `start`, both (x, y, yaw) in world."""
     c, s = math.cos(start[2]), math.sin(start[2])
@@ -66,10 +72,8 @@ def camera_findings(joints, station_of, sign, confident):
     exchanging the two joints' entries in cunet.yaml, a mirrored unit by its direction. Raises
     RuntimeError when the motions could not tell the wirings apart."""
     if not confident:
-        raise RuntimeError('the body motions could not tell the best wiring from the next: slip, the camera '
-                           'losing the robot, or two wirings that move the base alike (the camera sees only the '
-                           'rigid motion, not how hard the wheels fight); run it again, and if it repeats, trace '
-                           'the cables by hand')
+        raise RuntimeError('the motions could not tell the best wiring from the next (slip, or the camera '
+                           'losing the robot); run it again, and if it repeats, trace the cables by hand')
     out = []
     for p, q in enumerate(station_of):
         if q != p and p < q and station_of[q] == p:

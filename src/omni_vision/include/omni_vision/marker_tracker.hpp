@@ -143,6 +143,9 @@ class MarkerTracker {
   bool candidateAt(const cv::Mat& bgr, const cv::Point& pixel, const HsvRange& range, int colour,
                    double plane_z, Candidate& out) const;
   double expectedRadius(const cv::Point2d& pixel, double plane_z) const;
+  // The covariance (m²) on its plane of a ball's centre, from the centroid noise through the
+  // exact camera model.
+  Eigen::Matrix2d planeCovariance(const Blob& blob, double plane_z) const;
   Detection search(const cv::Mat& bgr, const std::vector<cv::Rect>& areas);
   Detection choosePair(const std::vector<Candidate>& blue, const std::vector<Candidate>& green) const;
 
