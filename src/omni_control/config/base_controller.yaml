@@ -45,4 +45,5 @@ wheel_test:
   max_angle: 3.14159265   # rad: half a turn
   max_timeout: 10.0       # s
   settle: 0.3             # s at zero after turning, before the result
+  release: 0.05           # s with the drive off after settling: clears a blocked wheel's stored push
   moving_fraction: 0.2    # of the angle: less is not moving; less than 1 - this is slow

@@ -75,6 +75,7 @@ WheelTestLimits readWheelTestLimits(const ros::NodeHandle& pnh) {
   l.max_angle = readRange(pnh, "wheel_test/max_angle", d.max_angle, 0.0, M_PI);
   l.max_timeout = readRange(pnh, "wheel_test/max_timeout", d.max_timeout, 0.0, 10.0);
   l.settle = readRange(pnh, "wheel_test/settle", d.settle, 0.0, 5.0, false);
+  l.release = readRange(pnh, "wheel_test/release", d.release, 0.0, 1.0);
   l.moving_fraction = readRange(pnh, "wheel_test/moving_fraction", d.moving_fraction, 0.0, 1.0);
   return l;
 }
@@ -378,10 +379,8 @@ void ControlLoop::watchWheels(double t, const omni_hw::HardwareHealth& health, c
     if (wheel_test_->finished() != before) test_done_.notify_all();
   }
   hw_->setBenchCurrent(wheel_test_->running());
-  // A wheel tested alone turns with the others' drives cut: a held wheel whose loop is
-  // positive feedback would run away from any creep.
   for (std::size_t i = 0; i < joints_.size(); ++i)
-    hw_->setDriveEnabled(i, !runaway_->tripped() && (!wheel_test_->running() || wheel_test_->wheel() == i));
+    hw_->setDriveEnabled(i, !runaway_->tripped() && wheel_test_->driveEnabled(i));
   if (runaway_->tripped()) commands.setZero();
 }
 

@@ -17,6 +17,7 @@ std::string validate(const WheelTestLimits& l) {
                      checkRange("parameter 'wheel_test/max_angle'", l.max_angle, 0.0, 2.0 * M_PI),
                      checkRange("parameter 'wheel_test/max_timeout'", l.max_timeout, 0.0, 60.0),
                      checkRange("parameter 'wheel_test/settle'", l.settle, 0.0, 5.0, false),
+                     checkRange("parameter 'wheel_test/release'", l.release, 0.0, 1.0),
                      checkRange("parameter 'wheel_test/moving_fraction'", l.moving_fraction, 0.0, 1.0)});
 }
 
@@ -71,6 +72,11 @@ void WheelTest::finish(double now, WheelTestResult::Outcome o, const std::string
   ++finished_;
 }
 
+bool WheelTest::driveEnabled(std::size_t i) const {
+  if (!running()) return true;
+  return phase_ != Phase::Releasing && i == request_.wheel;
+}
+
 void WheelTest::abort(double now, const std::string& why) {
   if (running()) finish(now, WheelTestResult::Outcome::Aborted, why);
 }
@@ -99,7 +105,12 @@ std::vector<double> WheelTest::update(double now, const std::vector<double>& pos
       return commands;
     }
   }
-  if (now - settle_from_ < limits_.settle) return commands;
+  if (phase_ == Phase::Settling) {
+    if (now - settle_from_ < limits_.settle) return commands;
+    phase_ = Phase::Releasing;
+    release_from_ = now;
+  }
+  if (now - release_from_ < limits_.release) return commands;
   std::ostringstream m;
   m << "turned " << pending_.turned << " rad of " << request_.angle << ", peak " << pending_.peak_speed << " rad/s";
   if (along < limits_.moving_fraction * want)

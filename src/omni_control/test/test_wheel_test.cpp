@@ -1,5 +1,5 @@
 // The single-wheel test's state machine: bounds and refusals, a healthy wheel, a wheel that
-// does not move, a runaway, an abort, and the timeout.
+// does not move, a runaway, an abort, the timeout, and which drives are on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,7 +64,7 @@ TEST(WheelTest, AHealthyWheelTurnsTheAngleAtTheSpeedThenStops) {
   EXPECT_EQ(res.outcome, Outcome::Ok) << res.message;
   EXPECT_NEAR(res.turned, -3.0, 2 * kDt);  // stops within a cycle of the angle
   EXPECT_NEAR(res.peak_speed, 1.0, 1e-12);
-  EXPECT_NEAR(res.duration, 3.0 + 0.3, 3 * kDt);  // turning, then settling
+  EXPECT_NEAR(res.duration, 3.0 + 0.3 + 0.05, 3 * kDt);  // turning, settling, then released
   EXPECT_FALSE(test.running());
 }
 
@@ -75,7 +75,7 @@ TEST(WheelTest, AWheelThatDoesNotMoveTimesOut) {
   ASSERT_EQ(test.start(r, 0.0, false, false, std::vector<double>(4, 0.0)), "");
   const auto res = run(test, 0.0);
   EXPECT_EQ(res.outcome, Outcome::NotMoving) << res.message;
-  EXPECT_NEAR(res.duration, 2.0 + 0.3, 3 * kDt);
+  EXPECT_NEAR(res.duration, 2.0 + 0.3 + 0.05, 3 * kDt);
   // One turning at a third of its command is short of the angle.
   ASSERT_EQ(test.start(r, 0.0, false, false, std::vector<double>(4, 0.0)), "");
   EXPECT_EQ(run(test, 1.0 / 3.0).outcome, Outcome::Slow);
@@ -96,4 +96,37 @@ TEST(WheelTest, ARunawayEndsTheTestAtOnceAndAnAbortToo) {
   EXPECT_EQ(test.finished(), 2u);
   // Commands outside a test are zero.
   for (double c : test.update(2.0, std::vector<double>(4, 0.0), std::vector<double>(4, 0.0), false)) EXPECT_EQ(c, 0.0);
+}
+
+TEST(WheelTest, OnlyTheTestedDriveIsOnAndItIsCutBeforeTheResult) {
+  WheelTestLimits limits;
+  WheelTest test(4, limits);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(test.driveEnabled(i));  // no test: normal driving
+  WheelTestRequest r;
+  r.wheel = 1;
+  r.timeout = 1.0;
+  ASSERT_EQ(test.start(r, 0.0, false, false, std::vector<double>(4, 0.0)), "");
+  // A blocked wheel: it never turns, so its driver's integral holds a push at the end.
+  const std::vector<double> still(4, 0.0);
+  double t = 0.0;
+  double cut_from = -1.0, cut_until = -1.0;
+  for (; test.running() && t < 5.0; t += kDt) {
+    test.update(t, still, still, false);
+    if (!test.running()) break;
+    for (std::size_t i : {0u, 2u, 3u}) EXPECT_FALSE(test.driveEnabled(i)) << "wheel " << i << " at " << t;
+    if (!test.driveEnabled(1)) {
+      if (cut_from < 0.0) cut_from = t;
+      cut_until = t;
+    } else {
+      EXPECT_LT(cut_from, 0.0) << "the tested drive came back on before the result, at " << t;
+    }
+  }
+  EXPECT_EQ(test.result().outcome, Outcome::NotMoving);
+  // Cut after the timeout and the settling, for the release time, up to the result.
+  EXPECT_NEAR(cut_from, 1.0 + limits.settle, 2 * kDt);
+  EXPECT_NEAR(cut_until + kDt, 1.0 + limits.settle + limits.release, 2 * kDt);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(test.driveEnabled(i));  // every drive back on
+  WheelTestLimits bad;
+  bad.release = 0.0;
+  EXPECT_THROW(WheelTest(4, bad), std::invalid_argument);
 }

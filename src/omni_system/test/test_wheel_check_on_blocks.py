@@ -8,15 +8,19 @@ drives before the wheel passes 3 rad/s (the bench current gives it under 200 rad
 air), and the fix printed is rewiring. A stalled wheel is not_moving. A mirrored unit is
 healthy to its own driver: on blocks it passes.
 """
+import time
 import unittest
 
 import rospy
 import rostest
 from omni_msgs.srv import SetWheelFault, TestWheel
+from sensor_msgs.msg import JointState
 
 from omni_system.wheel_check_run import run_check
 
 MAX_RUNAWAY_SPEED = 3.0  # rad/s, the bound of the runaway stop
+# rad/s: a freed wheel with no stored push only settles from its encoder's last count.
+FREED_SPEED = 0.05
 
 
 def check():
@@ -69,6 +73,29 @@ class WheelCheckOnBlocks(unittest.TestCase):
         code, findings = check()
         self.assertEqual(code, 1)
         self.assertEqual([(f['joint'], f['finding']) for f in findings], [('wheel_3_joint', 'not_moving')])
+        # Freed, the blocked wheel keeps still: its drive was cut after its test, which cleared
+        # the push its speed loop had stored against the block (it leapt to 6.7 rad/s before).
+        states = []
+        sub = rospy.Subscriber('/joint_states', JointState, states.append)
+        rospy.wait_for_message('/joint_states', JointState, timeout=10.0)
+        self.set_fault('wheel_3_joint')
+        freed = rospy.Time.now()
+
+        def after():
+            return [m.velocity[m.name.index('wheel_3_joint')] for m in states if m.header.stamp >= freed]
+
+        # Half a second of sim time and 25 states (published at 50 Hz on the safety clock: at
+        # sim_speed 0 they come further apart in sim time).
+        deadline = time.monotonic() + 30.0
+        while (len(after()) < 25 or states[-1].header.stamp < freed + rospy.Duration(0.5)) and \
+                time.monotonic() < deadline and not rospy.is_shutdown():
+            time.sleep(0.01)
+        sub.unregister()
+        speeds = after()
+        self.assertGreaterEqual(len(speeds), 25)
+        self.assertLess(max(abs(v) for v in speeds), FREED_SPEED)
+        res = self.test_wheel(joint='wheel_3_joint', speed=1.0, angle=1.0, timeout=5.0)
+        self.assertEqual(res.outcome, 'ok', res.message)
 
     def test_refused_out_of_bounds(self):
         res = self.test_wheel(joint='wheel_0_joint', speed=2.0, angle=1.0, timeout=5.0)

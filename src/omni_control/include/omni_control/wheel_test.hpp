@@ -15,6 +15,9 @@ struct WheelTestLimits {
   double max_angle = 3.14159265358979;  // rad: half a turn
   double max_timeout = 10.0;      // s
   double settle = 0.3;            // s at zero after turning, before the result
+  // s with the tested drive off after settling: turning the bridge off clears the driver's
+  // speed-loop integral, so a blocked wheel's stored push does not leap out when it is freed.
+  double release = 0.05;
   // Below this fraction of the angle asked for, the wheel did not move.
   double moving_fraction = 0.2;
 };
@@ -55,19 +58,23 @@ class WheelTest {
   bool running() const { return phase_ != Phase::Idle; }
   // The wheel under test (valid while running()).
   std::size_t wheel() const { return request_.wheel; }
+  // Whether wheel i's drive is on: every one outside a test; only the tested one while it
+  // turns and settles (a held wheel whose loop is positive feedback would run away from any
+  // creep); none while it is released.
+  bool driveEnabled(std::size_t i) const;
   // The last finished test's result; `finished()` counts them, for a waiting caller.
   const WheelTestResult& result() const { return result_; }
   unsigned finished() const { return finished_; }
 
  private:
-  enum class Phase { Idle, Turning, Settling };
+  enum class Phase { Idle, Turning, Settling, Releasing };
   void finish(double now, WheelTestResult::Outcome o, const std::string& message);
 
   std::size_t wheels_;
   WheelTestLimits limits_;
   WheelTestRequest request_;
   Phase phase_ = Phase::Idle;
-  double started_ = 0.0, settle_from_ = 0.0;
+  double started_ = 0.0, settle_from_ = 0.0, release_from_ = 0.0;
   double start_position_ = 0.0;
   WheelTestResult result_, pending_;
   unsigned finished_ = 0;
