@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PREFIX ?= $(CURDIR)/$(BUILD_DIR)/install
 SUDO := $(shell [ "$$(id -u)" -eq 0 ] || echo sudo)
 
-.PHONY: all deps build demo demo-manual demo-paths demo-obstacle test test-paths test-obstacles test-kinematics nav-eval bench lint install install-test asan soak clean fuzz graph
+.PHONY: all deps build demo demo-manual demo-paths demo-obstacle test test-paths test-obstacles test-kinematics nav-eval latency bench lint install install-test asan soak clean fuzz graph
 
 all: build
 
@@ -63,6 +63,10 @@ test-kinematics: build
 # Goals planned round 50 seeded random layouts, judged against the truth (make test runs three).
 nav-eval: build
 	tools/nav_eval.sh $(BUILD_DIR)
+
+# The camera -> /cmd_vel latency at sim_speed 1 over a circle, by latency_probe (about a minute).
+latency: build
+	tools/latency.sh $(BUILD_DIR)
 
 # The package graph first (tools/check_package_graph.py: no dependency upward), then catkin_lint.
 lint: deps

@@ -385,6 +385,10 @@ void FollowerRos::onSimSync(const omni_msgs::SimSync::ConstPtr& msg) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     camera_until_ = msg->until.toSec();
+    if (camera_frames_.empty() || camera_until_ > camera_frames_.back() + kTimeEps)
+      camera_frames_.push_back(camera_until_);
+    else if (camera_until_ < camera_frames_.back() - kTimeEps)
+      camera_frames_.assign(1, camera_until_);  // a new simulation
     ++wake_seq_;
   }
   pose_cv_.notify_all();
@@ -1057,7 +1061,9 @@ void FollowerRos::runLockstep() {
   int missed = 0;                   // camera steps in a row that got no pose
   // The target after a step at `after` (lock held): the camera's frame if it comes first.
   auto chooseTarget = [&](double after) {
-    const double t = k * period, cu = camera_until_;
+    // The camera's first frame after `after`, from the syncs it has sent.
+    while (!camera_frames_.empty() && camera_frames_.front() <= after + kTimeEps) camera_frames_.pop_front();
+    const double t = k * period, cu = camera_frames_.empty() ? -1.0 : camera_frames_.front();
     camera_step = cu > after + kTimeEps && cu < t - kTimeEps && (missed < kMaxMissed || poseFresh(cu));
     target = camera_step ? cu : t;
     camera_done_at = -1.0;
@@ -1089,6 +1095,7 @@ void FollowerRos::runLockstep() {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         camera_until_ = -1.0;  // the old run's
+        camera_frames_.clear();
         pending_poses_.clear();
         missed = 0;
         chooseTarget(clock);
@@ -1118,6 +1125,7 @@ void FollowerRos::runLockstep() {
           ROS_WARN("follower: the camera (%s) did not move on from its frame at %.3f s; stepping without it",
                    camera_client_.c_str(), target);
           camera_until_ = -1.0;
+          camera_frames_.clear();
           camera_absent = true;
           ready = true;
         }
@@ -1148,6 +1156,7 @@ void FollowerRos::runLockstep() {
             ROS_WARN("follower: no sync of the camera (%s) %s; stepping without it until it syncs", camera_client_.c_str(),
                      camera_stale ? "since its last frame" : "yet");
             camera_until_ = -1.0;
+            camera_frames_.clear();
             camera_absent = true;
           } else {
             ready = false;

@@ -14,25 +14,41 @@ LatencyMatcher::LatencyMatcher(double commanding_window, double answer_window)
     throw std::invalid_argument("latency matcher: the windows must be positive");
 }
 
-void LatencyMatcher::expire(double t) {
-  for (std::deque<Waiting>* q : {&frames_, &fixes_, &fused_})
-    while (!q->empty() && t - q->front().t_frame > answer_window_) q->pop_front();
-  while (!answers_.empty() && t - answers_.front().t > answer_window_) answers_.pop_front();
+double LatencyMatcher::Frame::first() const {
+  double t = 1e300;
+  for (double v : {t_info, t_fix, t_fused})
+    if (v >= 0.0) t = std::min(t, v);
+  return t;
 }
 
-void LatencyMatcher::answered(Waiting w, double t) {
-  w.t_fused = t;
-  fused_.push_back(w);
+void LatencyMatcher::expire(double t) {
+  while (!frames_.empty() && t - frames_.front().first() > answer_window_) {
+    if (frames_.front().t_fused >= 0.0) ++unanswered_;
+    frames_.pop_front();
+  }
+  while (!answers_.empty() && t - answers_.front().t > answer_window_) answers_.pop_front();
+  while (!commands_.empty() && t - commands_.front() > answer_window_) commands_.pop_front();
+}
+
+LatencyMatcher::Frame* LatencyMatcher::record(std::int64_t stamp_ns, double t) {
+  for (Frame& f : frames_)
+    if (f.stamp == stamp_ns) return &f;
+  if (!commanding(t) || (!frames_.empty() && stamp_ns < frames_.back().stamp)) return nullptr;
+  frames_.push_back({stamp_ns});
+  return &frames_.back();
 }
 
 void LatencyMatcher::frame(std::int64_t stamp_ns, double t) {
   expire(t);
-  if (t - last_command_ > commanding_window_) return;  // the follower is not commanding
-  frames_.push_back({stamp_ns, t});
+  if (Frame* f = record(stamp_ns, t)) f->t_info = t;
+  // Older frames with no camera_info of their own by now never get one here.
+  while (!frames_.empty() && frames_.front().stamp < stamp_ns && frames_.front().t_info < 0.0) frames_.pop_front();
+  complete();
 }
 
 void LatencyMatcher::fix(std::int64_t stamp_ns, double t) {
   expire(t);
+  if (stamp_ns <= last_fix_stamp_) return;  // out of order: its frame was given up
   // A fused pose that came in before this fix answers it when stamped after the fix before it
   // (older ones answered fixes no frame here waited for).
   double answer = -1.0;
@@ -41,17 +57,13 @@ void LatencyMatcher::fix(std::int64_t stamp_ns, double t) {
     answers_.pop_front();
   }
   last_fix_stamp_ = stamp_ns;
-  for (auto it = frames_.begin(); it != frames_.end(); ++it)
-    if (it->stamp == stamp_ns) {
-      Waiting w = *it;
-      w.t_fix = t;
-      frames_.erase(frames_.begin(), it + 1);  // older frames got no fix: dropped by the tracker
-      if (answer >= 0.0)
-        answered(w, answer);
-      else
-        fixes_.push_back(w);
-      return;
-    }
+  // Older frames with no fix by now got none: the tracker dropped them.
+  while (!frames_.empty() && frames_.front().stamp < stamp_ns && frames_.front().t_fix < 0.0) frames_.pop_front();
+  if (Frame* f = record(stamp_ns, t)) {
+    f->t_fix = t;
+    if (answer >= 0.0) f->t_fused = answer;
+  }
+  complete();
 }
 
 void LatencyMatcher::fused(std::int64_t stamp_ns, double t) {
@@ -60,11 +72,14 @@ void LatencyMatcher::fused(std::int64_t stamp_ns, double t) {
   const bool on_fix = stamp_ns == last_fused_stamp_;
   last_fused_stamp_ = stamp_ns;
   if (!on_fix) return;
-  for (auto it = fixes_.begin(); it != fixes_.end(); ++it)
-    if (it->stamp >= stamp_ns) {
-      const Waiting w = *it;
-      fixes_.erase(fixes_.begin(), it + 1);  // older fixes were refused: no fused pose answers them
-      answered(w, t);
+  for (auto it = frames_.begin(); it != frames_.end(); ++it)
+    if (it->t_fix >= 0.0 && it->t_fused < 0.0 && it->stamp >= stamp_ns) {
+      it->t_fused = t;
+      // Older fixes with no fused pose were refused by the fusion: none answers them.
+      frames_.erase(std::remove_if(frames_.begin(), it,
+                                   [](const Frame& f) { return f.t_fix >= 0.0 && f.t_fused < 0.0; }),
+                    it);
+      complete();
       return;
     }
   answers_.push_back({stamp_ns, t});
@@ -73,9 +88,22 @@ void LatencyMatcher::fused(std::int64_t stamp_ns, double t) {
 void LatencyMatcher::command(double t) {
   expire(t);
   last_command_ = t;
-  for (const Waiting& w : fused_)
-    samples_.push_back({t - w.t_frame, w.t_fix - w.t_frame, w.t_fused - w.t_frame, t - w.t_fused});
-  fused_.clear();
+  commands_.push_back(t);
+  complete();
+}
+
+void LatencyMatcher::complete() {
+  for (auto it = frames_.begin(); it != frames_.end();) {
+    const Frame& f = *it;
+    const auto cmd = std::upper_bound(commands_.begin(), commands_.end(), f.t_fused);
+    if (f.t_info < 0.0 || f.t_fix < 0.0 || f.t_fused < 0.0 || cmd == commands_.end()) {
+      ++it;
+      continue;
+    }
+    const double t0 = f.first();
+    samples_.push_back({f.stamp, *cmd - t0, f.t_fix - t0, f.t_fused - t0, *cmd - f.t_fused});
+    it = frames_.erase(it);
+  }
 }
 
 std::string LatencyMatcher::summary(std::vector<double> v) {
@@ -102,7 +130,8 @@ std::string LatencyMatcher::report() const {
   }
   return std::to_string(samples_.size()) + " frames: camera image -> cmd_vel " + summary(total) +
          "; image -> fix " + summary(a) + "; image -> fused pose " + summary(b) + "; fused pose -> cmd_vel " +
-         summary(c);
+         summary(c) + "; " + std::to_string(unanswered_) + " fused poses with no command within " +
+         std::to_string(static_cast<int>(std::lround(answer_window_ * 1e3))) + " ms";
 }
 
 }  // namespace omni_control

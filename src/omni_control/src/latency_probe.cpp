@@ -3,10 +3,11 @@
 // it comes in (callbacks inline), on the monotonic clock: /camera/camera_info (published with
 // each image, with its header, without copying the image), /omni_vision/pose, /omni_control/pose
 // and /cmd_vel. omni_control::LatencyMatcher pairs them. Prints the statistics every
-// ~report_every frames (default 300) and at exit.
+// ~report_every frames (default 300) and at exit; ~csv names a file for every frame's hops.
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <string>
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -34,24 +35,39 @@ class Probe {
   }
   void report() {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::printf("latency probe, %s\n", matcher_.report().c_str());
+    std::printf("latency probe, %s (received: %zu images, %zu fixes, %zu fused poses, %zu commands)\n",
+                matcher_.report().c_str(), counts_[0], counts_[1], counts_[2], counts_[3]);
     std::fflush(stdout);
+  }
+  // One line a frame: its stamp (s) and each hop (ms), to find which frames are slow.
+  bool writeCsv(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::fprintf(f, "stamp,total_ms,fix_ms,fused_ms,command_ms\n");
+    for (const auto& s : matcher_.samples())
+      std::fprintf(f, "%.6f,%.3f,%.3f,%.3f,%.3f\n", s.stamp_ns * 1e-9, s.total * 1e3, s.frame_to_fix * 1e3,
+                   s.frame_to_fused * 1e3, s.fused_to_command * 1e3);
+    return std::fclose(f) == 0;
   }
 
  private:
   void onInfo(const sensor_msgs::CameraInfo::ConstPtr& m) {
     const double t = monotonic();
     std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_[0];
     matcher_.frame(static_cast<std::int64_t>(m->header.stamp.toNSec()), t);
   }
   void onFix(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
     const double t = monotonic();
     std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_[1];
     matcher_.fix(static_cast<std::int64_t>(m->header.stamp.toNSec()), t);
   }
   void onFused(const nav_msgs::Odometry::ConstPtr& m) {
     const double t = monotonic();
     std::lock_guard<std::mutex> lock(mutex_);
+    ++counts_[2];
     matcher_.fused(static_cast<std::int64_t>(m->header.stamp.toNSec()), t);
   }
   void onCommand(const geometry_msgs::Twist::ConstPtr&) {
@@ -59,6 +75,7 @@ class Probe {
     bool due = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      ++counts_[3];
       const std::size_t before = matcher_.samples().size();
       matcher_.command(t);
       const std::size_t n = matcher_.samples().size();
@@ -69,6 +86,7 @@ class Probe {
 
   std::size_t report_every_;
   std::mutex mutex_;
+  std::size_t counts_[4] = {0, 0, 0, 0};  // images, fixes, fused poses, commands received
   omni_control::LatencyMatcher matcher_;
   omni_description::InlineCallbackQueue queue_;  // outlives the subscribers
   ros::Subscriber info_, fix_, fused_, cmd_;
@@ -85,8 +103,13 @@ int main(int argc, char** argv) {
               report_every);
     return 1;
   }
+  const std::string csv = pnh.param("csv", std::string());
   Probe probe(nh, report_every);
   ros::spin();
   probe.report();
+  if (!csv.empty() && !probe.writeCsv(csv)) {
+    ROS_ERROR("latency probe: cannot write '%s'", csv.c_str());
+    return 1;
+  }
   return 0;
 }

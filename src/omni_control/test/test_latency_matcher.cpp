@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +57,7 @@ TEST(LatencyMatcher, CountsOnlyWhileCommandingAndDropsFramesWithNoFix) {
   m.fused(3, 0.092);
   m.command(5.0);
   EXPECT_EQ(m.samples().size(), 1u);
+  EXPECT_EQ(m.unanswered(), 1u);
   EXPECT_THROW(LatencyMatcher(0.0, 1.0), std::invalid_argument);
 }
 
@@ -81,6 +85,39 @@ TEST(LatencyMatcher, AFusedPoseThatOvertakesItsFixStillAnswersIt) {
   m.command(0.0440);
   ASSERT_EQ(m.samples().size(), 2u);
   EXPECT_NEAR(m.samples()[1].frame_to_fused, 0.0007, 1e-9);
+}
+
+TEST(LatencyMatcher, MessagesHandedOverInAnyOrderPairTheSame) {
+  // The same frame, its parts arriving in three orders: the frame's time is the earliest
+  // arrival, and the command is the first after the fused pose, even one seen before the fix.
+  struct Order {
+    double info, fix, fused, command;
+  };
+  for (const Order o : {Order{0.0100, 0.0102, 0.0104, 0.0106}, Order{0.0103, 0.0100, 0.0101, 0.0102},
+                        Order{0.0100, 0.0105, 0.0102, 0.0103}}) {
+    LatencyMatcher m;
+    m.command(0.000);
+    m.fused(80, 0.005);  // on the odometry stamped 80
+    m.command(0.0099);   // that odometry's step
+    // Deliver the four in the order of their times.
+    std::vector<std::pair<double, int>> events{{o.info, 0}, {o.fix, 1}, {o.fused, 2}, {o.command, 3}};
+    std::sort(events.begin(), events.end());
+    for (const auto& [t, what] : events) {
+      if (what == 0) m.frame(100, t);
+      if (what == 1) m.fix(100, t);
+      if (what == 2) m.fused(80, t);  // on the fix stamped 100: the odometry's stamp again
+      if (what == 3) m.command(t);
+    }
+    m.command(0.030);  // the next step's: not the answer
+    ASSERT_EQ(m.samples().size(), 1u) << o.info << " " << o.fix;
+    const auto& s = m.samples()[0];
+    const double t0 = std::min({o.info, o.fix, o.fused});
+    EXPECT_NEAR(s.total, o.command - t0, 1e-9);
+    EXPECT_NEAR(s.frame_to_fix, o.fix - t0, 1e-9);
+    EXPECT_NEAR(s.fused_to_command, o.command - o.fused, 1e-9);
+    EXPECT_EQ(s.stamp_ns, 100);
+    EXPECT_EQ(m.unanswered(), 0u);
+  }
 }
 
 TEST(LatencyMatcher, Summary) {
