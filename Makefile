@@ -64,7 +64,7 @@ test-kinematics: build
 nav-eval: build
 	tools/nav_eval.sh $(BUILD_DIR)
 
-# The camera -> /cmd_vel latency at sim_speed 1 over a circle, by latency_probe (about a minute).
+# The camera -> /cmd_vel latency at sim_speed 1 over a circle, by latency_probe, beside its baseline (45 s).
 latency: build
 	tools/latency.sh $(BUILD_DIR)
 

@@ -29,6 +29,8 @@
   <arg name="kinematics" default="" doc="a calibrated wheel geometry YAML (wheel_radius, wheel_distance) for the controller and the odometry; empty: the URDF's"/>
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
+  <arg name="camera_steps" default="true"
+       doc="false: the follower steps at its 50 Hz only, each fix acted on at the next step (the baseline of make latency)"/>
   <arg name="hardware" default="bullet" doc="fake hardware: bullet (physics) or loopback (ideal wheels)"/>
   <arg name="obstacles" default="" doc="a YAML list of obstacles to place in the world ($(find omni_sim)/config/obstacles_example.yaml)"/>
   <arg name="floor_model" default=""
@@ -73,6 +75,7 @@
     <arg name="goal_yaw" value="$(arg goal_yaw)"/>
     <arg name="joy" value="$(arg joy)"/>
     <arg name="joy_dev" value="$(arg joy_dev)"/>
+    <arg name="camera_steps" value="$(arg camera_steps)"/>
   </include>
   </group>
 

@@ -9,6 +9,7 @@
   <arg name="goal_yaw" default="0.0"/>
   <arg name="joy" default="false"/>
   <arg name="joy_dev" default="/dev/input/js0"/>
+  <arg name="camera_steps" default="true" doc="false: the follower steps at its rate only (the latency baseline)"/>
 
   <!-- Frames: world -> map identity for clients that use map. -->
   <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_map" clear_params="true"
@@ -43,6 +44,7 @@
       <arg name="goal_x" value="$(arg goal_x)"/>
       <arg name="goal_y" value="$(arg goal_y)"/>
       <arg name="goal_yaw" value="$(arg goal_yaw)"/>
+      <arg name="camera_steps" value="$(arg camera_steps)"/>
     </include>
     <include file="$(find omni_control)/launch/teleop.launch">
       <arg name="joy" value="$(arg joy)"/>
