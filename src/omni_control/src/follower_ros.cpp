@@ -384,11 +384,11 @@ void FollowerRos::onSimSync(const omni_msgs::SimSync::ConstPtr& msg) {
   if (c != camera_client_ && "/" + c != camera_client_) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    camera_until_ = msg->until.toSec();
-    if (camera_frames_.empty() || camera_until_ > camera_frames_.back() + kTimeEps)
-      camera_frames_.push_back(camera_until_);
-    else if (camera_until_ < camera_frames_.back() - kTimeEps)
-      camera_frames_.assign(1, camera_until_);  // a new simulation
+    const double until = msg->until.toSec();
+    if (camera_frames_.empty() || until > camera_frames_.back() + kTimeEps)
+      camera_frames_.push_back(until);
+    else if (until < camera_frames_.back() - kTimeEps)
+      camera_frames_.assign(1, until);  // a new simulation
     ++wake_seq_;
   }
   pose_cv_.notify_all();
@@ -1061,8 +1061,8 @@ void FollowerRos::runLockstep() {
   int missed = 0;                   // camera steps in a row that got no pose
   // The target after a step at `after` (lock held): the camera's frame if it comes first.
   auto chooseTarget = [&](double after) {
-    // The camera's first frame after `after`, from the syncs it has sent.
-    while (!camera_frames_.empty() && camera_frames_.front() <= after + kTimeEps) camera_frames_.pop_front();
+    // The camera's first frame after `after`, from the syncs it has sent (the newest is kept).
+    while (camera_frames_.size() > 1 && camera_frames_.front() <= after + kTimeEps) camera_frames_.pop_front();
     const double t = k * period, cu = camera_frames_.empty() ? -1.0 : camera_frames_.front();
     camera_step = cu > after + kTimeEps && cu < t - kTimeEps && (missed < kMaxMissed || poseFresh(cu));
     target = camera_step ? cu : t;
@@ -1094,8 +1094,7 @@ void FollowerRos::runLockstep() {
       last_clock = clock;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        camera_until_ = -1.0;  // the old run's
-        camera_frames_.clear();
+        camera_frames_.clear();  // the old run's
         pending_poses_.clear();
         missed = 0;
         chooseTarget(clock);
@@ -1109,7 +1108,7 @@ void FollowerRos::runLockstep() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (camera_step) {
-        const bool camera_done = camera_until_ > target + kTimeEps;
+        const bool camera_done = cameraUntil() > target + kTimeEps;
         if (camera_done && camera_done_at < 0.0) camera_done_at = wall();
         act = !pending_poses_.empty();
         const double grace = pose_.pose ? kFixGrace : kFirstFixGrace;
@@ -1124,7 +1123,6 @@ void FollowerRos::runLockstep() {
         if (!ready && !camera_done && held_at >= 0.0 && wall() - held_at > bound) {
           ROS_WARN("follower: the camera (%s) did not move on from its frame at %.3f s; stepping without it",
                    camera_client_.c_str(), target);
-          camera_until_ = -1.0;
           camera_frames_.clear();
           camera_absent = true;
           ready = true;
@@ -1148,14 +1146,14 @@ void FollowerRos::runLockstep() {
         if (!ready && clock >= t - kTimeEps && sync_.sinceSent() > 0.2) ready = true;  // late pose: go on
         // The simulator got past the camera's last frame only after the camera's sync: wait
         // for it here too, so that the next target sees the camera's next frame.
-        const bool camera_stale = camera_until_ >= 0.0 && camera_until_ < t - kTimeEps;
+        const double camera_until = cameraUntil();
+        const bool camera_stale = camera_until >= 0.0 && camera_until < t - kTimeEps;
         // Nor has its first sync come yet: it may have gone before this thread subscribed.
-        const bool camera_unknown = !camera_client_.empty() && camera_until_ < 0.0 && !camera_absent;
+        const bool camera_unknown = !camera_client_.empty() && camera_until < 0.0 && !camera_absent;
         if (ready && (camera_stale || camera_unknown)) {
           if (wall() - target_at > 0.2) {
             ROS_WARN("follower: no sync of the camera (%s) %s; stepping without it until it syncs", camera_client_.c_str(),
                      camera_stale ? "since its last frame" : "yet");
-            camera_until_ = -1.0;
             camera_frames_.clear();
             camera_absent = true;
           } else {

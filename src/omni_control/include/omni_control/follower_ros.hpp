@@ -146,11 +146,12 @@ class FollowerRos {
   std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
   std::uint64_t poses_ = 0;     // poses taken in, so that a step knows one came
   std::string camera_client_;   // the simulated camera's lockstep client ("" = none)
-  double camera_until_ = -1.0;  // its newest sync: its next frame's time (negative: none)
-  // Each of its syncs' times not yet stepped past, oldest first: a frame due just after a
-  // step can have been published, and the camera have synced on to its next, before that
-  // step chooses its next target; the frame still gets its step.
+  // Its syncs' times (its frames') not yet stepped past, oldest first, and always its newest:
+  // a frame due just after a step can have been published, and the camera have synced on to
+  // its next, before that step chooses its next target; the frame still gets its step.
   std::deque<double> camera_frames_;
+  // Its newest sync: its next frame's time (negative: none). Lock held.
+  double cameraUntil() const { return camera_frames_.empty() ? -1.0 : camera_frames_.back(); }
   GoalLifecycle goals_;  // the follower, the hardware gate and the area goals are allowed in
   std::map<GoalId, Handle> handles_;  // the action goals pending or running
   WaypointCollector clicked_;         // rviz waypoints waiting for their 2D Nav Goal
