@@ -31,11 +31,12 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 # ROS-free core: kinematics, base controller and odometry, trajectory and PID follower, goal
 # checks, command mux, teleop, joystick events, pose fusion, the global planner on an
 # occupancy grid and its path checks, the kinematic calibration, the wheel test and runaway stop,
-# the wiring identification, the latency matcher (the URDF is read by omni_description_urdf).
+# the wiring identification, the latency matcher, the lockstep scheduler (the URDF is read by omni_description_urdf).
 add_library(${PROJECT_NAME}_core
   src/base_controller.cpp src/command_mux.cpp src/follower.cpp src/goal_lifecycle.cpp src/goal_validation.cpp
   src/grid_inflation.cpp src/grid_planner.cpp src/joy_publishing.cpp src/joystick.cpp
-  src/kinematic_calibration.cpp src/kinematics.cpp src/latency_matcher.cpp src/navigator.cpp
+  src/kinematic_calibration.cpp src/kinematics.cpp src/latency_matcher.cpp src/lockstep_scheduler.cpp
+  src/navigator.cpp
   src/occupancy_grid.cpp src/path_check.cpp src/path_goal.cpp src/path_trajectory.cpp src/pid.cpp
   src/pose_fusion.cpp src/robot_footprint.cpp src/runaway_detector.cpp src/safety_clock.cpp src/teleop.cpp
   src/trajectory.cpp src/wheel_calibration.cpp src/wheel_test.cpp src/wiring_identification.cpp)
@@ -108,7 +109,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_trajectory.cpp test/test_follower.cpp test/test_goal_lifecycle.cpp test/test_goal_validation.cpp
     test/test_path_goal.cpp test/test_path_trajectory.cpp test/test_pose_fusion.cpp test/test_runaway_detector.cpp
     test/test_safety_clock.cpp test/test_wheel_test.cpp test/test_wiring_identification.cpp
-    test/test_latency_matcher.cpp test/test_kinematic_calibration.cpp)
+    test/test_latency_matcher.cpp test/test_kinematic_calibration.cpp test/test_lockstep_scheduler.cpp)
   target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core ${omni_description_LIBRARIES} gtest_main)
   target_compile_definitions(test_${PROJECT_NAME}_core PRIVATE OMNI_URDF_PATH="${OMNI_URDF}")
 

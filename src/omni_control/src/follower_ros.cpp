@@ -127,6 +127,15 @@ FollowerRos::FollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::str
   world_frame_ = readParam<std::string>(pnh_, "world_frame", "world");
   if (world_frame_.empty()) throw ParameterError("parameter '" + pnh_.resolveName("world_frame") + "' is empty; allowed: a frame name");
   lockstep_ = readParam(pnh_, "lockstep", true) && ros::Time::isSimTime();
+  if (lockstep_) {
+    // The simulated camera's syncs say when its next frame comes: a step of its own then.
+    camera_client_ = readParam<std::string>(pnh_, "camera_sync_client", "/sim_camera");
+    if (!camera_client_.empty() && camera_client_[0] != '/') camera_client_ = "/" + camera_client_;
+    LockstepConfig lc;
+    lc.rate = rate_;
+    lc.camera = !camera_client_.empty();
+    lockstep_steps_.emplace(lc, [this](double now, const MeasuredPose& p) { return goals_.poseFresh(now, p); });
+  }
 
   FollowerConfig c;
   c.limits.linear = readAxisLimits(pnh_, "trajectory/linear", c.limits.linear);
@@ -270,9 +279,6 @@ void FollowerRos::start() {
     // process with use_sim_time roscpp already receives it, so this adds no connection.
     ros::NodeHandle clock_nh;
     clock_sub_ = omni_description::subscribeInline(clock_nh, "/clock", 10, &FollowerRos::onClock, this, inline_queue_);
-    // The simulated camera's syncs say when its next frame comes: a step of its own then.
-    camera_client_ = readParam<std::string>(pnh_, "camera_sync_client", "/sim_camera");
-    if (!camera_client_.empty() && camera_client_[0] != '/') camera_client_ = "/" + camera_client_;
     if (!camera_client_.empty())
       sim_sync_sub_ = omni_description::subscribeInline(clock_nh, "/sim/sync", 100, &FollowerRos::onSimSync, this, inline_queue_);
     lockstep_thread_ = omni_description::guardedThread("follower_step", [this] { runLockstep(); }, [this] { stopRobot(); });
@@ -342,19 +348,10 @@ void FollowerRos::onPose(const nav_msgs::Odometry::ConstPtr& msg) {
                       stamp - now, goals_.config().max_future);
     return;
   }
-  const double last = pending_poses_.empty() ? pose_.stamp : pending_poses_.back().stamp;
-  if (stamp < last - kTimeEps) {
-    // Time went back (a simulator restart): start afresh rather than mix two histories.
-    pose_period_ = 0.0;
-  } else if (last > 0.0 && stamp > last) {
-    const double gap = stamp - last;
-    pose_period_ = pose_period_ > 0.0 ? 0.9 * pose_period_ + 0.1 * gap : gap;
-  }
-  // In lockstep a pose takes effect at a step, in the order they came (runLockstep): an
+  // In lockstep a pose takes effect at a step, in the order they came (LockstepScheduler): an
   // odometry's pose and a fix's of the same instant may come together.
   if (lockstep_) {
-    if (stamp < last - kTimeEps) pending_poses_.clear();
-    pending_poses_.push_back({Pose2D{p.position.x, p.position.y, yaw}, stamp});
+    lockstep_steps_->addPose({Pose2D{p.position.x, p.position.y, yaw}, stamp});
   } else {
     pose_.pose = Pose2D{p.position.x, p.position.y, yaw};
     pose_.stamp = stamp;
@@ -384,11 +381,7 @@ void FollowerRos::onSimSync(const omni_msgs::SimSync::ConstPtr& msg) {
   if (c != camera_client_ && "/" + c != camera_client_) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const double until = msg->until.toSec();
-    if (camera_frames_.empty() || until > camera_frames_.back() + kTimeEps)
-      camera_frames_.push_back(until);
-    else if (until < camera_frames_.back() - kTimeEps)
-      camera_frames_.assign(1, until);  // a new simulation
+    lockstep_steps_->addCameraSync(msg->until.toSec());
     ++wake_seq_;
   }
   pose_cv_.notify_all();
@@ -1026,163 +1019,69 @@ void FollowerRos::sendSync(double until) {
   sync_.send(until, published);
 }
 
-// In simulation: step k runs at exactly t_k = k / rate of simulated time, with the pose
-// of t_k, and the simulator is not let past t_k before the step's command is in. So the
-// same run results at any sim_speed.
-//
-// A camera frame's fix is acted on at once, not at the next t_k: a camera frame due before
-// t_k gets a step of its own at the camera's sync time (the simulator waits for the camera
-// there anyway), held until the camera has published and the fused pose of its fix is in.
-// Whether such a step runs, and on what, is thus decided by simulated time, and the fusion
-// has taken the fix in before the simulator reaches the next odometry. A fix not in
-// kFixGrace of wall time after the camera moved on is taken as none (the tracker found no
-// robot; kFirstFixGrace before the first pose, whose connection may still be being made);
-// after kMaxMissed of those in a row, frames get no step until the pose is fresh again, so
-// that a camera that sees no robot does not slow the simulation down. The camera's syncs
-// are followed on /sim/sync.
+// In simulation: the steps as LockstepScheduler decides them, each at its simulated time,
+// and the simulator let on after each step's command.
 void FollowerRos::runLockstep() {
-  constexpr double kFixGrace = 0.05;  // s of wall time; the fix leaves before the camera's sync
-  constexpr double kFirstFixGrace = 0.5;
-  constexpr double kCameraSilence = 0.15;  // s of wall time at its frame: the camera is gone
-  constexpr int kMaxMissed = 3;
-  const double period = 1.0 / rate_;
+  using Action = LockstepDecision::Action;
+  using Note = LockstepDecision::Note;
   auto wall = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
   while (running_ && ros::ok() && ros::Time::now().isZero())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::int64_t k = static_cast<std::int64_t>(std::floor(ros::Time::now().toSec() * rate_ + kTimeEps)) + 1;
-  double last_clock = ros::Time::now().toSec();
-  double target = k * period;       // what the simulator was last told it may run to
-  bool camera_step = false;         // target is a camera frame's, before t_k
-  double camera_done_at = -1.0;     // wall time the camera was seen past target
-  double target_at = wall();        // wall time target was set (a resent sync does not count)
-  double held_at = -1.0;            // wall time the clock was seen at the camera's frame
-  bool camera_framed = false;       // the camera has moved on from a frame of ours before
-  bool camera_absent = false;       // no sync of the camera's seen in time: steps go without it
-  int missed = 0;                   // camera steps in a row that got no pose
-  // The target after a step at `after` (lock held): the camera's frame if it comes first.
-  auto chooseTarget = [&](double after) {
-    // The camera's first frame after `after`, from the syncs it has sent (the newest is kept).
-    while (camera_frames_.size() > 1 && camera_frames_.front() <= after + kTimeEps) camera_frames_.pop_front();
-    const double t = k * period, cu = camera_frames_.empty() ? -1.0 : camera_frames_.front();
-    camera_step = cu > after + kTimeEps && cu < t - kTimeEps && (missed < kMaxMissed || poseFresh(cu));
-    target = camera_step ? cu : t;
-    camera_done_at = -1.0;
-    held_at = -1.0;
-    target_at = wall();
-    return target;
-  };
+  double target = 0.0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    chooseTarget(last_clock);
+    target = lockstep_steps_->start(std::max(ros::Time::now().toSec(), sim_clock_), wall());
   }
   sendSync(target);
   while (running_ && ros::ok()) {
-    const double t = k * period;
-    double clock = 0.0;
+    LockstepInput in;
+    LockstepDecision d;
     std::uint64_t seen = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      // From here on a clock at or past t wakes this thread (onClock).
-      wake_clock_ = t;
+      // From here on a clock at or past the step's time wakes this thread (onClock).
+      wake_clock_ = lockstep_steps_->wakeTime();
       seen = wake_seq_;
-      clock = std::max(ros::Time::now().toSec(), sim_clock_);
+      in.clock = std::max(ros::Time::now().toSec(), sim_clock_);
+      in.wall = wall();
+      in.clock_step = clock_step_;
+      in.since_sync = sync_.sinceSent();
+      d = lockstep_steps_->decide(in);
+      if (d.pose) pose_ = *d.pose;
+      target = lockstep_steps_->target();
     }
-    if (clock < last_clock - kTimeEps) {
-      // The clock went back (simulator restarted): join it again.
-      ROS_WARN("follower: simulated time went back from %.3f to %.3f s; joining again", last_clock, clock);
-      k = static_cast<std::int64_t>(std::floor(clock * rate_ + kTimeEps)) + 1;
-      last_clock = clock;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        camera_frames_.clear();  // the old run's
-        pending_poses_.clear();
-        missed = 0;
-        chooseTarget(clock);
-      }
-      sendSync(target);
+    switch (d.note) {
+      case Note::None: break;
+      case Note::ClockWentBack:
+        ROS_WARN("follower: simulated time went back from %.3f to %.3f s; joining again", d.clock_was, in.clock);
+        break;
+      case Note::CameraStuck:
+        ROS_WARN("follower: the camera (%s) did not move on from its frame at %.3f s; stepping without it",
+                 camera_client_.c_str(), d.time);
+        break;
+      case Note::CameraSilentSince:
+      case Note::CameraSilentYet:
+        ROS_WARN("follower: no sync of the camera (%s) %s; stepping without it until it syncs", camera_client_.c_str(),
+                 d.note == Note::CameraSilentSince ? "since its last frame" : "yet");
+        break;
+    }
+    if (d.action == Action::Step) {
+      tick(ros::Time(d.time), d.until);
       continue;
     }
-    last_clock = clock;
-    bool ready = false, act = true;
-    double step_time = t, sync_until = -1.0;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (camera_step) {
-        const bool camera_done = cameraUntil() > target + kTimeEps;
-        if (camera_done && camera_done_at < 0.0) camera_done_at = wall();
-        act = !pending_poses_.empty();
-        const double grace = pose_.pose ? kFixGrace : kFirstFixGrace;
-        ready = camera_done && (act || wall() - camera_done_at > grace);
-        if (camera_done) camera_framed = true;
-        // A camera that dies at its frame never moves on; the simulator drops it at once, and
-        // this step goes on soon after: its frames take milliseconds (the first one, with the
-        // scene to build and connections to make, longer).
-        const double step = clock_step_ > 0.0 ? clock_step_ : 0.002;
-        if (!camera_done && held_at < 0.0 && clock > target - step + kTimeEps) held_at = wall();
-        const double bound = camera_framed ? kCameraSilence : kFirstFixGrace;
-        if (!ready && !camera_done && held_at >= 0.0 && wall() - held_at > bound) {
-          ROS_WARN("follower: the camera (%s) did not move on from its frame at %.3f s; stepping without it",
-                   camera_client_.c_str(), target);
-          camera_frames_.clear();
-          camera_absent = true;
-          ready = true;
-        }
-        if (ready) {
-          for (; !pending_poses_.empty(); pending_poses_.pop_front()) pose_ = pending_poses_.front();
-          missed = act ? 0 : missed + 1;
-          step_time = target;
-          sync_until = chooseTarget(target);
-        }
-      } else {
-        // Poses older than t are taken now; the first of t (odometry's) by this step.
-        for (; !pending_poses_.empty() && pending_poses_.front().stamp < t - kTimeEps; pending_poses_.pop_front())
-          pose_ = pending_poses_.front();
-        const bool pose_of_t_in = !pending_poses_.empty();
-        const bool have_pose_of_t = pose_of_t_in || (pose_.pose && pose_.stamp >= t - kTimeEps);
-        // No pose to wait for if the source is dead, or its next one is not due by t.
-        const bool source_dead = !poseFresh(t);
-        const bool none_due = pose_.pose && pose_period_ > 0.0 && pose_.stamp + 0.5 * pose_period_ > t + kTimeEps;
-        ready = have_pose_of_t || (clock >= t - kTimeEps && (source_dead || none_due));
-        if (!ready && clock >= t - kTimeEps && sync_.sinceSent() > 0.2) ready = true;  // late pose: go on
-        // The simulator got past the camera's last frame only after the camera's sync: wait
-        // for it here too, so that the next target sees the camera's next frame.
-        const double camera_until = cameraUntil();
-        const bool camera_stale = camera_until >= 0.0 && camera_until < t - kTimeEps;
-        // Nor has its first sync come yet: it may have gone before this thread subscribed.
-        const bool camera_unknown = !camera_client_.empty() && camera_until < 0.0 && !camera_absent;
-        if (ready && (camera_stale || camera_unknown)) {
-          if (wall() - target_at > 0.2) {
-            ROS_WARN("follower: no sync of the camera (%s) %s; stepping without it until it syncs", camera_client_.c_str(),
-                     camera_stale ? "since its last frame" : "yet");
-            camera_frames_.clear();
-            camera_absent = true;
-          } else {
-            ready = false;
-          }
-        }
-        if (ready) {
-          if (pose_of_t_in) {
-            pose_ = pending_poses_.front();
-            pending_poses_.pop_front();
-          }
-          ++k;
-          sync_until = chooseTarget(t);
-        }
-      }
-    }
-    if (ready) {
-      if (act) tick(ros::Time(step_time), sync_until);
-      else sendSync(sync_until);
+    if (d.action == Action::Sync) {
+      sendSync(d.until);
       continue;
     }
-    if (sync_.sinceSent() > 1.0) {
+    if (in.since_sync > 1.0) {
       std::lock_guard<std::mutex> lock(mutex_);
       ROS_WARN_THROTTLE(5.0, "follower: step at %.3f s waits for the simulator (clock %.3f s, pose of %.3f s)", target,
-                        clock, pose_.stamp);
+                        in.clock, pose_.stamp);
     }
-    if (sync_.sinceSent() > 0.1 && clock < target - kTimeEps) sendSync(target);  // a sync lost while connections were being made
-    // Until a pose, the camera's sync, or the clock at t (a dead pose source), came since the
-    // check above. The timeout is for the wall-time rules above: a late pose, a lost sync.
+    if (d.resend) sendSync(target);  // a sync lost while connections were being made
+    // Until a pose, the camera's sync, or the clock at the step's time (a dead pose source),
+    // came since the decision. The timeout is for the scheduler's wall-time rules: a late
+    // pose, a lost sync, a silent camera.
     std::unique_lock<std::mutex> lock(mutex_);
     pose_cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return wake_seq_ != seen || !running_; });
   }

@@ -1,16 +1,17 @@
 #!/usr/bin/env python3
 """rostest: goals planned round seeded random layouts, judged against the truth.
 
-Each layout: 2-6 boxes and cylinders (sides 0.08-0.35 m, heights 0.05-0.6 m) clear of the
-robot, spawned where the robot stands. "Reachable" and "shortest" come from the truth: blocked
-are the true footprints and the floor they hide from the true camera, grown by the footprint
-radius and the safety margin (omni_system.obstacle_eval.nav_layout); the goal is drawn
-uniformly over the workspace's free floor reachable from the robot, at least 0.3 m away (the
-exact visibility-graph distance is finite); a layout where less than 25 % of the workspace is
-reachable is drawn again. Judged: the goal reached (SUCCEEDED, within 5 mm and 1 deg of it),
-no contact while the robot moves, the smallest clearance between the robot's footprint and any
-obstacle >= 0.02 m, and the length driven <= 1.10 x the shortest. Prints one line per layout and
-the totals.
+Each layout starts from the same pose, START (the robot drives back there on the empty floor
+first), so a layout means the same alone as in any run. It holds 2-6 boxes and cylinders (sides
+0.08-0.35 m, heights 0.05-0.6 m) clear of the robot. "Reachable" and "shortest" come from the
+truth: blocked are the true footprints and the floor they hide from the true camera, grown by the
+footprint radius and the safety margin (omni_system.obstacle_eval.nav_layout); the goal is drawn
+uniformly over the workspace's free floor reachable from the start, at least 0.3 m away (the exact
+visibility-graph distance is finite); a layout where less than 25 % of the workspace is reachable
+is drawn again. Judged: the goal reached (SUCCEEDED, within 5 mm and 1 deg of it), no contact
+while the robot moves, the smallest clearance between the robot's footprint and any obstacle
+>= 0.02 m, and the length driven <= 1.10 x the shortest. Prints one line per layout and the
+totals.
 """
 import math
 import threading
@@ -31,6 +32,8 @@ from omni_system.sim_client import make_goal, move_base_client, yaw_of
 
 FOOTPRINT = ev.FOOTPRINT_RADIUS
 STOP_WINDOW = 0.4
+# sim.launch's start pose: every layout is drawn from it and starts there.
+START = (0.0, 1.2, 0.0)
 
 
 def clearance(x, y, ob):
@@ -105,9 +108,19 @@ class NavEval(unittest.TestCase):
         rows, failures = [], []
         for seed in seeds:
             with lock:
+                q = state['truth'].pose.pose
+            if math.hypot(q.position.x - START[0], q.position.y - START[1]) > 0.005 or \
+                    abs(math.remainder(yaw_of(q.orientation) - START[2], 2 * math.pi)) > math.radians(1.0):
+                client.send_goal(make_goal(*START))
+                client.wait_for_result(rospy.Duration(60.0))
+                self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED,
+                                 'back to the start before layout %d: %s' % (seed, client.get_goal_status_text()))
+                rospy.sleep(0.3)
+            with lock:
                 p = state['truth'].pose.pose.position
-            robot = (p.x, p.y)
-            layout, grown, share, goal, shortest = ev.nav_layout(seed, robot)
+            layout, grown, share, goal, _ = ev.nav_layout(seed, START[:2])
+            # Measured from where the robot stands, within 5 mm of the start.
+            shortest = ev.shortest_path((p.x, p.y), goal, grown)
             for o in layout:
                 res = spawn(SpawnObstacleRequest(**o.request()))
                 self.assertTrue(res.success, res.message)
@@ -135,10 +148,10 @@ class NavEval(unittest.TestCase):
             row = (seed, len(layout), share, status == GoalStatus.SUCCEEDED, err, driven / max(shortest, 1e-9), least,
                    contacts)
             rows.append(row)
-            print('layout %d: %d obstacles, %.0f %% reachable; goal (%.2f, %.2f): %s; %.1f mm off; driven %.3f m, '
+            print('layout %d: %d obstacles, %.0f %% reachable; goal (%.2f, %.2f): %s; %.1f mm, %.2f deg off; driven %.3f m, '
                   'shortest %.3f m (%.3f x); clearance %.1f mm; contacts %d%s'
                   % (seed, len(layout), 100 * share, goal[0], goal[1], GoalStatus.to_string(status) if hasattr(
-                      GoalStatus, 'to_string') else status, 1e3 * err, driven, shortest, driven / max(shortest, 1e-9),
+                      GoalStatus, 'to_string') else status, 1e3 * err, yaw_err, driven, shortest, driven / max(shortest, 1e-9),
                      1e3 * least, contacts, '' if ok else ' FAILED: ' + text), flush=True)
             if not ok:
                 failures.append(seed)

@@ -14,6 +14,7 @@ namespace omni_vision {
 namespace {
 
 constexpr int kBlue = 1, kGreen = 2;
+constexpr int kMaxForeignPixels = 3;  // of the ball's colour near a ball, not its own: it is not measured
 
 bool hueIn(double hue, double lo, double hi) {
   return lo <= hi ? (hue >= lo && hue <= hi) : (hue >= lo || hue <= hi);
@@ -63,6 +64,20 @@ Components labelComponents(const cv::Mat& mask) {
       c.boxes.emplace_back(x_min, y_min, x_max - x_min + 1, y_max - y_min + 1);
     }
   return c;
+}
+
+// Pixels of another component within `reach` of `label`'s bounding box: another object of the
+// ball's colour next to it in the image.
+int foreignPixelsNear(const Components& c, int label, const cv::Rect& box, int reach) {
+  const cv::Rect near = cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) &
+                        cv::Rect(0, 0, c.labels.cols, c.labels.rows);
+  int foreign = 0;
+  for (int y = near.y; y < near.br().y; ++y)
+    for (int x = near.x; x < near.br().x; ++x) {
+      const int l = c.labels.at<int>(y, x);
+      if (l != 0 && l != label) ++foreign;
+    }
+  return foreign;
 }
 
 // The label at `at`, or the nearest one within a few pixels; 0 when none. Not simply the
@@ -334,6 +349,11 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   const bool cut = box.x == 0 || box.y == 0 || box.br().x == window.width || box.br().y == window.height;
   if (cut || (edge & image) != edge) return false;
+  // Another object of the ball's colour within the reach of the edge fit: the ball's edge on
+  // that side is not against the background, and neither centroid is good to the fraction of
+  // a pixel the heading needs (at the seed camera a fifth of a pixel is a degree). A few
+  // stray pixels (noise) do not count.
+  if (foreignPixelsNear(components, label, box, kSilhouetteReach) >= kMaxForeignPixels) return false;
   // The hue vote and, for the earlier method, its centroid.
   if (!weightedCentroid(bgr, window, components.labels, label, box, range, blob)) return false;
   if (config_.centroid == CentroidMethod::SaturationWeighted) return true;

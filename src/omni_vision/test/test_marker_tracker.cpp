@@ -127,6 +127,57 @@ TEST(MarkerTracker, SaysNothingWhenUnsure) {
   EXPECT_FALSE(tracker.process(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0, 0, 0))).valid);
 }
 
+TEST(MarkerTracker, ABallBesideAnObjectOfItsColourIsNotMeasured) {
+  // The seed camera at 2x: a ball's radius is about 6 px, and a degree of heading a fifth of
+  // a pixel across the 0.12 m between the balls. A face of the ball's colour a few pixels
+  // beside its edge (a box behind it, seen past it) leaves its edge unmeasured on that side.
+  const CameraModel cam = seedCamera(2);
+  const Eigen::Vector3d blue{0.16, 1.98, 0.2}, green{0.28, 1.98, 0.2};
+  const cv::Mat clean = frame(cam, blue.x(), blue.y(), 0.0);
+  // A face of `colour` `gap` px beside the ball at `ball`, on the side away from the other ball.
+  auto beside = [&](const Eigen::Vector3d& ball, double side, double gap, const cv::Scalar& colour) {
+    cv::Mat img = clean.clone();
+    const cv::Point2d c = cam.worldToPixel(ball);
+    const double r = cam.sphereRadiusPx(ball, 0.02);
+    const int near = static_cast<int>(std::lround(c.x + side * (r + gap)));
+    const int far = static_cast<int>(std::lround(c.x + side * (r + gap + 8 * r)));
+    cv::rectangle(img, cv::Point(std::min(near, far), int(c.y - 4 * r)), cv::Point(std::max(near, far), int(c.y + 4 * r)),
+                  colour, cv::FILLED);
+    return img;
+  };
+  MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});
+  const Detection reference = tracker.process(clean);
+  ASSERT_TRUE(reference.valid) << reference.reason;
+  for (double gap : {1.0, 2.0, 3.0}) {
+    tracker.reset();
+    const Detection d = tracker.process(beside(green, 1.0, gap, kGreen));
+    EXPECT_FALSE(d.valid) << "green face " << gap << " px from the heading ball";
+    EXPECT_EQ(d.reason, "no green ball");
+    tracker.reset();
+    const Detection b = tracker.process(beside(blue, -1.0, gap, kBlue));
+    EXPECT_FALSE(b.valid) << "blue face " << gap << " px from the centre ball";
+    EXPECT_EQ(b.reason, "no blue ball");
+  }
+  // Far enough for the edge to be read against the floor: measured as without the face.
+  for (double gap : {7.0, 10.0}) {
+    tracker.reset();
+    const Detection d = tracker.process(beside(green, 1.0, gap, kGreen));
+    ASSERT_TRUE(d.valid) << d.reason << " green face " << gap << " px away";
+    EXPECT_NEAR(d.yaw, reference.yaw, 1e-3);
+    EXPECT_NEAR(d.x, reference.x, 1e-4);
+  }
+  // A face of another colour beside the ball changes nothing either.
+  tracker.reset();
+  const Detection other = tracker.process(beside(green, 1.0, 1.0, cv::Scalar(60, 60, 160)));
+  ASSERT_TRUE(other.valid) << other.reason;
+  // While tracking, the heading ball beside a face of its colour gives the position alone.
+  tracker.reset();
+  ASSERT_TRUE(tracker.process(clean).valid);
+  const Detection held = tracker.process(beside(green, 1.0, 2.0, kGreen));
+  EXPECT_FALSE(held.valid);
+  EXPECT_TRUE(held.position_only);
+}
+
 TEST(MarkerTracker, TheCentreBallAloneGivesThePositionWhileTheHeadingBallIsHidden) {
   const CameraModel cam = seedCamera();
   MarkerTracker tracker(cam, MarkerLayout{}, TrackerConfig{});

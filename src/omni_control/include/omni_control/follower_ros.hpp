@@ -12,7 +12,6 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -45,6 +44,7 @@
 #include "omni_control/FollowerParamsConfig.h"
 #include "omni_control/command_mux.hpp"
 #include "omni_control/goal_lifecycle.hpp"
+#include "omni_control/lockstep_scheduler.hpp"
 #include "omni_control/navigator.hpp"
 #include "omni_control/path_goal.hpp"
 #include <omni_msgs/FollowPathAction.h>
@@ -146,12 +146,7 @@ class FollowerRos {
   std::uint64_t wake_seq_ = 0;  // counts the wake-ups, so that none is missed
   std::uint64_t poses_ = 0;     // poses taken in, so that a step knows one came
   std::string camera_client_;   // the simulated camera's lockstep client ("" = none)
-  // Its syncs' times (its frames') not yet stepped past, oldest first, and always its newest:
-  // a frame due just after a step can have been published, and the camera have synced on to
-  // its next, before that step chooses its next target; the frame still gets its step.
-  std::deque<double> camera_frames_;
-  // Its newest sync: its next frame's time (negative: none). Lock held.
-  double cameraUntil() const { return camera_frames_.empty() ? -1.0 : camera_frames_.back(); }
+  std::optional<LockstepScheduler> lockstep_steps_;  // in lockstep only: when steps run
   GoalLifecycle goals_;  // the follower, the hardware gate and the area goals are allowed in
   std::map<GoalId, Handle> handles_;  // the action goals pending or running
   WaypointCollector clicked_;         // rviz waypoints waiting for their 2D Nav Goal
@@ -162,8 +157,6 @@ class FollowerRos {
   CommandMux mux_;
   std::size_t follower_input_ = 0, teleop_input_ = 1;
   MeasuredPose pose_;
-  std::deque<MeasuredPose> pending_poses_;  // lockstep: come in, taken by the steps in order
-  double pose_period_ = 0.0;  // measured spacing of pose stamps
   std::uint64_t bad_poses_ = 0, future_poses_ = 0, bad_teleop_ = 0, bad_diagnostics_ = 0;
   std::uint64_t published_ = 0;
   FollowerOutput last_output_;
@@ -193,8 +186,10 @@ class FollowerRos {
   ros::Timer timer_;
   std::unique_ptr<MoveBaseServer> move_base_server_;
   std::unique_ptr<PathServer> path_server_;
+  // dynamic_reconfigure wants boost's. Declared before its server, so that it outlives it: a
+  // parameter update in flight while the server goes locks it.
+  boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<omni_control::FollowerParamsConfig>> reconfigure_;
-  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure wants boost's
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
