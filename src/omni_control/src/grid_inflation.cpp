@@ -164,7 +164,13 @@ double InflatedGrid::escapeCost(int i) const {
 
 void InflatedGrid::computeEscape(const Eigen::Vector2d& robot) {
   const int start = indexOf(robot);
-  if (start < 0 || cells_[start] == Cell::Free) return;
+  if (start < 0) return;
+  if (cells_[start] == Cell::Free) {
+    // The clearance between cell centres is interpolated: a free cell's edge can fall short of
+    // the threshold. The robot standing there may still move within its cell, and out.
+    if (!pointFree(robot, false)) escape_[start] = 1;
+    return;
+  }
   // Flood from the robot's cell into neighbours no worse than the cell left (a little slack for
   // the distance field's rounding), stopping at free cells.
   const int w = geometry_.width, h = geometry_.height;

@@ -102,7 +102,10 @@ PlanResult GridPlanner::plan(const InflatedGrid& map, const Pose2D& start, const
     return result;
   }
 
-  std::vector<Eigen::Vector2d> corners = search(map, s, t, result.expansions);
+  // On the spot the robot stays within half a cell, in its own footprint: no search (the point
+  // where it stands may be in the inflation, where no segment is free).
+  std::vector<Eigen::Vector2d> corners =
+      on_the_spot ? std::vector<Eigen::Vector2d>{s, t} : search(map, s, t, result.expansions);
   if (corners.empty()) {
     result.status = PlanResult::Status::NoPath;
     result.message = "no path from " + format("(%.3f, %.3f)", start.x, start.y) + " to " + at;
@@ -123,6 +126,7 @@ std::vector<Eigen::Vector2d> GridPlanner::search(const InflatedGrid& map, const 
   const int n = geo.cellCount(), w = geo.width, h = geo.height;
   const int si = map.indexOf(s), ti = map.indexOf(t);
   if (si < 0 || ti < 0) return {};
+  if (si == ti) return {s, t};  // one cell, the goal in it free: the path's two ends
   if (static_cast<int>(g_.size()) != n) {
     g_.assign(n, kInf);
     parent_.assign(n, -1);

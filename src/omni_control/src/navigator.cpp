@@ -89,14 +89,16 @@ NavigationPlan Navigator::plan(const PathGoal& goal, const Pose2D& robot, const 
       out.reason = s.str();
       return out;
     }
-    for (std::size_t k = 1; k < r.path.size(); ++k) {
+    for (std::size_t k = 1; k + 1 < r.path.size(); ++k) {
       out.path.waypoints.push_back({r.path[k], 0.0});
-      out.goal_waypoint.push_back(k + 1 == r.path.size() ? i : kNone);
+      out.goal_waypoint.push_back(kNone);
       out.poses.push_back(r.path[k]);
     }
-    // The goal's own heading at its waypoint, whatever the planner interpolated.
-    out.path.waypoints.back().pose = to;
-    out.poses.back() = to;
+    // The segment ends at the goal's own pose, whatever the planner interpolated (and even
+    // were its path only the start).
+    out.path.waypoints.push_back({to, 0.0});
+    out.goal_waypoint.push_back(i);
+    out.poses.push_back(to);
     out.length += r.length;
     from = to;
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "grid_astar.hpp"
@@ -232,7 +233,18 @@ TEST(GridPlanner, AStartInTheInflationMovesOut) {
   // It may not drive along the box, nor towards it.
   EXPECT_EQ(planner.plan(map, start, {0.35, 1.85, 0.0}).status, PlanResult::Status::GoalInInflation);
   EXPECT_EQ(planner.plan(map, start, {0.2, 1.85, 0.0}).status, PlanResult::Status::GoalInInflation);
-  EXPECT_TRUE(planner.plan(map, start, {0.0, 1.85, 1.0}).planned());  // a turn on the spot
+  // A turn on the spot, and a goal within half a cell (the robot nudged off it), there: its
+  // two ends, the goal's heading at the second.
+  for (const Pose2D& spot : {Pose2D{0.0, 1.85, 1.0}, Pose2D{0.002, 1.841, 0.0}}) {
+    const PlanResult turn = planner.plan(map, start, spot);
+    ASSERT_TRUE(turn.planned()) << turn.message;
+    ASSERT_EQ(turn.path.size(), 2u);
+    EXPECT_DOUBLE_EQ(turn.path.back().x, spot.x);
+    EXPECT_DOUBLE_EQ(turn.path.back().y, spot.y);
+    EXPECT_DOUBLE_EQ(turn.path.back().yaw, spot.yaw);
+  }
+  // Farther within the inflation, still refused.
+  EXPECT_EQ(planner.plan(map, start, {0.0, 1.835, 0.0}).status, PlanResult::Status::GoalInInflation);
   const PlanResult along = planner.plan(map, start, {0.65, 1.55, 0.0});
   ASSERT_TRUE(along.planned()) << along.message;
   // On the way out it never comes closer to the box than it started (within the cells' rounding).
@@ -240,6 +252,39 @@ TEST(GridPlanner, AStartInTheInflationMovesOut) {
   for (std::size_t k = 1; k < along.path.size(); ++k) {
     const Eigen::Vector2d a(along.path[k - 1].x, along.path[k - 1].y), b(along.path[k].x, along.path[k].y);
     for (int m = 0; m <= 100; ++m) EXPECT_GE(map.clearanceAt(a + (b - a) * (m / 100.0)), at_start - 0.005);
+  }
+}
+
+TEST(GridPlanner, ARobotAtTheEdgeOfAFreeCellCanLeaveIt) {
+  // The clearance is interpolated between cell centres: near a box, a free cell (its centre
+  // clear) holds points that are not. A robot standing on one plans out of it, and to a goal
+  // at its cell's centre.
+  const std::vector<Polygon> obstacles{planner_maps::box(0.0, 2.0, 0.6, 0.1)};
+  const OccupancyGrid grid = mapOf(obstacles);
+  // The URDF's footprint: the threshold (0.2325 m) lies between two cell centres' clearances
+  // along the box (0.22, 0.24 m) nearer the larger, so the cell of 0.24 m is free at its centre
+  // and short of the threshold at its edge towards the box.
+  InflationOptions options = inflation();
+  options.robot_radius = 0.1725;
+  const InflatedGrid plain(grid, GoalArea(kWorkspace), options);
+  std::optional<Eigen::Vector2d> edge;
+  for (double y = 1.85; y > 1.6 && !edge; y -= 0.0005) {
+    const Eigen::Vector2d p(0.0013, y);
+    if (plain.cellAt(p) == InflatedGrid::Cell::Free && !plain.pointFree(p, false)) edge = p;
+  }
+  ASSERT_TRUE(edge) << "no point of a free cell short of the threshold";
+  const Eigen::Vector2i cell = grid.geometry().cellOf(*edge);
+  const Eigen::Vector2d centre = grid.geometry().centre(cell.x(), cell.y());
+  ASSERT_TRUE(plain.pointFree(centre, false));
+  const Pose2D start{edge->x(), edge->y(), 0.0};
+  const InflatedGrid map(grid, GoalArea(kWorkspace), options, *edge);
+  GridPlanner planner;
+  for (const Pose2D& goal : {Pose2D{centre.x(), centre.y(), 0.5}, Pose2D{0.0, 1.3, 0.0}, Pose2D{0.6, 1.6, 0.0}}) {
+    const PlanResult r = planner.plan(map, start, goal);
+    ASSERT_TRUE(r.planned()) << r.message << " to " << goal.x << " " << goal.y;
+    ASSERT_GE(r.path.size(), 2u);
+    EXPECT_DOUBLE_EQ(r.path.back().x, goal.x);
+    EXPECT_DOUBLE_EQ(r.path.back().y, goal.y);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "omni_control/navigator.hpp"
 #include "planner_maps.hpp"
@@ -100,6 +101,36 @@ TEST(Navigator, RefusesWithTheReasonAndTheNearestFreePose) {
   bad.map_timeout = 0.0;
   EXPECT_NE(validate(bad).find("map_timeout"), std::string::npos);
   EXPECT_NE(nav.setConfig(bad), "");
+}
+
+TEST(Navigator, ARobotAtAFreeCellsEdgeReachesTheGoalAtItsCentre) {
+  // The robot settling 9 mm from its goal, at the edge of a free cell whose interpolated
+  // clearance falls short of the threshold there (the URDF's footprint radius puts the
+  // threshold, 0.2325 m, between the cell centres' 0.22 and 0.24 m along a box): a replan then
+  // is the goal itself, not an empty path.
+  NavigatorConfig c = config();
+  c.inflation.robot_radius = 0.1725;
+  Navigator nav(c);
+  const GoalArea area(kWorkspace);
+  const OccupancyGrid grid = mapOf({planner_maps::box(0.0, 2.0, 0.6, 0.1)});
+  nav.setMap(grid, 0.0);
+  const InflatedGrid plain(grid, area, c.inflation);
+  std::optional<Eigen::Vector2d> edge;
+  for (double y = 1.85; y > 1.6 && !edge; y -= 0.0005) {
+    const Eigen::Vector2d p(0.0013, y);
+    if (plain.cellAt(p) == InflatedGrid::Cell::Free && !plain.pointFree(p, false)) edge = p;
+  }
+  ASSERT_TRUE(edge);
+  const Eigen::Vector2i cell = grid.geometry().cellOf(*edge);
+  const Eigen::Vector2d centre = grid.geometry().centre(cell.x(), cell.y());
+  const NavigationPlan plan = nav.plan(goalAt({{centre.x(), centre.y(), 0.0}}), {edge->x(), edge->y(), -0.05}, area);
+  ASSERT_TRUE(plan.ok) << plan.reason;
+  ASSERT_EQ(plan.path.waypoints.size(), 1u);
+  EXPECT_DOUBLE_EQ(plan.path.waypoints[0].pose.x, centre.x());
+  EXPECT_DOUBLE_EQ(plan.path.waypoints[0].pose.y, centre.y());
+  EXPECT_DOUBLE_EQ(plan.path.waypoints[0].pose.yaw, 0.0);
+  ASSERT_EQ(plan.goal_waypoint.size(), 1u);
+  EXPECT_EQ(plan.goal_waypoint[0], 0u);
 }
 
 TEST(Navigator, ABoxAppearingAheadIsReplannedAndOneTooNearIsBrakedFor) {

@@ -66,18 +66,58 @@ Components labelComponents(const cv::Mat& mask) {
   return c;
 }
 
-// Pixels of another component within `reach` of `label`'s bounding box: another object of the
-// ball's colour next to it in the image.
-int foreignPixelsNear(const Components& c, int label, const cv::Rect& box, int reach) {
-  const cv::Rect near = cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) &
-                        cv::Rect(0, 0, c.labels.cols, c.labels.rows);
-  int foreign = 0;
-  for (int y = near.y; y < near.br().y; ++y)
-    for (int x = near.x; x < near.br().x; ++x) {
-      const int l = c.labels.at<int>(y, x);
-      if (l != 0 && l != label) ++foreign;
+// `range` grown by `margin` degrees of hue each way, at half its saturation and value minimums:
+// colours near the ball's, whose edge next to the ball blends into the ball's range.
+HsvRange nearRange(const HsvRange& range, double margin) {
+  HsvRange r = range;
+  const double width = range.hue_min <= range.hue_max ? range.hue_max - range.hue_min : 360.0 - range.hue_min + range.hue_max;
+  if (width + 2.0 * margin >= 360.0) {
+    r.hue_min = 0.0;
+    r.hue_max = 360.0;
+  } else {
+    r.hue_min = std::fmod(range.hue_min - margin + 360.0, 360.0);
+    r.hue_max = std::fmod(range.hue_max + margin, 360.0);
+  }
+  r.sat_min = range.sat_min / 2;
+  r.val_min = range.val_min / 2;
+  return r;
+}
+
+// Over `patch` (image coordinates; `labels` covers `window`): marks the ball's own pixels in
+// `member`, and returns the count of those of something else of its colour or one near it:
+// another component, or a pixel of `near` more than kOwnEdge px from the ball's own (nearer,
+// it is the ball's own blended edge).
+int markBallAndNeighbours(const cv::Mat& bgr, const cv::Rect& window, const cv::Mat& labels, int label,
+                          const cv::Rect& patch, const HsvRange& near, cv::Mat& member) {
+  constexpr int kOwnEdge = 2;
+  member = cv::Mat(patch.size(), CV_8U, cv::Scalar(0));
+  auto labelAt = [&](const cv::Point& image_px) {
+    const cv::Point w = image_px - window.tl();
+    return w.x >= 0 && w.y >= 0 && w.x < window.width && w.y < window.height ? labels.at<int>(w) : 0;
+  };
+  int count = 0;
+  for (int y = 0; y < patch.height; ++y)
+    for (int x = 0; x < patch.width; ++x) {
+      const cv::Point at(patch.x + x, patch.y + y);
+      const int l = labelAt(at);
+      if (l == label) {
+        member.at<std::uint8_t>(y, x) = 255;
+        continue;
+      }
+      bool other = l != 0;
+      if (!other) {
+        bool own = false;
+        for (int dy = -kOwnEdge; dy <= kOwnEdge && !own; ++dy)
+          for (int dx = -kOwnEdge; dx <= kOwnEdge && !own; ++dx) own = labelAt(at + cv::Point(dx, dy)) == label;
+        if (own) continue;
+        const cv::Vec3b& p = bgr.at<cv::Vec3b>(at);
+        double h, sat, val;
+        bgrToHsv(p[0], p[1], p[2], h, sat, val);
+        other = near.contains(h, sat, val);
+      }
+      if (other) ++count;
     }
-  return foreign;
+  return count;
 }
 
 // The label at `at`, or the nearest one within a few pixels; 0 when none. Not simply the
@@ -180,6 +220,8 @@ std::string validate(const TrackerConfig& c) {
   else if (!(c.pair_tolerance > 0.0)) s << "parameter 'pair_tolerance' is " << c.pair_tolerance << "; allowed: > 0";
   else if (!(c.centroid_sigma > 0.0 && std::isfinite(c.centroid_sigma)))
     s << "parameter 'centroid_sigma' is " << c.centroid_sigma << "; allowed: a finite number > 0";
+  else if (!(c.neighbour_hue_margin >= 0.0 && c.neighbour_hue_margin <= 90.0))
+    s << "parameter 'neighbour_hue_margin' is " << c.neighbour_hue_margin << "; allowed: 0 ... 90 (deg)";
   return s.str();
 }
 
@@ -349,24 +391,20 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   const bool cut = box.x == 0 || box.y == 0 || box.br().x == window.width || box.br().y == window.height;
   if (cut || (edge & image) != edge) return false;
-  // Another object of the ball's colour within the reach of the edge fit: the ball's edge on
-  // that side is not against the background, and neither centroid is good to the fraction of
-  // a pixel the heading needs (at the seed camera a fifth of a pixel is a degree). A few
-  // stray pixels (noise) do not count.
-  if (foreignPixelsNear(components, label, box, kSilhouetteReach) >= kMaxForeignPixels) return false;
-  // The hue vote and, for the earlier method, its centroid.
-  if (!weightedCentroid(bgr, window, components.labels, label, box, range, blob)) return false;
-  if (config_.centroid == CentroidMethod::SaturationWeighted) return true;
   const int reach = kSilhouetteReach;
   const cv::Rect patch =
       (cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) + window.tl()) & image;
-  cv::Mat member(patch.size(), CV_8U, cv::Scalar(0));
-  for (int y = 0; y < patch.height; ++y)
-    for (int x = 0; x < patch.width; ++x) {
-      const cv::Point w = cv::Point(patch.x + x, patch.y + y) - window.tl();
-      if (w.x >= 0 && w.y >= 0 && w.x < window.width && w.y < window.height && components.labels.at<int>(w) == label)
-        member.at<std::uint8_t>(y, x) = 255;
-    }
+  cv::Mat member;
+  // Another object of the ball's colour, or of one near it, within the reach of the edge fit:
+  // the ball's edge on that side is not against the background (or blends into its range), and
+  // neither centroid is good to the fraction of a pixel the heading needs (at the seed camera a
+  // fifth of a pixel is a degree). A few stray pixels (noise) do not count.
+  if (markBallAndNeighbours(bgr, window, components.labels, label, patch, nearRange(range, config_.neighbour_hue_margin),
+                            member) >= kMaxForeignPixels)
+    return false;
+  // The hue vote and, for the earlier method, its centroid.
+  if (!weightedCentroid(bgr, window, components.labels, label, box, range, blob)) return false;
+  if (config_.centroid == CentroidMethod::SaturationWeighted) return true;
   Eigen::Vector3d near;
   if (!camera_.pixelToPlane(blob.centroid, plane_z, near)) return false;
   // Where the fit finds no ball model (too few pixels, a flat clipped disc, a blurred image)

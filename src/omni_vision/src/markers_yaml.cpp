@@ -65,6 +65,7 @@ TrackerConfig trackerConfigFromYaml(const std::string& text, const std::string& 
   readKey(root, "min_fill", where, c.min_fill);
   readKey(root, "pair_tolerance", where, c.pair_tolerance);
   readKey(root, "centroid_sigma", where, c.centroid_sigma);
+  readKey(root, "neighbour_hue_margin", where, c.neighbour_hue_margin);
   readKey(root, "use_roi", where, c.use_roi);
   return c;
 }

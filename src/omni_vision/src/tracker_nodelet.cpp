@@ -109,6 +109,7 @@ class MarkerTrackerNodelet : public nodelet::Nodelet {
     next.size_tolerance = c.size_tolerance;
     next.min_fill = c.min_fill;
     next.pair_tolerance = c.pair_tolerance;
+    next.neighbour_hue_margin = c.neighbour_hue_margin;
     next.use_roi = c.use_roi;
     const std::string error = validate(next, layout_);
     if (!error.empty()) {

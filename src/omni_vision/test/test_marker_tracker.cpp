@@ -64,6 +64,11 @@ TEST(TrackerConfig, ValidationNamesTheParameter) {
   c = TrackerConfig{};
   c.pair_tolerance = 0;
   EXPECT_NE(validate(c).find("pair_tolerance"), std::string::npos);
+  for (double margin : {-1.0, 91.0, std::nan("")}) {
+    c = TrackerConfig{};
+    c.neighbour_hue_margin = margin;
+    EXPECT_NE(validate(c).find("neighbour_hue_margin"), std::string::npos) << margin;
+  }
 }
 
 TEST(MarkerTracker, FindsThePoseAcrossTheWorkspace) {
@@ -170,6 +175,20 @@ TEST(MarkerTracker, ABallBesideAnObjectOfItsColourIsNotMeasured) {
   tracker.reset();
   const Detection other = tracker.process(beside(green, 1.0, 1.0, cv::Scalar(60, 60, 160)));
   ASSERT_TRUE(other.valid) << other.reason;
+  // A violet face (hue 266 deg, outside the blue range 205-250 but within its 30 deg margin)
+  // beside the centre ball: its edge blends into blue.
+  const cv::Scalar violet(224, 36, 117);
+  for (double gap : {0.0, 1.0, 2.0}) {
+    tracker.reset();
+    const Detection d = tracker.process(beside(blue, -1.0, gap, violet));
+    EXPECT_FALSE(d.valid) << "violet face " << gap << " px from the centre ball";
+  }
+  tracker.reset();
+  EXPECT_TRUE(tracker.process(beside(blue, -1.0, 8.0, violet)).valid);
+  TrackerConfig no_margin;
+  no_margin.neighbour_hue_margin = 0.0;
+  MarkerTracker plain(cam, MarkerLayout{}, no_margin);
+  EXPECT_TRUE(plain.process(beside(blue, -1.0, 2.0, violet)).valid);
   // While tracking, the heading ball beside a face of its colour gives the position alone.
   tracker.reset();
   ASSERT_TRUE(tracker.process(clean).valid);

@@ -57,6 +57,9 @@ struct TrackerConfig {
   double min_fill = 0.45;         // blob area / bounding-box area
   double pair_tolerance = 0.025;  // m: the balls' distance may differ this much from the URDF's
   double centroid_sigma = 0.15;   // px: centroid noise, for the covariance
+  // deg: a ball is not measured with something of its colour, or this near its hue range (at
+  // half its saturation and value minimums), within a few pixels of its edge in the image.
+  double neighbour_hue_margin = 30.0;
   bool use_roi = true;            // search near the last detection first
   CentroidMethod centroid = CentroidMethod::Silhouette;
 };
