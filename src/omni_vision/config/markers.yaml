@@ -18,7 +18,7 @@ size_tolerance: 2.5      # blob area within [1/t, t] x the ball's expected area 
 min_fill: 0.45          # blob area / bounding box
 pair_tolerance: 0.025    # m, error allowed on the balls' 0.12 m spacing
 centroid_sigma: 0.15     # px, centroid noise for the published covariance
-neighbour_hue_margin: 30.0  # deg: a ball beside something this near its hue range is not measured
+neighbour_hue_margin: 0.0  # deg: a ball beside something this near its hue range is not measured (0: its own hues only)
 use_roi: true
 # The floor footprint published on /omni_vision/footprint (latched, world): the image border
 # cast onto the plane of the centre ball, this far inside the border; rays past the horizon

@@ -175,20 +175,21 @@ TEST(MarkerTracker, ABallBesideAnObjectOfItsColourIsNotMeasured) {
   tracker.reset();
   const Detection other = tracker.process(beside(green, 1.0, 1.0, cv::Scalar(60, 60, 160)));
   ASSERT_TRUE(other.valid) << other.reason;
-  // A violet face (hue 266 deg, outside the blue range 205-250 but within its 30 deg margin)
-  // beside the centre ball: its edge blends into blue.
+  // A violet face (hue 266 deg, outside the blue range 205-250) beside the centre ball: its
+  // edge blends into blue. Measured by default; refused with a hue margin of 30 deg.
   const cv::Scalar violet(224, 36, 117);
+  TrackerConfig margin;
+  margin.neighbour_hue_margin = 30.0;
+  MarkerTracker strict(cam, MarkerLayout{}, margin);
   for (double gap : {0.0, 1.0, 2.0}) {
-    tracker.reset();
-    const Detection d = tracker.process(beside(blue, -1.0, gap, violet));
+    strict.reset();
+    const Detection d = strict.process(beside(blue, -1.0, gap, violet));
     EXPECT_FALSE(d.valid) << "violet face " << gap << " px from the centre ball";
   }
+  strict.reset();
+  EXPECT_TRUE(strict.process(beside(blue, -1.0, 8.0, violet)).valid);
   tracker.reset();
-  EXPECT_TRUE(tracker.process(beside(blue, -1.0, 8.0, violet)).valid);
-  TrackerConfig no_margin;
-  no_margin.neighbour_hue_margin = 0.0;
-  MarkerTracker plain(cam, MarkerLayout{}, no_margin);
-  EXPECT_TRUE(plain.process(beside(blue, -1.0, 2.0, violet)).valid);
+  EXPECT_TRUE(tracker.process(beside(blue, -1.0, 2.0, violet)).valid);
   // While tracking, the heading ball beside a face of its colour gives the position alone.
   tracker.reset();
   ASSERT_TRUE(tracker.process(clean).valid);

@@ -57,9 +57,10 @@ struct TrackerConfig {
   double min_fill = 0.45;         // blob area / bounding-box area
   double pair_tolerance = 0.025;  // m: the balls' distance may differ this much from the URDF's
   double centroid_sigma = 0.15;   // px: centroid noise, for the covariance
-  // deg: a ball is not measured with something of its colour, or this near its hue range (at
-  // half its saturation and value minimums), within a few pixels of its edge in the image.
-  double neighbour_hue_margin = 30.0;
+  // deg: a ball is not measured with something of its colour, or (above 0) of a hue this near
+  // its range (at half its saturation and value minimums), within a few pixels of its edge in
+  // the image. 0: its colour only (on noisy, blurred frames a margin costs detections).
+  double neighbour_hue_margin = 0.0;
   bool use_roi = true;            // search near the last detection first
   CentroidMethod centroid = CentroidMethod::Silhouette;
 };
