@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -85,10 +86,11 @@ HsvRange nearRange(const HsvRange& range, double margin) {
 
 // Over `patch` (image coordinates; `labels` covers `window`): marks the ball's own pixels in
 // `member`, and returns the count of those of something else of its colour or one near it:
-// another component of `ball`, or a pixel of `near` outside `ball`'s hues more than kOwnEdge px
-// from the ball's own (nearer, it is where the two blend).
+// another component of `ball`, or (with `near`) a pixel of `near` outside `ball`'s hues more
+// than kOwnEdge px from the ball's own (nearer, it is where the two blend).
 int markBallAndNeighbours(const cv::Mat& bgr, const cv::Rect& window, const cv::Mat& labels, int label,
-                          const cv::Rect& patch, const HsvRange& ball, const HsvRange& near, cv::Mat& member) {
+                          const cv::Rect& patch, const HsvRange& ball, const std::optional<HsvRange>& near,
+                          cv::Mat& member) {
   constexpr int kOwnEdge = 2;
   member = cv::Mat(patch.size(), CV_8U, cv::Scalar(0));
   auto labelAt = [&](const cv::Point& image_px) {
@@ -104,20 +106,21 @@ int markBallAndNeighbours(const cv::Mat& bgr, const cv::Rect& window, const cv::
         member.at<std::uint8_t>(y, x) = 255;
         continue;
       }
-      bool other = l != 0;
-      if (!other) {
-        bool own = false;
-        for (int dy = -kOwnEdge; dy <= kOwnEdge && !own; ++dy)
-          for (int dx = -kOwnEdge; dx <= kOwnEdge && !own; ++dx) own = labelAt(at + cv::Point(dx, dy)) == label;
-        if (own) continue;
-        const cv::Vec3b& p = bgr.at<cv::Vec3b>(at);
-        double h, sat, val;
-        bgrToHsv(p[0], p[1], p[2], h, sat, val);
-        // Of a near hue, not the ball's own: a mix of the ball and the floor (its blurred or
-        // blended edge) keeps the ball's hue, however far blur spreads it.
-        other = near.contains(h, sat, val) && !hueIn(h, ball.hue_min, ball.hue_max);
+      if (l != 0) {
+        ++count;
+        continue;
       }
-      if (other) ++count;
+      if (!near) continue;  // no margin: the ball's own colour only
+      // Of a near hue, not the ball's own: a mix of the ball and the floor (its blurred or
+      // blended edge) keeps the ball's hue, however far blur spreads it.
+      const cv::Vec3b& p = bgr.at<cv::Vec3b>(at);
+      double h, sat, val;
+      bgrToHsv(p[0], p[1], p[2], h, sat, val);
+      if (!near->contains(h, sat, val) || hueIn(h, ball.hue_min, ball.hue_max)) continue;
+      bool own = false;
+      for (int dy = -kOwnEdge; dy <= kOwnEdge && !own; ++dy)
+        for (int dx = -kOwnEdge; dx <= kOwnEdge && !own; ++dx) own = labelAt(at + cv::Point(dx, dy)) == label;
+      if (!own) ++count;
     }
   return count;
 }
@@ -401,8 +404,11 @@ bool MarkerTracker::measure(const cv::Mat& bgr, const cv::Rect& window, const cv
   // the ball's edge on that side is not against the background (or blends into its range), and
   // neither centroid is good to the fraction of a pixel the heading needs (at the seed camera a
   // fifth of a pixel is a degree). A few stray pixels (noise) do not count.
-  if (markBallAndNeighbours(bgr, window, components.labels, label, patch, range,
-                            nearRange(range, config_.neighbour_hue_margin), member) >= kMaxForeignPixels)
+  const std::optional<HsvRange> near_range =
+      config_.neighbour_hue_margin > 0.0 ? std::optional<HsvRange>(nearRange(range, config_.neighbour_hue_margin))
+                                         : std::nullopt;
+  if (markBallAndNeighbours(bgr, window, components.labels, label, patch, range, near_range, member) >=
+      kMaxForeignPixels)
     return false;
   // The hue vote and, for the earlier method, its centroid.
   if (!weightedCentroid(bgr, window, components.labels, label, box, range, blob)) return false;
